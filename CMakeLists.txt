@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(sg VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "A real-time semantic scene graph for robot cells")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SG_WERROR "Treat warnings as errors" OFF)
+option(SG_BUILD_TESTS "Build the tests" ON)
+
+# SPEC §6: executables in build/bin, plugins in build/lib/sg/plugins.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(SG_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/lib/sg/plugins)
+
+add_library(sg_warnings INTERFACE)
+target_compile_options(sg_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion $<$<BOOL:${SG_WERROR}>:-Werror>)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fcl 0.7 REQUIRED)
+find_package(tomlplusplus 3 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+include(cmake/sg_add_plugin.cmake)
+
+add_subdirectory(core)
+add_subdirectory(plugins)
+add_subdirectory(tools)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim_adapter/CMakeLists.txt)  # TEMP
+  add_subdirectory(sim_adapter)
+endif()
+
+if(SG_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

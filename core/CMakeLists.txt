@@ -1,0 +1,27 @@
+# The plugin ABI: a C header, nothing to link.
+add_library(sg_plugin_api INTERFACE)
+add_library(sg::plugin_api ALIAS sg_plugin_api)
+target_include_directories(sg_plugin_api INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+
+# The engine. FCL stays private: no public header includes it.
+add_library(sg_core STATIC
+  src/config/cell_config.cpp
+  src/config/csv_tables.cpp
+  src/config/suggest.cpp
+  src/plugin/plugin_loader.cpp
+  src/engine/cell_model.cpp
+  src/engine/pose.cpp
+  src/engine/scene_state.cpp
+  src/engine/step.cpp
+  src/geometry/faces.cpp
+  src/geometry/geometry_world.cpp
+  src/graph/triplet_pool.cpp
+)
+add_library(sg::core ALIAS sg_core)
+target_include_directories(sg_core PUBLIC include PRIVATE src)
+target_link_libraries(sg_core
+  PUBLIC sg_plugin_api
+  PRIVATE sg_warnings fcl Eigen3::Eigen tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS})
+target_compile_definitions(sg_core PRIVATE SG_BUILD_PLUGIN_DIR="${SG_PLUGIN_OUTPUT_DIR}")

@@ -1,0 +1,103 @@
+// The cell configuration as written in TOML, checked for form but not yet
+// bound to plugins (that is CellModel::build). Start-up only: allocates.
+//
+// The format is documented in docs/CONFIGURATION.md; config/thesis_cell.toml
+// is the thesis's cell and the default of every tool.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sg/expected.hpp"
+#include "sg/plugin.h"
+
+namespace sg {
+
+// Where a value was written, for error messages: "cell.toml:12".
+struct SourcePos {
+  std::string file;
+  std::uint32_t line = 0;
+  [[nodiscard]] std::string str() const;
+};
+
+struct TypeConfig {
+  std::string name;
+  sg_shape shape = SG_SHAPE_BOX;
+  std::array<double, 3> dims{};  // as sg_object_view.dims
+  bool is_gripper = false;
+  SourcePos pos;
+};
+
+// One parameter as written: `distance_m = 0.01` or
+// `distance_m = { create = 0.01, destroy = 0.02 }`.
+struct ParamConfig {
+  std::string key;
+  double create = 0;
+  double destroy = 0;
+  bool has_pair = false;
+  SourcePos pos;
+};
+
+struct PluginConfig {
+  std::string name;                 // "on_top_of"; also the file stem
+  std::filesystem::path path;       // explicit file, empty = search plugin dirs
+  std::vector<ParamConfig> params;
+  SourcePos pos;
+};
+
+struct AttributeEntry {
+  std::string type;
+  std::string attribute;
+  SourcePos pos;
+};
+
+struct PredicateEntry {
+  std::string subject_type;
+  std::string predicate;
+  std::string object_type;
+  SourcePos pos;
+};
+
+struct ExclusiveGroup {
+  std::vector<std::string> attributes;
+  SourcePos pos;
+};
+
+struct CellConfig {
+  std::filesystem::path source;        // the file it came from
+  std::string name = "cell";
+  double period_s = 0.01;              // cycle period
+  double change_distance_m = 0.001;    // change detection (thesis: rho-bar)
+  double change_angle_rad = 0.0087266; // change detection (thesis: theta-bar), 0.5 deg
+  std::uint32_t max_objects = 256;
+  std::uint32_t max_triplets = 4096;
+  std::vector<TypeConfig> types;
+  std::vector<std::filesystem::path> plugin_dirs;  // absolute, from [plugins].search_path
+  std::vector<PluginConfig> plugins;
+  std::vector<AttributeEntry> admissible_attributes;
+  std::vector<PredicateEntry> admissible_predicates;
+  std::vector<ExclusiveGroup> exclusive_attributes;
+
+  [[nodiscard]] const TypeConfig* find_type(std::string_view name) const;
+};
+
+// Parses a cell config file. Errors name the file, the line, the field and
+// what was expected.
+Expected<CellConfig> load_cell_config(const std::filesystem::path& file);
+
+// Same, from text (`source_name` is used in messages and to resolve relative
+// paths such as CSV tables and plugin directories).
+Expected<CellConfig> parse_cell_config(std::string_view text, const std::filesystem::path& source_name);
+
+// The thesis's CSV form of the prior-knowledge tables, appended to `config`.
+// Admissible attributes and predicates: `subject_type,relation,object_type`
+// (attributes repeat the type); exclusive groups: `attr,attr[,attr...]`.
+// Blank lines and lines starting with '#' are skipped.
+enum class CsvTable { kAttributes, kPredicates, kExclusive };
+Expected<Ok> import_csv_table(const std::filesystem::path& file, CsvTable table, CellConfig& config);
+
+}  // namespace sg

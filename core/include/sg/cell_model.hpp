@@ -1,0 +1,150 @@
+// CellModel: everything about a cell that does not change while it runs —
+// types and their geometry, relations and the plugins that decide them, the
+// prior-knowledge tables resolved to ids, thresholds and capacities.
+// Built once at start-up (NOT real-time: loads plugins, allocates), then
+// read-only and shared by every SceneState of the cell.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sg/cell_config.hpp"
+#include "sg/expected.hpp"
+#include "sg/ids.hpp"
+#include "sg/plugin.h"
+
+namespace sg {
+
+inline constexpr std::size_t kMaxRelations = 64;  // relation sets are 64-bit masks
+
+struct ObjectType {
+  std::string name;
+  sg_shape shape = SG_SHAPE_BOX;
+  std::array<double, 3> dims{};
+  bool is_gripper = false;
+};
+
+struct Relation {
+  std::string name;
+  sg_plugin_kind kind = SG_KIND_ATTRIBUTE;
+  std::uint32_t plugin = 0;          // index into CellModel::plugins()
+  std::uint32_t plugin_relation = 0; // index into that plugin's relations[]
+  double reach = 0;                  // predicates: broadphase reach (m)
+};
+
+// A loaded plugin: the library, its descriptor and its instance. Move-only;
+// destroys the instance and closes the library when it goes.
+class LoadedPlugin {
+ public:
+  LoadedPlugin() = default;
+  LoadedPlugin(void* library, const sg_plugin* descriptor, std::filesystem::path file);
+  LoadedPlugin(LoadedPlugin&& other) noexcept;
+  LoadedPlugin& operator=(LoadedPlugin&& other) noexcept;
+  LoadedPlugin(const LoadedPlugin&) = delete;
+  LoadedPlugin& operator=(const LoadedPlugin&) = delete;
+  ~LoadedPlugin();
+
+  [[nodiscard]] const sg_plugin& descriptor() const noexcept { return *descriptor_; }
+  [[nodiscard]] void* instance() const noexcept { return instance_; }
+  [[nodiscard]] const std::filesystem::path& file() const noexcept { return file_; }
+  void set_instance(void* instance) noexcept { instance_ = instance; }
+
+ private:
+  void release() noexcept;
+  void* library_ = nullptr;
+  const sg_plugin* descriptor_ = nullptr;
+  void* instance_ = nullptr;
+  std::filesystem::path file_;
+};
+
+// Why a plugin failed to load; each failure has its own message too.
+enum class PluginLoadError {
+  kFileNotFound,
+  kNotSharedObject,
+  kSymbolMissing,
+  kAbiMismatch,
+  kBadDescriptor,
+  kBadParameters,
+};
+const char* to_string(PluginLoadError e) noexcept;
+
+struct PluginFailure {
+  PluginLoadError reason;
+  std::string message;
+};
+
+// Loads one plugin library and checks its descriptor (not its parameters).
+// Exposed for tests and `sg plugin-check`; CellModel::build uses it.
+std::variant<LoadedPlugin, PluginFailure> load_plugin_library(const std::filesystem::path& file,
+                                                              std::string_view expected_name);
+
+class CellModel {
+ public:
+  // Loads the plugins the config names (searched in config.plugin_dirs, then
+  // in `default_plugin_dirs`), validates their parameters and the tables.
+  static Expected<CellModel> build(const CellConfig& config,
+                                   std::span<const std::filesystem::path> default_plugin_dirs);
+
+  CellModel(CellModel&&) noexcept = default;
+  CellModel& operator=(CellModel&&) noexcept = default;
+  CellModel(const CellModel&) = delete;
+  CellModel& operator=(const CellModel&) = delete;
+  ~CellModel();
+
+  [[nodiscard]] const CellConfig& config() const noexcept { return config_; }
+  [[nodiscard]] std::span<const ObjectType> types() const noexcept { return types_; }
+  [[nodiscard]] std::span<const Relation> relations() const noexcept { return relations_; }
+  [[nodiscard]] std::span<const LoadedPlugin> plugins() const noexcept { return plugins_; }
+  [[nodiscard]] const ObjectType& type(TypeId t) const noexcept { return types_[t.value()]; }
+  [[nodiscard]] const Relation& relation(RelationId r) const noexcept { return relations_[r.value()]; }
+
+  // Lookups by name (start-up and tools; linear in the few types/relations).
+  [[nodiscard]] std::optional<TypeId> find_type(std::string_view name) const noexcept;
+  [[nodiscard]] std::optional<RelationId> find_relation(std::string_view name) const noexcept;
+
+  // Prior knowledge, resolved. REAL-TIME safe (no allocation).
+  [[nodiscard]] std::span<const RelationId> attributes_of(TypeId t) const noexcept {
+    return attributes_of_[t.value()];
+  }
+  [[nodiscard]] std::span<const RelationId> derived_of(TypeId t) const noexcept {
+    return derived_of_[t.value()];
+  }
+  [[nodiscard]] std::span<const RelationId> predicates_of(TypeId subject, TypeId object) const noexcept {
+    return predicates_of_[subject.value() * types_.size() + object.value()];
+  }
+  // Bit r set: relation r is exclusive with `a` (never on one object together).
+  [[nodiscard]] std::uint64_t exclusive_with(RelationId a) const noexcept {
+    return exclusive_[a.value()];
+  }
+  // Largest reach of any admissible predicate: the broadphase margin.
+  [[nodiscard]] double max_reach() const noexcept { return max_reach_; }
+
+ private:
+  CellModel() = default;
+
+  CellConfig config_;
+  std::vector<ObjectType> types_;
+  std::vector<Relation> relations_;
+  std::vector<LoadedPlugin> plugins_;
+  std::vector<std::vector<RelationId>> attributes_of_;
+  std::vector<std::vector<RelationId>> derived_of_;
+  std::vector<std::vector<RelationId>> predicates_of_;
+  std::vector<std::uint64_t> exclusive_;
+  double max_reach_ = 0;
+};
+
+// The directory holding the built-in plugins for an executable at `exe`:
+// `<exe dir>/../lib/sg/plugins`, as the build and the install lay it out.
+std::filesystem::path default_plugin_dir_for(const std::filesystem::path& exe);
+
+// Loads a config file and builds its model with the default plugin directory
+// of the running executable. The one call every tool makes.
+Expected<CellModel> load_cell_model(const std::filesystem::path& config_file);
+
+}  // namespace sg

@@ -1,0 +1,55 @@
+// Pose samples as they arrive from a source, and their validation. Every
+// sample is validated before anything reaches geometry: FCL 0.7 aborts the
+// process on a NaN in distance() and answers wrongly on an unnormalised
+// quaternion.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+namespace sg {
+
+inline constexpr std::size_t kMaxIdLength = 63;  // bytes, without the NUL
+
+// One object's pose in a frame. Quaternion in ROS order [x, y, z, w].
+// The views must stay valid for the step() call that consumes the frame.
+struct PoseSample {
+  std::string_view id;
+  std::string_view type;
+  std::array<double, 3> position{};
+  std::array<double, 4> orientation{0, 0, 0, 1};
+  std::int8_t closed = -1;  // grippers: 1 closed, 0 open, -1 not given (keep last)
+};
+
+struct PoseFrame {
+  double t = 0;  // seconds
+  std::span<const PoseSample> samples;
+};
+
+// Why a sample was refused. The first group is found by validate_sample()
+// alone; the second needs the cell (step()).
+enum class SampleError : std::uint8_t {
+  kOk = 0,
+  kEmptyId,
+  kIdTooLong,
+  kNonFinite,
+  kZeroQuaternion,
+  kUnnormalisedQuaternion,
+  kUnknownType,
+  kTypeMismatch,
+  kDuplicateId,
+  kCapacityFull,
+  kCount
+};
+const char* describe(SampleError e) noexcept;
+
+// A quaternion whose norm differs from 1 by more than this is refused (it is
+// a broken source, not rounding); closer ones are renormalised.
+inline constexpr double kQuaternionNormTolerance = 1e-2;
+
+// Checks what can be checked without the cell. REAL-TIME safe.
+SampleError validate_sample(const PoseSample& sample) noexcept;
+
+}  // namespace sg

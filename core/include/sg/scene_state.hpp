@@ -1,0 +1,87 @@
+// SceneState: everything about a running cell that changes — object slots,
+// their poses and geometry, the triplet pool — sized once from a CellModel
+// (Pinocchio's Model/Data split). Construction allocates (start-up); after
+// it, step() allocates nothing.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "sg/cell_model.hpp"
+#include "sg/ids.hpp"
+#include "sg/plugin.h"
+#include "sg/pose.hpp"
+#include "sg/triplet_pool.hpp"
+
+namespace sg {
+
+struct Triplet;
+class GeometryWorld;  // FCL behind this name, in core/src/geometry
+
+struct ObjectSlot {
+  std::array<char, kMaxIdLength + 1> id{};
+  TypeId type;
+  sg_object_view view{};                     // the pose the graph was last evaluated at
+  std::array<double, 4> orientation{0, 0, 0, 1};  // [x, y, z, w] of that pose
+  double last_seen_t = 0;                    // time of the newest sample
+  std::uint64_t first_cycle = 0;             // cycle it first appeared in
+  std::uint64_t seen_cycle = 0;              // last cycle a sample came (duplicates)
+  std::uint64_t changed_cycle = 0;           // last cycle it counted as changed
+  std::uint64_t dirty_cycle = 0;             // last cycle its derived attributes were due
+};
+
+class SceneState {
+ public:
+  // Allocates everything: object slots, geometry, broadphase, pool, scratch.
+  explicit SceneState(const CellModel& model);
+  ~SceneState();
+  SceneState(const SceneState&) = delete;
+  SceneState& operator=(const SceneState&) = delete;
+
+  // Read access for tools. REAL-TIME safe.
+  [[nodiscard]] std::uint64_t cycle() const noexcept { return cycle_; }
+  [[nodiscard]] std::uint32_t object_count() const noexcept { return object_count_; }
+  [[nodiscard]] std::uint32_t object_capacity() const noexcept {
+    return static_cast<std::uint32_t>(objects_.size());
+  }
+  [[nodiscard]] const ObjectSlot& object(ObjectIndex i) const noexcept { return objects_[i.value()]; }
+  [[nodiscard]] std::string_view object_id(ObjectIndex i) const noexcept {
+    return objects_[i.value()].view.id;
+  }
+  [[nodiscard]] std::optional<ObjectIndex> find_object(std::string_view id) const noexcept;
+  [[nodiscard]] const TripletPool& triplets() const noexcept { return pool_; }
+
+  // The whole graph in the stable order of SPEC §6: objects in order of
+  // first appearance; each object's attributes (in relation order), then its
+  // relations (by relation, then object). NOT real-time (appends to `out`).
+  void snapshot(std::vector<Triplet>& out) const;
+
+ private:
+  friend struct StepEngine;
+
+  ObjectIndex insert_object(std::string_view id, TypeId type) noexcept;
+  std::uint64_t id_bucket(std::string_view id) const noexcept;
+
+  const CellModel* model_;
+  std::uint64_t cycle_ = 0;
+  std::uint32_t object_count_ = 0;
+  std::vector<ObjectSlot> objects_;
+  std::vector<std::uint32_t> id_index_;  // open addressing over object ids
+  TripletPool pool_;
+  std::unique_ptr<GeometryWorld> geometry_;
+  sg_host host_{};
+
+  // Scratch for one cycle, sized at construction.
+  std::vector<ObjectIndex> changed_;
+  std::vector<ObjectIndex> dirty_;
+  std::vector<Triplet> added_;
+  std::vector<Triplet> removed_;
+  std::vector<ObjectIndex> near_;  // broadphase candidates of one object
+};
+
+}  // namespace sg

@@ -1,0 +1,64 @@
+// The update cycle (thesis algorithms 2.1-2.6, SPEC §4). One free function
+// used by every tool: sg eval, sgd and sg-perf differ only in their clock and
+// their I/O.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+
+#include "sg/cell_model.hpp"
+#include "sg/ids.hpp"
+#include "sg/pose.hpp"
+#include "sg/scene_state.hpp"
+
+namespace sg {
+
+struct Triplet {
+  ObjectIndex subject;
+  RelationId relation;
+  ObjectIndex object;
+  constexpr bool operator==(const Triplet&) const noexcept = default;
+};
+
+// The stable order of SPEC §6: by subject (object slots are in order of first
+// appearance), its attributes before its relations, then by relation (plugin
+// order), then by object.
+constexpr bool stable_less(const Triplet& a, const Triplet& b) noexcept {
+  if (a.subject != b.subject) return a.subject < b.subject;
+  const bool a_attr = a.subject == a.object, b_attr = b.subject == b.object;
+  if (a_attr != b_attr) return a_attr;
+  if (a.relation != b.relation) return a.relation < b.relation;
+  return a.object < b.object;
+}
+
+// Counters of one cycle. Nothing on the cycle path logs: it counts.
+struct StepStats {
+  std::uint32_t samples = 0;            // samples in the frame
+  std::uint32_t changed_objects = 0;    // objects past the change thresholds
+  std::uint32_t candidate_pairs = 0;    // pairs the broadphase found close enough
+  std::uint32_t evaluations = 0;        // plugin evaluate calls
+  std::uint32_t plugin_errors = 0;      // evaluate returned a negative status
+  std::uint32_t pool_full = 0;          // triplets that did not fit the pool
+  std::uint32_t change_overflow = 0;    // changes that did not fit the change list
+  std::array<std::uint32_t, static_cast<std::size_t>(SampleError::kCount)> rejected{};
+  [[nodiscard]] std::uint32_t rejected_total() const noexcept;
+};
+
+struct StepResult {
+  std::uint64_t cycle = 0;                 // 1 for the first step()
+  bool changed = false;                    // the graph changed this cycle
+  std::span<const Triplet> added;          // net changes, valid until the next step()
+  std::span<const Triplet> removed;
+  StepStats stats;
+};
+
+// REAL-TIME: noexcept, no allocation, no lock, no system call (after the
+// SceneState's construction). Takes the newest pose of every object in
+// `frame` (objects absent keep their last pose), detects change, prunes
+// under destroy thresholds, creates under create thresholds for changed
+// objects and pairs with a changed member close enough in the broadphase,
+// and re-derives derived attributes wherever the relations under them moved.
+StepResult step(const CellModel& model, SceneState& state, const PoseFrame& frame) noexcept;
+
+}  // namespace sg

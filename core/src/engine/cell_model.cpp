@@ -1,0 +1,277 @@
+// CellModel::build — binds a CellConfig to plugins and resolves the tables.
+// Start-up only.
+
+#include "sg/cell_model.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "sg/suggest.hpp"
+
+namespace sg {
+
+CellModel::~CellModel() = default;
+
+std::optional<TypeId> CellModel::find_type(std::string_view name) const noexcept {
+  for (std::size_t i = 0; i < types_.size(); ++i) {
+    if (types_[i].name == name) return TypeId(static_cast<TypeId::rep>(i));
+  }
+  return std::nullopt;
+}
+
+std::optional<RelationId> CellModel::find_relation(std::string_view name) const noexcept {
+  for (std::size_t i = 0; i < relations_.size(); ++i) {
+    if (relations_[i].name == name) return RelationId(static_cast<RelationId::rep>(i));
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+struct BuildError {
+  std::string message;
+};
+
+[[noreturn]] void fail(const SourcePos& pos, const std::string& what) { throw BuildError{pos.str() + ": " + what}; }
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// The relations known so far, for sg_host.relation_id during create().
+struct RegistryHost {
+  const std::vector<Relation>* relations;
+};
+
+uint32_t registry_relation_id(void* ctx, const char* name) {
+  const auto* host = static_cast<const RegistryHost*>(ctx);
+  for (std::size_t i = 0; i < host->relations->size(); ++i) {
+    if ((*host->relations)[i].name == name) return static_cast<uint32_t>(i);
+  }
+  return UINT32_MAX;
+}
+
+std::filesystem::path locate_plugin(const PluginConfig& p, const std::vector<std::filesystem::path>& dirs) {
+  if (!p.path.empty()) return p.path;
+  for (const auto& dir : dirs) {
+    std::filesystem::path candidate = dir / (p.name + ".so");
+    std::error_code ec;
+    if (std::filesystem::exists(candidate, ec)) return candidate;
+  }
+  return {};
+}
+
+std::vector<sg_param_value> resolve_params(const PluginConfig& p, const sg_plugin& d) {
+  std::vector<sg_param_value> values(d.param_count);
+  std::vector<bool> given(d.param_count, false);
+  std::vector<std::string_view> names;
+  for (std::uint32_t i = 0; i < d.param_count; ++i) names.emplace_back(d.params[i].name);
+  for (const ParamConfig& c : p.params) {
+    const auto it = std::find(names.begin(), names.end(), c.key);
+    if (it == names.end()) {
+      std::string list;
+      for (const auto n : names) list += (list.empty() ? "" : ", ") + std::string(n);
+      fail(c.pos, "plugin '" + p.name + "'." + c.key + ": unknown parameter" + did_you_mean(c.key, names) +
+                      (list.empty() ? "; this plugin takes no parameters" : "; it takes: " + list));
+    }
+    const auto i = static_cast<std::size_t>(it - names.begin());
+    const sg_param_spec& spec = d.params[i];
+    const std::string field = "plugin '" + p.name + "'." + c.key;
+    if (spec.kind == SG_PARAM_NUMBER && c.has_pair) {
+      fail(c.pos, field + ": a plain number is expected (" + (spec.help ? spec.help : "") +
+                      "), not a create/destroy pair");
+    }
+    for (const double v : {c.create, c.destroy}) {
+      if (v < spec.min || v > spec.max) {
+        fail(c.pos, field + ": " + fmt(v) + " is outside [" + fmt(spec.min) + ", " + fmt(spec.max) + "]" +
+                        (spec.help ? std::string(" (") + spec.help + ")" : ""));
+      }
+    }
+    if (spec.kind == SG_PARAM_UPPER && c.create > c.destroy) {
+      fail(c.pos, field + ": create " + fmt(c.create) + " is looser than destroy " + fmt(c.destroy) +
+                      "; the value must stay at or below the threshold to hold, so create must be <= destroy");
+    }
+    if (spec.kind == SG_PARAM_LOWER && c.create < c.destroy) {
+      fail(c.pos, field + ": create " + fmt(c.create) + " is looser than destroy " + fmt(c.destroy) +
+                      "; the value must reach the threshold to hold, so create must be >= destroy");
+    }
+    values[i] = {c.create, c.destroy};
+    given[i] = true;
+  }
+  for (std::uint32_t i = 0; i < d.param_count; ++i) {
+    if (!given[i]) values[i] = {d.params[i].default_create, d.params[i].default_destroy};
+  }
+  return values;
+}
+
+}  // namespace
+
+Expected<CellModel> CellModel::build(const CellConfig& config,
+                                     std::span<const std::filesystem::path> default_plugin_dirs) {
+  CellModel m;
+  m.config_ = config;
+  const SourcePos file_pos{config.source.string(), 0};
+  try {
+    for (const TypeConfig& t : config.types) {
+      m.types_.push_back(ObjectType{t.name, t.shape, t.dims, t.is_gripper});
+    }
+    std::vector<std::filesystem::path> dirs = config.plugin_dirs;
+    dirs.insert(dirs.end(), default_plugin_dirs.begin(), default_plugin_dirs.end());
+
+    // Load every plugin and register its relations first, so that create()
+    // can resolve any relation of the cell by name.
+    for (const PluginConfig& p : config.plugins) {
+      for (const LoadedPlugin& other : m.plugins_) {
+        if (p.name == other.descriptor().name) fail(p.pos, "plugin '" + p.name + "' is loaded twice");
+      }
+      const std::filesystem::path file = locate_plugin(p, dirs);
+      if (file.empty()) {
+        std::string searched;
+        for (const auto& d : dirs) searched += (searched.empty() ? "" : ", ") + d.string();
+        fail(p.pos, "plugin '" + p.name + "': " + to_string(PluginLoadError::kFileNotFound) + ": no " + p.name +
+                        ".so in the plugin search path (" + searched + ")");
+      }
+      auto loaded = load_plugin_library(file, p.name);
+      if (auto* f = std::get_if<PluginFailure>(&loaded)) {
+        fail(p.pos, "plugin '" + p.name + "': " + to_string(f->reason) + ": " + f->message);
+      }
+      LoadedPlugin plugin = std::move(std::get<LoadedPlugin>(loaded));
+      const sg_plugin& d = plugin.descriptor();
+      for (std::uint32_t r = 0; r < d.relation_count; ++r) {
+        const std::string name = d.relations[r].name;
+        if (const auto existing = std::find_if(m.relations_.begin(), m.relations_.end(),
+                                               [&](const Relation& x) { return x.name == name; });
+            existing != m.relations_.end()) {
+          fail(p.pos, "plugin '" + p.name + "' decides '" + name + "', which plugin '" +
+                          m.plugins_[existing->plugin].descriptor().name + "' decides already");
+        }
+        m.relations_.push_back(Relation{name, static_cast<sg_plugin_kind>(d.kind),
+                                        static_cast<std::uint32_t>(m.plugins_.size()), r, 0});
+      }
+      m.plugins_.push_back(std::move(plugin));
+    }
+    if (m.relations_.size() > kMaxRelations) {
+      fail(file_pos, "the plugins decide " + std::to_string(m.relations_.size()) + " relations; at most " +
+                         std::to_string(kMaxRelations) + " are supported");
+    }
+
+    RegistryHost registry{&m.relations_};
+    sg_host host{};
+    host.ctx = &registry;
+    host.relation_id = registry_relation_id;
+    for (std::size_t i = 0; i < m.plugins_.size(); ++i) {
+      const PluginConfig& p = config.plugins[i];
+      LoadedPlugin& plugin = m.plugins_[i];
+      const sg_plugin& d = plugin.descriptor();
+      const std::vector<sg_param_value> values = resolve_params(p, d);
+      void* instance = nullptr;
+      char err[512] = {0};
+      const int32_t status = d.create(values.data(), static_cast<uint32_t>(values.size()), &host, &instance,
+                                      err, sizeof err);
+      err[sizeof err - 1] = '\0';
+      if (status < 0) {
+        fail(p.pos, "plugin '" + p.name + "': " + to_string(PluginLoadError::kBadParameters) + ": " +
+                        (err[0] ? err : "create() failed with status " + std::to_string(status)));
+      }
+      plugin.set_instance(instance);
+    }
+    for (Relation& r : m.relations_) {
+      if (r.kind != SG_KIND_PREDICATE) continue;
+      const LoadedPlugin& plugin = m.plugins_[r.plugin];
+      r.reach = plugin.descriptor().reach(plugin.instance(), r.plugin_relation);
+      if (!std::isfinite(r.reach) || r.reach < 0) {
+        fail(config.plugins[r.plugin].pos, "plugin '" + r.name + "': reach() gave " + fmt(r.reach) +
+                                               "; a finite distance >= 0 was expected");
+      }
+    }
+
+    // Tables, resolved to ids.
+    const std::size_t nt = m.types_.size();
+    m.attributes_of_.assign(nt, {});
+    m.derived_of_.assign(nt, {});
+    m.predicates_of_.assign(nt * nt, {});
+    m.exclusive_.assign(m.relations_.size(), 0);
+    std::vector<std::string_view> type_names, relation_names;
+    for (const auto& t : m.types_) type_names.emplace_back(t.name);
+    for (const auto& r : m.relations_) relation_names.emplace_back(r.name);
+    auto type_of = [&](const std::string& name, const SourcePos& pos) {
+      const auto t = m.find_type(name);
+      if (!t) fail(pos, "unknown type '" + name + "'" + did_you_mean(name, type_names) + " (declare it as [types." + name + "])");
+      return *t;
+    };
+    auto relation_of = [&](const std::string& name, const SourcePos& pos) {
+      const auto r = m.find_relation(name);
+      if (!r) {
+        fail(pos, "unknown relation '" + name + "'" + did_you_mean(name, relation_names) +
+                      " (no loaded plugin decides it)");
+      }
+      return *r;
+    };
+    auto add_unique = [](std::vector<RelationId>& list, RelationId r) {
+      if (std::find(list.begin(), list.end(), r) == list.end()) list.push_back(r);
+    };
+    for (const AttributeEntry& e : config.admissible_attributes) {
+      const TypeId t = type_of(e.type, e.pos);
+      const RelationId r = relation_of(e.attribute, e.pos);
+      const Relation& rel = m.relations_[r.value()];
+      if (rel.kind == SG_KIND_PREDICATE) {
+        fail(e.pos, "'" + e.attribute + "' is a predicate, not an attribute: list it in tables.predicates");
+      }
+      add_unique(rel.kind == SG_KIND_DERIVED ? m.derived_of_[t.value()] : m.attributes_of_[t.value()], r);
+    }
+    for (const PredicateEntry& e : config.admissible_predicates) {
+      const TypeId s = type_of(e.subject_type, e.pos);
+      const TypeId o = type_of(e.object_type, e.pos);
+      const RelationId r = relation_of(e.predicate, e.pos);
+      Relation& rel = m.relations_[r.value()];
+      if (rel.kind != SG_KIND_PREDICATE) {
+        fail(e.pos, "'" + e.predicate + "' is an attribute, not a predicate: list it in tables.attributes");
+      }
+      add_unique(m.predicates_of_[s.value() * nt + o.value()], r);
+      m.max_reach_ = std::max(m.max_reach_, rel.reach);
+    }
+    for (const ExclusiveGroup& g : config.exclusive_attributes) {
+      std::vector<RelationId> ids;
+      for (const std::string& a : g.attributes) {
+        const RelationId r = relation_of(a, g.pos);
+        if (m.relations_[r.value()].kind == SG_KIND_PREDICATE) {
+          fail(g.pos, "'" + a + "' is a predicate; exclusive groups hold attributes only");
+        }
+        ids.push_back(r);
+      }
+      for (const RelationId a : ids) {
+        for (const RelationId b : ids) {
+          if (a != b) m.exclusive_[a.value()] |= std::uint64_t{1} << b.value();
+        }
+      }
+    }
+    // Sorted by relation id: the output order of attributes is the plugin order.
+    for (auto& v : m.attributes_of_) std::sort(v.begin(), v.end());
+    for (auto& v : m.derived_of_) std::sort(v.begin(), v.end());
+    for (auto& v : m.predicates_of_) std::sort(v.begin(), v.end());
+  } catch (const BuildError& e) {
+    return Error{e.message};
+  }
+  return m;
+}
+
+std::filesystem::path default_plugin_dir_for(const std::filesystem::path& exe) {
+  return (exe.parent_path() / ".." / "lib" / "sg" / "plugins").lexically_normal();
+}
+
+Expected<CellModel> load_cell_model(const std::filesystem::path& config_file) {
+  Expected<CellConfig> config = load_cell_config(config_file);
+  if (!config) return config.error();
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  std::vector<std::filesystem::path> dirs;
+  if (!ec) dirs.push_back(default_plugin_dir_for(exe));
+  return CellModel::build(*config, dirs);
+}
+
+}  // namespace sg

@@ -1,0 +1,336 @@
+// The update cycle (thesis algorithms 2.1-2.6, SPEC §4). REAL-TIME: every
+// function in this file runs on the cycle thread, except none. No allocation
+// (all buffers are sized by SceneState's constructor), no lock, no system
+// call, no exception.
+
+#include "sg/step.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "geometry/geometry_world.hpp"
+
+namespace sg {
+
+std::uint32_t StepStats::rejected_total() const noexcept {
+  return std::accumulate(rejected.begin(), rejected.end(), 0u);
+}
+
+struct StepEngine {
+  const CellModel& model;
+  SceneState& s;
+  StepResult result;
+  std::uint64_t cycle;
+
+  // --- host services handed to plugins (ctx = SceneState*) ----------------
+
+  static int32_t host_surface_distance(void* ctx, uint32_t a, uint32_t b, double* out) {
+    const auto* state = static_cast<const SceneState*>(ctx);
+    if (a >= state->object_count_ || b >= state->object_count_ || out == nullptr) return SG_ERR_STATE;
+    return state->geometry_->surface_distance(ObjectIndex(a), ObjectIndex(b), out);
+  }
+
+  static int32_t host_support_contact(void* ctx, uint32_t upper, uint32_t lower, double max_tilt,
+                                      sg_support_contact* out) {
+    const auto* state = static_cast<const SceneState*>(ctx);
+    if (upper >= state->object_count_ || lower >= state->object_count_ || out == nullptr) return SG_ERR_STATE;
+    return state->geometry_->support_contact(state->objects_[upper].view, state->objects_[lower].view, max_tilt,
+                                             out);
+  }
+
+  static uint32_t host_count_relations(void* ctx, uint32_t x, uint32_t relation, uint32_t role) {
+    const auto* state = static_cast<const SceneState*>(ctx);
+    if (x >= state->object_count_) return 0;
+    const TripletPool& pool = state->pool_;
+    const ObjectIndex object(x);
+    std::uint32_t n = 0;
+    if (role == SG_ROLE_SUBJECT) {
+      for (TripletSlot t = pool.first_as_subject(object); t.valid(); t = pool.next_as_subject(t)) {
+        n += !pool.descriptive(t) && pool.relation(t).value() == relation;
+      }
+    } else {
+      for (TripletSlot t = pool.first_as_object(object); t.valid(); t = pool.next_as_object(t)) {
+        n += pool.relation(t).value() == relation;
+      }
+    }
+    return n;
+  }
+
+  static uint32_t host_relation_id(void* ctx, const char* name) {
+    const auto* state = static_cast<const SceneState*>(ctx);
+    const auto r = state->model_->find_relation(name);
+    return r ? r->value() : UINT32_MAX;
+  }
+
+  // --- bookkeeping ----------------------------------------------------------
+
+  [[nodiscard]] bool changed(ObjectIndex x) const noexcept { return s.objects_[x.value()].changed_cycle == cycle; }
+
+  void mark_dirty(ObjectIndex x) noexcept {
+    ObjectSlot& o = s.objects_[x.value()];
+    if (o.dirty_cycle == cycle) return;
+    o.dirty_cycle = cycle;
+    if (s.dirty_.size() < s.dirty_.capacity()) s.dirty_.push_back(x);
+  }
+
+  // Net changes: a triplet removed and added back in one cycle (or the other
+  // way round) is no change.
+  static bool cancel(std::vector<Triplet>& list, const Triplet& t) noexcept {
+    const auto it = std::find(list.begin(), list.end(), t);
+    if (it == list.end()) return false;
+    list.erase(it);  // shifts in place: no allocation
+    return true;
+  }
+
+  void record(std::vector<Triplet>& into, std::vector<Triplet>& opposite, const Triplet& t) noexcept {
+    if (cancel(opposite, t)) return;
+    if (into.size() < into.capacity()) {
+      into.push_back(t);
+    } else {
+      ++result.stats.change_overflow;
+    }
+  }
+
+  void remove(TripletSlot slot) noexcept {
+    const Triplet t{s.pool_.subject(slot), s.pool_.relation(slot), s.pool_.object(slot)};
+    s.pool_.erase(slot);
+    record(s.removed_, s.added_, t);
+    if (t.subject != t.object) {
+      mark_dirty(t.subject);
+      mark_dirty(t.object);
+    }
+  }
+
+  void add(ObjectIndex subject, RelationId relation, ObjectIndex object) noexcept {
+    if (subject == object) {
+      // Exclusive attributes never co-exist: the one that now passes its
+      // strict create test displaces the others.
+      const std::uint64_t exclusive = model.exclusive_with(relation);
+      if (exclusive != 0) {
+        TripletSlot t = s.pool_.first_as_subject(subject);
+        while (t.valid()) {
+          const TripletSlot next = s.pool_.next_as_subject(t);
+          if (s.pool_.descriptive(t) && (exclusive >> s.pool_.relation(t).value() & 1u)) remove(t);
+          t = next;
+        }
+      }
+    }
+    const TripletSlot slot = s.pool_.insert(subject, relation, object);
+    if (!slot.valid()) {
+      ++result.stats.pool_full;
+      return;
+    }
+    record(s.added_, s.removed_, Triplet{subject, relation, object});
+    if (subject != object) {
+      mark_dirty(subject);
+      mark_dirty(object);
+    }
+  }
+
+  // SG_HOLDS, SG_DOES_NOT_HOLD, or a negative status (counted).
+  int32_t evaluate(RelationId r, sg_mode mode, ObjectIndex a, const ObjectIndex* b) noexcept {
+    const Relation& rel = model.relation(r);
+    const LoadedPlugin& plugin = model.plugins()[rel.plugin];
+    ++result.stats.evaluations;
+    const int32_t v = plugin.descriptor().evaluate(plugin.instance(), rel.plugin_relation, mode,
+                                                   &s.objects_[a.value()].view,
+                                                   b != nullptr ? &s.objects_[b->value()].view : nullptr, &s.host_);
+    if (v < 0) ++result.stats.plugin_errors;
+    return v;
+  }
+
+  // --- phase 1: newest pose per object, change detection (thesis alg. 2.2) -
+
+  void ingest(const PoseFrame& frame) noexcept {
+    const CellConfig& config = model.config();
+    for (const PoseSample& sample : frame.samples) {
+      SampleError error = validate_sample(sample);
+      std::optional<TypeId> type;
+      if (error == SampleError::kOk) {
+        type = model.find_type(sample.type);
+        if (!type) error = SampleError::kUnknownType;
+      }
+      std::optional<ObjectIndex> index;
+      bool appeared = false;
+      if (error == SampleError::kOk) {
+        index = s.find_object(sample.id);
+        if (!index) {
+          const ObjectIndex fresh = s.insert_object(sample.id, *type);
+          if (fresh.valid()) {
+            index = fresh;
+            appeared = true;
+            s.objects_[fresh.value()].first_cycle = cycle;
+          } else {
+            error = SampleError::kCapacityFull;
+          }
+        } else if (s.objects_[index->value()].type != *type) {
+          error = SampleError::kTypeMismatch;
+        } else if (s.objects_[index->value()].seen_cycle == cycle) {
+          error = SampleError::kDuplicateId;
+        }
+      }
+      if (error != SampleError::kOk) {
+        ++result.stats.rejected[static_cast<std::size_t>(error)];
+        continue;
+      }
+      ObjectSlot& o = s.objects_[index->value()];
+      o.seen_cycle = cycle;
+      o.last_seen_t = frame.t;
+
+      const auto& q = sample.orientation;
+      const Eigen::Quaterniond q_new = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized();
+      const Eigen::Vector3d p_new(sample.position[0], sample.position[1], sample.position[2]);
+      bool is_changed = appeared;
+      if (!appeared) {
+        const Eigen::Vector3d p_old(o.view.position[0], o.view.position[1], o.view.position[2]);
+        const Eigen::Quaterniond q_old(o.orientation[3], o.orientation[0], o.orientation[1], o.orientation[2]);
+        // The angle of R_old^T R_new, from the relative quaternion.
+        const Eigen::Quaterniond rel = q_old.conjugate() * q_new;
+        const double angle = 2.0 * std::atan2(rel.vec().norm(), std::abs(rel.w()));
+        is_changed = (p_new - p_old).norm() > config.change_distance_m || angle > config.change_angle_rad;
+      }
+      const std::int32_t closed = o.view.is_gripper && sample.closed >= 0 ? sample.closed : o.view.closed;
+      is_changed = is_changed || closed != o.view.closed;
+      if (!is_changed) continue;
+
+      o.view.closed = closed;
+      for (int k = 0; k < 3; ++k) o.view.position[k] = p_new[k];
+      const Eigen::Matrix3d R = q_new.toRotationMatrix();
+      for (int row = 0; row < 3; ++row) {
+        for (int col = 0; col < 3; ++col) o.view.rotation[row * 3 + col] = R(row, col);
+      }
+      o.orientation = {q_new.x(), q_new.y(), q_new.z(), q_new.w()};
+      o.changed_cycle = cycle;
+      s.changed_.push_back(*index);  // capacity = max objects, each at most once a cycle
+      mark_dirty(*index);
+      s.geometry_->place(*index, o.type, o.view);
+    }
+    s.geometry_->commit();
+    result.stats.changed_objects = static_cast<std::uint32_t>(s.changed_.size());
+  }
+
+  // --- phase 2: prune under destroy thresholds (thesis alg. 2.4) ------------
+
+  void prune_relational(TripletSlot t) noexcept {
+    if (s.pool_.stamp(t) == cycle) return;  // both members changed: checked once
+    s.pool_.set_stamp(t, cycle);
+    const ObjectIndex a = s.pool_.subject(t), b = s.pool_.object(t);
+    if (!s.geometry_->near(a, b) || evaluate(s.pool_.relation(t), SG_MODE_DESTROY, a, &b) == SG_DOES_NOT_HOLD) {
+      remove(t);
+    }
+  }
+
+  void prune() noexcept {
+    for (const ObjectIndex x : s.changed_) {
+      TripletSlot t = s.pool_.first_as_subject(x);
+      while (t.valid()) {
+        const TripletSlot next = s.pool_.next_as_subject(t);
+        const RelationId r = s.pool_.relation(t);
+        if (s.pool_.descriptive(t)) {
+          if (model.relation(r).kind == SG_KIND_ATTRIBUTE &&
+              evaluate(r, SG_MODE_DESTROY, x, nullptr) == SG_DOES_NOT_HOLD) {
+            remove(t);
+          }
+        } else {
+          prune_relational(t);
+        }
+        t = next;
+      }
+      t = s.pool_.first_as_object(x);
+      while (t.valid()) {
+        const TripletSlot next = s.pool_.next_as_object(t);
+        prune_relational(t);
+        t = next;
+      }
+    }
+  }
+
+  // --- phase 3: create under create thresholds (thesis alg. 2.5, 2.6) -------
+
+  void create_attributes() noexcept {
+    for (const ObjectIndex x : s.changed_) {
+      for (const RelationId a : model.attributes_of(s.objects_[x.value()].type)) {
+        if (!s.pool_.contains(x, a, x) && evaluate(a, SG_MODE_CREATE, x, nullptr) == SG_HOLDS) add(x, a, x);
+      }
+    }
+  }
+
+  void create_pair(ObjectIndex a, ObjectIndex b) noexcept {
+    for (const RelationId p : model.predicates_of(s.objects_[a.value()].type, s.objects_[b.value()].type)) {
+      if (!s.pool_.contains(a, p, b) && evaluate(p, SG_MODE_CREATE, a, &b) == SG_HOLDS) add(a, p, b);
+    }
+  }
+
+  void create_relations() noexcept {
+    for (const ObjectIndex x : s.changed_) {
+      const std::uint32_t n =
+          s.geometry_->near_objects(x, s.near_.data(), static_cast<std::uint32_t>(s.near_.size()));
+      for (std::uint32_t i = 0; i < n; ++i) {
+        const ObjectIndex y = s.near_[i];
+        if (changed(y) && y < x) continue;  // the pair was done from y
+        ++result.stats.candidate_pairs;
+        create_pair(x, y);
+        create_pair(y, x);
+      }
+    }
+  }
+
+  // --- phase 4: derived attributes, wherever the relations under them moved -
+
+  void derive() noexcept {
+    for (std::size_t i = 0; i < s.dirty_.size(); ++i) {
+      const ObjectIndex x = s.dirty_[i];
+      for (const RelationId d : model.derived_of(s.objects_[x.value()].type)) {
+        const int32_t v = evaluate(d, SG_MODE_CREATE, x, nullptr);
+        if (v < 0) continue;
+        const TripletSlot present = s.pool_.find(x, d, x);
+        if (v == SG_HOLDS && !present.valid()) {
+          add(x, d, x);
+        } else if (v == SG_DOES_NOT_HOLD && present.valid()) {
+          remove(present);
+        }
+      }
+    }
+  }
+
+  static StepResult step(const CellModel& model, SceneState& state, const PoseFrame& frame) noexcept {
+    StepEngine engine{model, state, StepResult{}, ++state.cycle_};
+    engine.run(frame);
+    return engine.result;
+  }
+
+  void run(const PoseFrame& frame) noexcept {
+    s.changed_.clear();
+    s.dirty_.clear();
+    s.added_.clear();
+    s.removed_.clear();
+    result.cycle = cycle;
+    result.stats.samples = static_cast<std::uint32_t>(frame.samples.size());
+    ingest(frame);
+    if (!s.changed_.empty()) {
+      prune();
+      create_attributes();
+      create_relations();
+      derive();
+    }
+    result.added = s.added_;
+    result.removed = s.removed_;
+    result.changed = !s.added_.empty() || !s.removed_.empty();
+  }
+};
+
+void install_host_services(SceneState& state, sg_host& host) noexcept {
+  host.ctx = &state;
+  host.surface_distance = &StepEngine::host_surface_distance;
+  host.support_contact = &StepEngine::host_support_contact;
+  host.count_relations = &StepEngine::host_count_relations;
+  host.relation_id = &StepEngine::host_relation_id;
+}
+
+StepResult step(const CellModel& model, SceneState& state, const PoseFrame& frame) noexcept {
+  return StepEngine::step(model, state, frame);
+}
+
+}  // namespace sg

@@ -1,0 +1,158 @@
+// The strict plugin loader (ARCHITECTURE.md "Plugin ABI"): one distinct error
+// for each way a plugin can fail to load. Start-up only.
+
+#include <dlfcn.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <system_error>
+
+#include "sg/cell_model.hpp"
+
+namespace sg {
+
+const char* to_string(PluginLoadError e) noexcept {
+  switch (e) {
+    case PluginLoadError::kFileNotFound: return "file not found";
+    case PluginLoadError::kNotSharedObject: return "not a shared object";
+    case PluginLoadError::kSymbolMissing: return "symbol missing";
+    case PluginLoadError::kAbiMismatch: return "ABI mismatch";
+    case PluginLoadError::kBadDescriptor: return "bad descriptor";
+    case PluginLoadError::kBadParameters: return "bad parameters";
+  }
+  return "unknown";
+}
+
+LoadedPlugin::LoadedPlugin(void* library, const sg_plugin* descriptor, std::filesystem::path file)
+    : library_(library), descriptor_(descriptor), file_(std::move(file)) {}
+
+LoadedPlugin::LoadedPlugin(LoadedPlugin&& other) noexcept
+    : library_(other.library_),
+      descriptor_(other.descriptor_),
+      instance_(other.instance_),
+      file_(std::move(other.file_)) {
+  other.library_ = nullptr;
+  other.descriptor_ = nullptr;
+  other.instance_ = nullptr;
+}
+
+LoadedPlugin& LoadedPlugin::operator=(LoadedPlugin&& other) noexcept {
+  if (this != &other) {
+    release();
+    library_ = other.library_;
+    descriptor_ = other.descriptor_;
+    instance_ = other.instance_;
+    file_ = std::move(other.file_);
+    other.library_ = nullptr;
+    other.descriptor_ = nullptr;
+    other.instance_ = nullptr;
+  }
+  return *this;
+}
+
+LoadedPlugin::~LoadedPlugin() { release(); }
+
+void LoadedPlugin::release() noexcept {
+  if (instance_ != nullptr && descriptor_ != nullptr && descriptor_->destroy != nullptr) {
+    descriptor_->destroy(instance_);
+  }
+  instance_ = nullptr;
+  if (library_ != nullptr) dlclose(library_);
+  library_ = nullptr;
+  descriptor_ = nullptr;
+}
+
+namespace {
+
+// What is wrong with a descriptor, or "" if nothing is.
+std::string descriptor_problem(const sg_plugin& d, std::string_view expected_name) {
+  if (d.name == nullptr || d.name[0] == '\0') return "the descriptor has no name";
+  if (!expected_name.empty() && expected_name != d.name) {
+    return "the descriptor is named '" + std::string(d.name) + "', not '" + std::string(expected_name) + "'";
+  }
+  if (d.kind != SG_KIND_ATTRIBUTE && d.kind != SG_KIND_PREDICATE && d.kind != SG_KIND_DERIVED) {
+    return "unknown kind " + std::to_string(d.kind);
+  }
+  if (d.create == nullptr) return "the create function is missing";
+  if (d.evaluate == nullptr) return "the evaluate function is missing";
+  if (d.reach == nullptr) return "the reach function is missing";
+  if (d.destroy == nullptr) return "the destroy function is missing";
+  if (d.relation_count == 0 || d.relations == nullptr) return "it decides no relation";
+  for (std::uint32_t i = 0; i < d.relation_count; ++i) {
+    if (d.relations[i].name == nullptr || d.relations[i].name[0] == '\0') {
+      return "relation " + std::to_string(i) + " has no name";
+    }
+  }
+  if (d.param_count > 0 && d.params == nullptr) return "it declares parameters but no table of them";
+  for (std::uint32_t i = 0; i < d.param_count; ++i) {
+    const sg_param_spec& p = d.params[i];
+    const std::string which = "parameter " + std::to_string(i);
+    if (p.name == nullptr || p.name[0] == '\0') return which + " has no name";
+    if (p.kind != SG_PARAM_UPPER && p.kind != SG_PARAM_LOWER && p.kind != SG_PARAM_NUMBER) {
+      return which + " ('" + p.name + "') has an unknown kind";
+    }
+    const bool finite = std::isfinite(p.min) && std::isfinite(p.max) && std::isfinite(p.default_create) &&
+                        std::isfinite(p.default_destroy);
+    if (!finite || p.min > p.max || p.default_create < p.min || p.default_create > p.max ||
+        p.default_destroy < p.min || p.default_destroy > p.max) {
+      return which + " ('" + p.name + "') has defaults outside its own range";
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+std::variant<LoadedPlugin, PluginFailure> load_plugin_library(const std::filesystem::path& file,
+                                                              std::string_view expected_name) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    return PluginFailure{PluginLoadError::kFileNotFound, file.string() + ": no such plugin file"};
+  }
+  // RTLD_LOCAL: plugins do not see each other's symbols; RTLD_NOW: an
+  // unresolved symbol fails here, not in the middle of a cycle.
+  void* library = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (library == nullptr) {
+    const char* why = dlerror();
+    return PluginFailure{PluginLoadError::kNotSharedObject,
+                         file.string() + ": cannot be loaded as a shared object: " + (why ? why : "?")};
+  }
+  dlerror();
+  void* symbol = dlsym(library, SG_PLUGIN_ENTRY_SYMBOL);
+  if (symbol == nullptr) {
+    dlclose(library);
+    return PluginFailure{PluginLoadError::kSymbolMissing,
+                         file.string() + ": exports no '" SG_PLUGIN_ENTRY_SYMBOL "' symbol (is it an sg plugin?)"};
+  }
+  const auto entry = reinterpret_cast<sg_plugin_entry_fn>(symbol);
+  const sg_plugin* descriptor = entry();
+  if (descriptor == nullptr) {
+    dlclose(library);
+    return PluginFailure{PluginLoadError::kBadDescriptor, file.string() + ": " SG_PLUGIN_ENTRY_SYMBOL " returned NULL"};
+  }
+  // The version first, then the size: nothing else of the struct is read
+  // before both are known to match.
+  if (descriptor->abi_version != SG_PLUGIN_ABI_VERSION) {
+    const std::string msg = file.string() + ": plugin ABI version " + std::to_string(descriptor->abi_version) +
+                            ", this sg needs version " + std::to_string(SG_PLUGIN_ABI_VERSION) +
+                            " (rebuild the plugin against this sg's plugin.h)";
+    dlclose(library);
+    return PluginFailure{PluginLoadError::kAbiMismatch, msg};
+  }
+  if (descriptor->struct_size < sizeof(sg_plugin)) {
+    const std::string msg = file.string() + ": descriptor of " + std::to_string(descriptor->struct_size) +
+                            " bytes, this sg needs " + std::to_string(sizeof(sg_plugin)) +
+                            " (rebuild the plugin against this sg's plugin.h)";
+    dlclose(library);
+    return PluginFailure{PluginLoadError::kAbiMismatch, msg};
+  }
+  const std::string problem = descriptor_problem(*descriptor, expected_name);
+  if (!problem.empty()) {
+    dlclose(library);
+    return PluginFailure{PluginLoadError::kBadDescriptor, file.string() + ": " + problem};
+  }
+  return LoadedPlugin(library, descriptor, file);
+}
+
+}  // namespace sg

@@ -1,0 +1,221 @@
+#include "pose_log.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <unordered_set>
+
+namespace sg::io {
+namespace {
+
+using nlohmann::json;
+
+// Many sources (Python's json module among them) write NaN, Infinity and
+// -Infinity, which JSON has not. Turn them into null outside strings, so that
+// only the object holding one is refused, not its whole frame.
+std::string neutralise_non_finite(std::string_view line) {
+  std::string out;
+  out.reserve(line.size());
+  bool in_string = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (in_string) {
+      out += c;
+      if (c == '\\' && i + 1 < line.size()) {
+        out += line[++i];
+      } else if (c == '"') {
+        in_string = false;
+      }
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+      out += c;
+      continue;
+    }
+    bool replaced = false;
+    for (const std::string_view token : {"-Infinity", "Infinity", "NaN"}) {
+      if (line.substr(i, token.size()) == token) {
+        out += "null";
+        i += token.size() - 1;
+        replaced = true;
+        break;
+      }
+    }
+    if (!replaced) out += c;
+  }
+  return out;
+}
+
+// Reads n finite numbers from j into out, or says what is wrong.
+template <std::size_t N>
+bool read_numbers(const json& o, const char* key, std::array<double, N>& out, std::string& why) {
+  const auto it = o.find(key);
+  if (it == o.end()) {
+    why = std::string("missing \"") + key + "\"";
+    return false;
+  }
+  if (!it->is_array() || it->size() != N) {
+    why = std::string("\"") + key + "\" must be an array of " + std::to_string(N) + " numbers";
+    return false;
+  }
+  for (std::size_t i = 0; i < N; ++i) {
+    const json& v = (*it)[i];
+    if (!v.is_number() || !std::isfinite(v.get<double>())) {
+      why = std::string("\"") + key + "\"[" + std::to_string(i) + "] is not a finite number";
+      return false;
+    }
+    out[i] = v.get<double>();
+  }
+  return true;
+}
+
+std::optional<LogObject> parse_object(const json& o, std::string& why) {
+  if (!o.is_object()) {
+    why = "an object entry must be a JSON object";
+    return std::nullopt;
+  }
+  LogObject obj;
+  const auto id = o.find("id");
+  if (id == o.end() || !id->is_string() || id->get_ref<const std::string&>().empty()) {
+    why = "missing or empty \"id\" (a string)";
+    return std::nullopt;
+  }
+  obj.id = id->get<std::string>();
+  const auto type = o.find("type");
+  if (type == o.end() || !type->is_string() || type->get_ref<const std::string&>().empty()) {
+    why = "missing or empty \"type\" (a string)";
+    return std::nullopt;
+  }
+  obj.type = type->get<std::string>();
+  if (!read_numbers(o, "p", obj.p, why) || !read_numbers(o, "q", obj.q, why)) return std::nullopt;
+  if (const auto closed = o.find("closed"); closed != o.end()) {
+    if (!closed->is_boolean()) {
+      why = "\"closed\" must be true or false";
+      return std::nullopt;
+    }
+    obj.closed = closed->get<bool>() ? 1 : 0;
+  }
+  PoseSample sample;
+  sample.id = obj.id;
+  sample.type = obj.type;
+  sample.position = obj.p;
+  sample.orientation = obj.q;
+  if (const SampleError e = validate_sample(sample); e != SampleError::kOk) {
+    why = describe(e);
+    if (e == SampleError::kUnnormalisedQuaternion) {
+      const double n = std::sqrt(obj.q[0] * obj.q[0] + obj.q[1] * obj.q[1] + obj.q[2] * obj.q[2] + obj.q[3] * obj.q[3]);
+      why += " (norm " + std::to_string(n) + "; [x, y, z, w] of norm 1 expected)";
+    }
+    return std::nullopt;
+  }
+  const double n = std::sqrt(obj.q[0] * obj.q[0] + obj.q[1] * obj.q[1] + obj.q[2] * obj.q[2] + obj.q[3] * obj.q[3]);
+  for (double& v : obj.q) v /= n;
+  return obj;
+}
+
+}  // namespace
+
+std::optional<LogFrame> parse_frame_line(std::string_view line, std::uint32_t line_no,
+                                         std::vector<LogIssue>& issues) {
+  json j = json::parse(neutralise_non_finite(line), nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) {
+    issues.push_back({line_no, "not valid JSON (a truncated or malformed line); frame skipped"});
+    return std::nullopt;
+  }
+  if (!j.is_object()) {
+    issues.push_back({line_no, "a frame must be a JSON object {\"t\": ..., \"objects\": [...]}; frame skipped"});
+    return std::nullopt;
+  }
+  LogFrame frame;
+  frame.line = line_no;
+  const auto t = j.find("t");
+  if (t == j.end() || !t->is_number() || !std::isfinite(t->get<double>())) {
+    issues.push_back({line_no, "missing or non-finite \"t\" (seconds); frame skipped"});
+    return std::nullopt;
+  }
+  frame.t = t->get<double>();
+  const auto objects = j.find("objects");
+  if (objects == j.end() || !objects->is_array()) {
+    issues.push_back({line_no, "missing \"objects\" array; frame skipped"});
+    return std::nullopt;
+  }
+  std::unordered_set<std::string> seen;
+  for (std::size_t i = 0; i < objects->size(); ++i) {
+    std::string why;
+    std::optional<LogObject> obj = parse_object((*objects)[i], why);
+    const std::string which = "object " + std::to_string(i) +
+                              (obj ? " ('" + obj->id + "')"
+                                   : ((*objects)[i].is_object() && (*objects)[i].contains("id") &&
+                                              (*objects)[i]["id"].is_string()
+                                          ? " ('" + (*objects)[i]["id"].get<std::string>() + "')"
+                                          : std::string()));
+    if (!obj) {
+      issues.push_back({line_no, which + ": " + why + "; object skipped"});
+      continue;
+    }
+    if (!seen.insert(obj->id).second) {
+      issues.push_back({line_no, which + ": id appears twice in this frame; the second is skipped"});
+      continue;
+    }
+    frame.objects.push_back(std::move(*obj));
+  }
+  return frame;
+}
+
+Expected<std::vector<LogFrame>> read_pose_log(const std::filesystem::path& file, std::vector<LogIssue>& issues) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return Error{file.string() + ": cannot read the pose log (does the file exist?)"};
+  std::vector<LogFrame> frames;
+  std::string line;
+  std::uint32_t line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::optional<LogFrame> frame = parse_frame_line(line, line_no, issues);
+    if (!frame) continue;
+    if (!frames.empty() && frame->t < frames.back().t) {
+      issues.push_back({line_no, "t = " + std::to_string(frame->t) + " goes back in time (previous frame t = " +
+                                     std::to_string(frames.back().t) + "); frame skipped"});
+      continue;
+    }
+    frames.push_back(std::move(*frame));
+  }
+  if (in.bad()) return Error{file.string() + ": read error"};
+  return frames;
+}
+
+std::string format_frame_line(const LogFrame& frame) {
+  std::string out;
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "{\"t\": %.6f, \"objects\": [", frame.t);
+  out += buf;
+  for (std::size_t i = 0; i < frame.objects.size(); ++i) {
+    const LogObject& o = frame.objects[i];
+    out += i == 0 ? "" : ", ";
+    out += "{\"id\": " + json(o.id).dump() + ", \"type\": " + json(o.type).dump();
+    std::snprintf(buf, sizeof buf, ", \"p\": [%.6f, %.6f, %.6f], \"q\": [%.9f, %.9f, %.9f, %.9f]", o.p[0], o.p[1],
+                  o.p[2], o.q[0], o.q[1], o.q[2], o.q[3]);
+    out += buf;
+    if (o.closed >= 0) out += o.closed ? ", \"closed\": true" : ", \"closed\": false";
+    out += "}";
+  }
+  out += "]}";
+  return out;
+}
+
+void to_samples(const LogFrame& frame, std::vector<PoseSample>& out) {
+  out.clear();
+  for (const LogObject& o : frame.objects) {
+    PoseSample s;
+    s.id = o.id;
+    s.type = o.type;
+    s.position = o.p;
+    s.orientation = o.q;
+    s.closed = o.closed;
+    out.push_back(s);
+  }
+}
+
+}  // namespace sg::io

@@ -1,0 +1,39 @@
+// sg: the command-line front of the scene graph. Subcommands share the
+// engine and the output formats; see SPEC §6 and `sg --help`.
+
+#include <cstring>
+#include <iostream>
+#include <string_view>
+
+#include "cli.hpp"
+
+namespace sg::tools {
+int eval_main(int argc, char** argv);
+}
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: sg <command> [options]
+
+Commands:
+  eval    evaluate a pose log offline, deterministically, with the engine of the service
+
+Run 'sg <command> --help' for the options of one command.
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << kUsage;
+    return sg::cli::kExitBadInput;
+  }
+  const std::string_view command = argv[1];
+  if (command == "--help" || command == "-h" || command == "help") {
+    std::cout << kUsage;
+    return sg::cli::kExitOk;
+  }
+  if (command == "eval") return sg::tools::eval_main(argc - 1, argv + 1);
+  std::cerr << "sg: unknown command '" << command << "'\n" << kUsage;
+  return sg::cli::kExitBadInput;
+}
