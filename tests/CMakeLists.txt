@@ -1,1 +1,2 @@
+add_subdirectory(plugins)   # fake plugins for the loader tests; sets SG_TEST_PLUGIN_DIR
 add_subdirectory(unit)

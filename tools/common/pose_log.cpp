@@ -1,6 +1,8 @@
 #include "pose_log.hpp"
 
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -12,8 +14,9 @@ namespace {
 using nlohmann::json;
 
 // Many sources (Python's json module among them) write NaN, Infinity and
-// -Infinity, which JSON has not. Turn them into null outside strings, so that
-// only the object holding one is refused, not its whole frame.
+// -Infinity, which JSON has not, and a number like 1e999 overflows the JSON
+// parser. Turn them into null outside strings, so that only the object
+// holding one is refused, not its whole frame.
 std::string neutralise_non_finite(std::string_view line) {
   std::string out;
   out.reserve(line.size());
@@ -33,6 +36,20 @@ std::string neutralise_non_finite(std::string_view line) {
       in_string = true;
       out += c;
       continue;
+    }
+    if (c == '-' || (c >= '0' && c <= '9')) {
+      std::size_t end = i + 1;
+      while (end < line.size() && (std::isdigit(static_cast<unsigned char>(line[end])) || line[end] == '.' ||
+                                   line[end] == 'e' || line[end] == 'E' || line[end] == '+' || line[end] == '-')) {
+        ++end;
+      }
+      const std::string number(line.substr(i, end - i));
+      if (number != "-") {
+        const double v = std::strtod(number.c_str(), nullptr);
+        out += std::isfinite(v) ? number : std::string("null");
+        i = end - 1;
+        continue;
+      }
     }
     bool replaced = false;
     for (const std::string_view token : {"-Infinity", "Infinity", "NaN"}) {

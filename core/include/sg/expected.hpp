@@ -28,6 +28,7 @@ class Expected {
   T* operator->() { return &std::get<0>(v_); }
   const T* operator->() const { return &std::get<0>(v_); }
   T& operator*() & { return std::get<0>(v_); }
+  const T& operator*() const& { return std::get<0>(v_); }
 
   [[nodiscard]] const Error& error() const { return std::get<1>(v_); }
 

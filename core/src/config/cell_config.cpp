@@ -230,6 +230,7 @@ PluginConfig read_plugin(const Reader& r, const toml::node& node, std::size_t in
   const toml::node* name = t.get("name");
   if (name == nullptr) r.fail(node, where + ".name", "missing: the plugin to load, e.g. \"on_top_of\"");
   p.name = r.string(*name, where + ".name");
+  p.pos = r.pos(*name);  // errors about the plugin point at its name
   for (const auto& [key, value] : t) {
     const std::string k(key.str());
     const std::string field = "plugin '" + p.name + "'." + k;

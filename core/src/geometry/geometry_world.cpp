@@ -75,6 +75,9 @@ GeometryWorld::GeometryWorld(const CellModel& model, std::uint32_t capacity, dou
     }
   }
   if (w.shapes.empty()) w.shapes.push_back(std::make_shared<fcl::Sphered>(kPointRadius));
+  // FCL computes a shape's local box only for the shape an object is built
+  // with; the others are bound later, so compute theirs now.
+  for (const auto& shape : w.shapes) shape->computeLocalAABB();
   w.proxies.reserve(capacity);
   std::vector<fcl::CollisionObjectd*> all;
   all.reserve(capacity);

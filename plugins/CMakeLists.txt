@@ -1,0 +1,17 @@
+# The plugins shipped with sg (SPEC §2's vocabulary). Each builds <name>.so into
+# ${SG_PLUGIN_OUTPUT_DIR} through sg_add_plugin.
+
+# Helpers every plugin compiles in (header-only, not part of the ABI).
+add_library(sg_plugin_support INTERFACE)
+target_include_directories(sg_plugin_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+
+add_subdirectory(orientation)
+add_subdirectory(gripper_state)
+add_subdirectory(holding)
+add_subdirectory(on_top_of)
+add_subdirectory(close_to)
+add_subdirectory(derived)
+
+# One target that builds them all, for tests that load the plugins from disk.
+add_custom_target(sg_plugins)
+add_dependencies(sg_plugins orientation gripper_state holding on_top_of close_to derived)

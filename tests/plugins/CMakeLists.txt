@@ -1,0 +1,36 @@
+# Fake plugins for the loader tests (ros2_control style: fakes through the
+# real loader). They build into their own directory, never into
+# ${SG_PLUGIN_OUTPUT_DIR}, so no cell can load them by accident.
+set(SG_TEST_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/lib/sg/test_plugins)
+
+set(SG_FAKE_PLUGINS
+  fake_good
+  fake_wrong_abi
+  fake_small_struct
+  fake_no_entry
+  fake_bad_params
+  fake_null_evaluate
+)
+
+foreach(fake IN LISTS SG_FAKE_PLUGINS)
+  add_library(${fake} MODULE ${fake}.cpp)
+  target_link_libraries(${fake} PRIVATE sg::plugin_api sg_warnings)
+  set_target_properties(${fake} PROPERTIES
+    PREFIX ""
+    OUTPUT_NAME ${fake}
+    LIBRARY_OUTPUT_DIRECTORY ${SG_TEST_PLUGIN_OUTPUT_DIR}
+    C_VISIBILITY_PRESET hidden
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+endforeach()
+
+# A file with a plugin's name that is no shared object at all: dlopen fails.
+file(WRITE ${SG_TEST_PLUGIN_OUTPUT_DIR}/not_a_plugin.so
+     "This is a text file named like a plugin; the loader must refuse it.\n")
+
+# Build every fake with one target: add_dependencies(<test> sg_test_plugins).
+add_custom_target(sg_test_plugins)
+add_dependencies(sg_test_plugins ${SG_FAKE_PLUGINS})
+
+# For tests/: target_compile_definitions(<test> PRIVATE SG_TEST_PLUGIN_DIR="${SG_TEST_PLUGIN_DIR}")
+set(SG_TEST_PLUGIN_DIR ${SG_TEST_PLUGIN_OUTPUT_DIR} PARENT_SCOPE)

@@ -1,0 +1,153 @@
+// The pose-log format (SPEC §5): good lines, and every kind of bad line,
+// reported with its line number and skipped without losing the rest.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "pose_log.hpp"
+
+namespace sg::io {
+namespace {
+
+std::vector<LogIssue> issues;
+
+std::optional<LogFrame> parse(std::string_view line, std::uint32_t line_no = 7) {
+  issues.clear();
+  return parse_frame_line(line, line_no, issues);
+}
+
+bool issue_says(std::string_view words) {
+  for (const LogIssue& i : issues) {
+    if (i.message.find(words) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(PoseLog, ReadsTheSpecExample) {
+  const auto f = parse(
+      R"({"t": 1.25, "objects": [{"id": "gripper_1", "type": "gripper", "p": [0.1, 0.0, 0.3], "q": [0, 0, 0, 1], "closed": false}, {"id": "cube_1", "type": "cube", "p": [0.1, 0.0, 0.025], "q": [0, 0, 0, 1]}]})");
+  ASSERT_TRUE(f);
+  EXPECT_TRUE(issues.empty());
+  EXPECT_DOUBLE_EQ(f->t, 1.25);
+  ASSERT_EQ(f->objects.size(), 2u);
+  EXPECT_EQ(f->objects[0].id, "gripper_1");
+  EXPECT_EQ(f->objects[0].closed, 0);
+  EXPECT_EQ(f->objects[1].closed, -1) << "no flag given";
+  EXPECT_DOUBLE_EQ(f->objects[1].p[2], 0.025);
+  EXPECT_EQ(f->line, 7u);
+}
+
+TEST(PoseLog, WriterAndReaderRoundTrip) {
+  LogFrame frame;
+  frame.t = 3.5;
+  frame.objects.push_back({"gripper_1", "gripper", {0.1, -0.2, 0.3}, {0, 0, 0, 1}, 1});
+  frame.objects.push_back({"cube \"odd\" id", "cube", {0.123456, 0, 0.025}, {0, 0, 0.7071067812, 0.7071067812}, -1});
+  const auto back = parse(format_frame_line(frame));
+  ASSERT_TRUE(back);
+  EXPECT_TRUE(issues.empty());
+  ASSERT_EQ(back->objects.size(), 2u);
+  EXPECT_EQ(back->objects[1].id, "cube \"odd\" id");
+  EXPECT_EQ(back->objects[0].closed, 1);
+  EXPECT_NEAR(back->objects[1].p[0], 0.123456, 1e-9);
+  EXPECT_NEAR(back->objects[1].q[3], 0.7071067812, 1e-8);
+}
+
+TEST(PoseLog, MalformedAndTruncatedLinesAreSkippedWithTheirLine) {
+  EXPECT_FALSE(parse(R"({"t": 1.0, "objects": [{"id": "cube_1", "type": "cube", "p": [0, 0)", 12));
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].line, 12u);
+  EXPECT_TRUE(issue_says("not valid JSON"));
+  EXPECT_FALSE(parse("[1, 2, 3]"));
+  EXPECT_TRUE(issue_says("must be a JSON object"));
+  EXPECT_FALSE(parse(R"({"objects": []})"));
+  EXPECT_TRUE(issue_says("\"t\""));
+  EXPECT_FALSE(parse(R"({"t": 1})"));
+  EXPECT_TRUE(issue_says("\"objects\""));
+}
+
+TEST(PoseLog, ABadObjectIsSkippedAndItsNeighboursKept) {
+  struct Case {
+    const char* object;
+    const char* says;
+  } cases[] = {
+      {R"({"id": "x", "type": "cube", "p": [NaN, 0, 0], "q": [0, 0, 0, 1]})", "\"p\"[0] is not a finite number"},
+      {R"({"id": "x", "type": "cube", "p": [0, Infinity, 0], "q": [0, 0, 0, 1]})", "\"p\"[1] is not a finite number"},
+      {R"({"id": "x", "type": "cube", "p": [0, 0, -Infinity], "q": [0, 0, 0, 1]})", "\"p\"[2]"},
+      {R"({"id": "x", "type": "cube", "p": [0, 0, 1e999], "q": [0, 0, 0, 1]})", "\"p\"[2]"},
+      {R"({"id": "x", "type": "cube", "p": [0, 0, 0], "q": [0, 0, 0, 0]})", "zero quaternion"},
+      {R"({"id": "x", "type": "cube", "p": [0, 0, 0], "q": [0, 0, 0, 2]})", "not of unit norm"},
+      {R"({"id": "x", "type": "cube", "p": [0, 0, 0]})", "missing \"q\""},
+      {R"({"id": "x", "type": "cube", "q": [0, 0, 0, 1]})", "missing \"p\""},
+      {R"({"type": "cube", "p": [0, 0, 0], "q": [0, 0, 0, 1]})", "missing or empty \"id\""},
+      {R"({"id": "x", "p": [0, 0, 0], "q": [0, 0, 0, 1]})", "\"type\""},
+      {R"({"id": "x", "type": "cube", "p": [0, 0], "q": [0, 0, 0, 1]})", "array of 3 numbers"},
+      {R"({"id": "x", "type": "cube", "p": [0, 0, "1"], "q": [0, 0, 0, 1]})", "not a finite number"},
+      {R"({"id": "x", "type": "gripper", "p": [0, 0, 0], "q": [0, 0, 0, 1], "closed": 1})", "true or false"},
+      {R"("just a string")", "must be a JSON object"},
+  };
+  for (const Case& c : cases) {
+    const std::string line = std::string(R"({"t": 2.0, "objects": [{"id": "before", "type": "cube", "p": [0, 0, 0], "q": [0, 0, 0, 1]}, )") +
+                             c.object + R"(, {"id": "after", "type": "cube", "p": [1, 0, 0], "q": [0, 0, 0, 1]}]})";
+    const auto f = parse(line, 3);
+    ASSERT_TRUE(f) << c.object << (issues.empty() ? "" : issues[0].message);
+    ASSERT_EQ(f->objects.size(), 2u) << c.object;
+    EXPECT_EQ(f->objects[0].id, "before");
+    EXPECT_EQ(f->objects[1].id, "after");
+    ASSERT_EQ(issues.size(), 1u) << c.object;
+    EXPECT_EQ(issues[0].line, 3u);
+    EXPECT_TRUE(issue_says(c.says)) << c.object << " -> " << issues[0].message;
+  }
+}
+
+TEST(PoseLog, NaNInsideAStringIsData) {
+  const auto f = parse(R"({"t": 0, "objects": [{"id": "NaN", "type": "cube", "p": [0, 0, 0], "q": [0, 0, 0, 1]}]})");
+  ASSERT_TRUE(f);
+  ASSERT_EQ(f->objects.size(), 1u);
+  EXPECT_EQ(f->objects[0].id, "NaN");
+}
+
+TEST(PoseLog, ADuplicateIdInAFrameKeepsTheFirst) {
+  const auto f = parse(R"({"t": 0, "objects": [{"id": "c", "type": "cube", "p": [1, 0, 0], "q": [0, 0, 0, 1]}, {"id": "c", "type": "cube", "p": [2, 0, 0], "q": [0, 0, 0, 1]}]})");
+  ASSERT_TRUE(f);
+  ASSERT_EQ(f->objects.size(), 1u);
+  EXPECT_DOUBLE_EQ(f->objects[0].p[0], 1);
+  EXPECT_TRUE(issue_says("twice"));
+}
+
+TEST(PoseLog, NearlyUnitQuaternionsAreRenormalised) {
+  const auto f = parse(R"({"t": 0, "objects": [{"id": "c", "type": "cube", "p": [0, 0, 0], "q": [0, 0, 0.7071, 0.7071]}]})");
+  ASSERT_TRUE(f);
+  ASSERT_EQ(f->objects.size(), 1u);
+  const auto& q = f->objects[0].q;
+  EXPECT_NEAR(std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]), 1.0, 1e-12);
+}
+
+TEST(PoseLog, AFileWithBadLinesKeepsItsGoodFrames) {
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "sg_test_pose_log.jsonl";
+  {
+    std::ofstream out(file);
+    out << R"({"t": 0.0, "objects": [{"id": "c", "type": "cube", "p": [0, 0, 0], "q": [0, 0, 0, 1]}]})" << "\n";
+    out << "\n";
+    out << "garbage\n";
+    out << R"({"t": 1.0, "objects": []})" << "\n";
+    out << R"({"t": 0.5, "objects": []})" << "\n";  // back in time
+    out << R"({"t": 2.0, "objects": [{"id": "c", "type": "cube", "p": [0, 0)";  // truncated, no newline
+  }
+  std::vector<LogIssue> found;
+  const auto frames = read_pose_log(file, found);
+  ASSERT_TRUE(frames);
+  ASSERT_EQ(frames->size(), 2u);
+  EXPECT_EQ((*frames)[1].line, 4u);
+  ASSERT_EQ(found.size(), 3u);
+  EXPECT_EQ(found[0].line, 3u);
+  EXPECT_EQ(found[1].line, 5u);
+  EXPECT_NE(found[1].message.find("back in time"), std::string::npos);
+  EXPECT_EQ(found[2].line, 6u);
+  std::filesystem::remove(file);
+  EXPECT_FALSE(read_pose_log(file, found)) << "an unreadable file is an error, not an empty log";
+}
+
+}  // namespace
+}  // namespace sg::io
