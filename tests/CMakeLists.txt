@@ -1,2 +1,5 @@
+include(GoogleTest)
 add_subdirectory(plugins)   # fake plugins for the loader tests; sets SG_TEST_PLUGIN_DIR
 add_subdirectory(unit)
+add_subdirectory(integration)
+add_subdirectory(acceptance)

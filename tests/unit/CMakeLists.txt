@@ -13,5 +13,4 @@ target_compile_definitions(sg_unit_tests PRIVATE
   SG_PLUGIN_DIR_FOR_TESTS="${SG_PLUGIN_OUTPUT_DIR}"
   SG_TEST_PLUGIN_DIR="${SG_TEST_PLUGIN_DIR}")
 add_dependencies(sg_unit_tests sg_plugins sg_test_plugins)
-include(GoogleTest)
 gtest_discover_tests(sg_unit_tests)

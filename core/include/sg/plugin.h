@@ -122,8 +122,12 @@ typedef struct sg_object_view {
 
 /* Result of the host's support-contact query (see sg_host.support_contact). */
 typedef struct sg_support_contact {
-  double gap;              /* metres: surface distance (FCL); negative when the
-                              faces interpenetrate (depth along z)               */
+  double gap;              /* metres, how far upper's bottom face is from resting
+                              on lower's top face: when the bottom face is above
+                              the top face (centroid heights), the FCL surface
+                              distance (0 when touching); otherwise the negative
+                              height difference (interpenetration, or an upper
+                              object that is beside or under the lower one)     */
   double overlap_fraction; /* area(proj(bottom) ∩ proj(top)) / min(area)        */
   double bottom_tilt;      /* radians between upper's bottom normal and -z      */
   double top_tilt;         /* radians between lower's top normal and +z         */
@@ -146,10 +150,14 @@ typedef struct sg_host {
   int32_t (*support_contact)(void* ctx, uint32_t upper, uint32_t lower, double max_tilt_rad,
                              sg_support_contact* out);
   /* Derived plugins: the number of relational triplets with relation `relation`
-   * (an id from relation_id) in which object x plays `role`. */
+   * (an id from relation_id) in which object x plays `role`, as the graph
+   * stands now: the host evaluates derived attributes after this cycle's
+   * pruning and creation. 0 for an unknown object or relation. */
   uint32_t (*count_relations)(void* ctx, uint32_t x, uint32_t relation, uint32_t role);
   /* Create time only (not real-time): the host id of a relation by name, or
-   * UINT32_MAX when the cell has no such relation. */
+   * UINT32_MAX when the cell has no such relation. Every plugin's relations
+   * are registered before any plugin's create runs, so the answer does not
+   * depend on the order of the plugins in the config. */
   uint32_t (*relation_id)(void* ctx, const char* name);
 } sg_host;
 

@@ -1,0 +1,11 @@
+# Tests that run the project's executables as a user does.
+add_executable(sg_integration_tests
+  test_sg_eval.cpp
+)
+target_include_directories(sg_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sg_integration_tests PRIVATE sg_io sg_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(sg_integration_tests PRIVATE
+  SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+  SG_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(sg_integration_tests sg sg_plugins)
+gtest_discover_tests(sg_integration_tests)
