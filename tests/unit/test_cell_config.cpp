@@ -179,6 +179,31 @@ TEST(CellConfig, TablesImportFromTheThesisCsvForm) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(CellConfig, TheThesisTablesInCsvGiveTheSameModel) {
+  std::string text = thesis_text();
+  text = text.substr(0, text.find("[tables.attributes]"));
+  text += "[tables]\nattributes_csv = \"tables/thesis_admissible_attributes.csv\"\n"
+          "predicates_csv = \"tables/thesis_admissible_predicates.csv\"\n"
+          "exclusive_csv = \"tables/thesis_exclusive_attributes.csv\"\n";
+  Expected<CellModel> csv = build_model(text);
+  ASSERT_TRUE(csv) << csv.error().message;
+  Expected<CellModel> inline_tables = build_model(thesis_text());
+  ASSERT_TRUE(inline_tables);
+  for (const ObjectType& t : csv->types()) {
+    const TypeId a = *csv->find_type(t.name);
+    EXPECT_TRUE(std::ranges::equal(csv->attributes_of(a), inline_tables->attributes_of(a))) << t.name;
+    EXPECT_TRUE(std::ranges::equal(csv->derived_of(a), inline_tables->derived_of(a))) << t.name;
+    for (const ObjectType& u : csv->types()) {
+      const TypeId b = *csv->find_type(u.name);
+      EXPECT_TRUE(std::ranges::equal(csv->predicates_of(a, b), inline_tables->predicates_of(a, b)));
+    }
+  }
+  for (std::size_t r = 0; r < csv->relations().size(); ++r) {
+    const RelationId id(static_cast<RelationId::rep>(r));
+    EXPECT_EQ(csv->exclusive_with(id), inline_tables->exclusive_with(id)) << csv->relation(id).name;
+  }
+}
+
 TEST(CellConfig, AnUnreadableFileIsAnError) {
   const auto c = load_cell_config("/nonexistent/cell.toml");
   ASSERT_FALSE(c);

@@ -1,0 +1,80 @@
+// Plays a scenario with sg-sim, evaluates it with sg eval, and checks the
+// graphs it passes through: the acceptance harness. Not real-time code.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "process.hpp"
+
+namespace sg::test {
+
+using Graph = std::set<std::string>;
+
+// "x attr" and "x pred y" shorthand, as SPEC §7 writes the states.
+inline Graph state(std::initializer_list<const char*> facts) {
+  Graph g;
+  for (const char* f : facts) g.insert(f);
+  return g;
+}
+
+inline std::string to_fact(const nlohmann::json& triplet) {
+  const std::string s = triplet[0], r = triplet[1], o = triplet[2];
+  return s == o ? s + " " + r : s + " " + r + " " + o;
+}
+
+inline std::string show(const Graph& g) {
+  std::string out;
+  for (const auto& f : g) out += "  " + f + "\n";
+  return out;
+}
+
+struct Evaluation {
+  std::vector<std::pair<double, Graph>> graphs;  // after each change
+  std::string log;
+};
+
+// Plays a scenario and evaluates it; the graph after every change.
+inline Evaluation play(const std::string& scenario, const std::string& sim_flags = "") {
+  TempDir dir;
+  const std::string scenario_file = std::string(SG_SOURCE_CONFIG_DIR) + "/scenarios/" + scenario;
+  const ProcessResult sim = run(bin("sg-sim") + " --scenario " + shell_quoted(scenario_file) + " --out " +
+                                shell_quoted(dir / "poses.jsonl") + " " + sim_flags);
+  EXPECT_EQ(sim.exit_code, 0) << sim.err;
+  const ProcessResult eval = run(bin("sg") + " eval --poses " + shell_quoted(dir / "poses.jsonl") + " --format json");
+  EXPECT_EQ(eval.exit_code, 0) << eval.err;
+  EXPECT_EQ(eval.err.find("skipped"), std::string::npos) << "sg-sim writes no bad frame: " << eval.err;
+  Evaluation e;
+  Graph g;
+  std::istringstream lines(eval.out);
+  std::string line;
+  while (std::getline(lines, line)) {
+    const auto record = nlohmann::json::parse(line);
+    for (const auto& t : record["removed"]) EXPECT_EQ(g.erase(to_fact(t)), 1u) << line;
+    for (const auto& t : record["added"]) EXPECT_TRUE(g.insert(to_fact(t)).second) << line;
+    e.graphs.emplace_back(record["t"].get<double>(), g);
+    e.log += line + "\n";
+  }
+  return e;
+}
+
+// The states must appear in order among the graphs (others may come between).
+inline void expect_passes_through(const Evaluation& e, const std::vector<Graph>& states) {
+  std::size_t next = 0;
+  for (const auto& [t, g] : e.graphs) {
+    if (next < states.size() && g == states[next]) ++next;
+  }
+  if (next == states.size()) return;
+  std::string graphs;
+  for (const auto& [t, g] : e.graphs) graphs += "t=" + std::to_string(t) + "\n" + show(g);
+  ADD_FAILURE() << "state " << next + 1 << " of " << states.size() << " never reached in order; expected:\n"
+                << show(states[next]) << "graphs seen:\n"
+                << graphs;
+}
+
+}  // namespace sg::test
