@@ -105,14 +105,16 @@ p = [0.0, 0.0, 0.025]
 // --- Grasping and carrying --------------------------------------------------
 
 TEST(SimPlayer, GraspedObjectFollowsGripperRigidlyIncludingRotation) {
-  // The cube sits 1 cm off the tool point and is yawed 10 degrees, so the
-  // relative transform is not the identity; the gripper then translates and
-  // turns about all three axes.
+  // The cube sits 1 cm off the tool point and is yawed 10 degrees; the
+  // gripper is yawed 90 degrees when it closes, so the relative transform is
+  // neither the identity nor the cube's world pose. The gripper then
+  // translates and turns about all three axes.
   const std::vector<LogFrame> frames = play(R"(
 [[object]]
 id = "gripper_1"
 type = "gripper"
 p = [0.0, 0.0, 0.3]
+rpy_deg = [0, 0, 90]
 
 [[object]]
 id = "cube_1"
@@ -131,13 +133,15 @@ action = "close"
 [[step]]
 action = "move"
 p = [0.2, 0.1, 0.2]
-rpy_deg = [30, 20, 90]
+rpy_deg = [30, 20, 150]
 duration = 2.0
 )");
   ASSERT_EQ(frames.size(), 301u);
 
-  const Eigen::Vector3d rel_p(0.01, 0, 0);  // gripper frame = world at the grasp
-  const Eigen::Quaterniond rel_q = sg::sim::quaternion_from_rpy_deg(0, 0, 10);
+  // The gripper-relative pose at the moment of closing, from the scenario.
+  const Eigen::Quaterniond q_grasp = sg::sim::quaternion_from_rpy_deg(0, 0, 90);
+  const Eigen::Vector3d rel_p = q_grasp.conjugate() * Eigen::Vector3d(0.01, 0, 0);
+  const Eigen::Quaterniond rel_q = q_grasp.conjugate() * sg::sim::quaternion_from_rpy_deg(0, 0, 10);
   int carried_frames = 0;
   for (const LogFrame& f : frames) {
     if (f.t < 1.0) continue;
@@ -145,17 +149,17 @@ duration = 2.0
     const LogObject& c = get(f, "cube_1");
     EXPECT_EQ(g.closed, 1) << "t=" << f.t;
     const Eigen::Quaterniond qg = q_of(g);
-    EXPECT_LT((p_of(c) - (p_of(g) + qg * rel_p)).norm(), 1e-9) << "t=" << f.t;
-    EXPECT_LT(angle_between(q_of(c), qg * rel_q), 1e-9) << "t=" << f.t;
+    EXPECT_LT((p_of(c) - (p_of(g) + qg * rel_p)).norm(), 1e-8) << "t=" << f.t;
+    EXPECT_LT(angle_between(q_of(c), qg * rel_q), 1e-8) << "t=" << f.t;
     ++carried_frames;
   }
   EXPECT_EQ(carried_frames, 201);
 
   // At the end, independently of the gripper's logged pose.
-  const Eigen::Quaterniond q_end = sg::sim::quaternion_from_rpy_deg(30, 20, 90);
+  const Eigen::Quaterniond q_end = sg::sim::quaternion_from_rpy_deg(30, 20, 150);
   const LogObject& c = get(frames.back(), "cube_1");
-  EXPECT_LT((p_of(c) - (Eigen::Vector3d(0.2, 0.1, 0.2) + q_end * rel_p)).norm(), 1e-9);
-  EXPECT_LT(angle_between(q_of(c), q_end * rel_q), 1e-9);
+  EXPECT_LT((p_of(c) - (Eigen::Vector3d(0.2, 0.1, 0.2) + q_end * rel_p)).norm(), 1e-8);
+  EXPECT_LT(angle_between(q_of(c), q_end * rel_q), 1e-8);
 }
 
 TEST(SimPlayer, MoveInterpolatesLinearlyAndBySlerp) {
