@@ -33,9 +33,7 @@ include(cmake/sg_add_plugin.cmake)
 add_subdirectory(core)
 add_subdirectory(plugins)
 add_subdirectory(tools)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim_adapter/CMakeLists.txt)  # TEMP
-  add_subdirectory(sim_adapter)
-endif()
+add_subdirectory(sim_adapter)
 
 if(SG_BUILD_TESTS)
   enable_testing()

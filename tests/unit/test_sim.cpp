@@ -1,7 +1,9 @@
 // Unit tests of the scenario player (sim_adapter/): parsing, planning,
 // grasping, settling, noise, timing. Each drives the code sg-sim runs.
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -351,7 +353,7 @@ duration = 0.5
 
   const LogFrame& on_cube_1 = at(frames, 5.0);
   EXPECT_NEAR(get(on_cube_1, "cone_1").p[2], 0.10 + 0.025, 1e-12);  // cube_1's top + half the height
-  EXPECT_NEAR(get(on_cube_1, "cube_1").p[2], 0.075, 1e-12);        // untouched below
+  EXPECT_NEAR(get(on_cube_1, "cube_1").p[2], 0.075, 1e-12);         // untouched below
 
   const LogFrame& on_table = frames.back();
   EXPECT_NEAR(get(on_table, "cone_1").p[2], 0.025, 1e-12);
@@ -382,14 +384,17 @@ action = "open"
 TEST(SimPlayer, VerticalExtentOfATiltedCone) {
   // A cone tipped 90 degrees lies with its axis horizontal: it spans +-r.
   const TypeGeometry cone{"cone", SG_SHAPE_CONE, {0.025, 0.05, 0}, false};
-  const auto e = sg::sim::vertical_extent(cone, Eigen::Vector3d(0, 0, 1), sg::sim::quaternion_from_rpy_deg(90, 0, 0));
+  const auto e =
+      sg::sim::vertical_extent(cone, Eigen::Vector3d(0, 0, 1), sg::sim::quaternion_from_rpy_deg(90, 0, 0));
   EXPECT_NEAR(e.z_min, 1 - 0.025, 1e-12);
   EXPECT_NEAR(e.z_max, 1 + 0.025, 1e-12);
-  const auto upright = sg::sim::vertical_extent(cone, Eigen::Vector3d(0, 0, 1), Eigen::Quaterniond::Identity());
+  const auto upright =
+      sg::sim::vertical_extent(cone, Eigen::Vector3d(0, 0, 1), Eigen::Quaterniond::Identity());
   EXPECT_NEAR(upright.z_min, 1 - 0.025, 1e-12);
   EXPECT_NEAR(upright.z_max, 1 + 0.025, 1e-12);
   const TypeGeometry cube{"cube", SG_SHAPE_BOX, {0.05, 0.05, 0.05}, false};
-  const auto tilted = sg::sim::vertical_extent(cube, Eigen::Vector3d::Zero(), sg::sim::quaternion_from_rpy_deg(45, 0, 0));
+  const auto tilted =
+      sg::sim::vertical_extent(cube, Eigen::Vector3d::Zero(), sg::sim::quaternion_from_rpy_deg(45, 0, 0));
   EXPECT_NEAR(tilted.z_max, 0.025 * std::sqrt(2.0), 1e-12);
 }
 
@@ -500,7 +505,8 @@ action = "close"
 action = "move"
 dp = [0.0, 0.0, 0.2]
 duration = 1.0
-)", "test.toml");
+)",
+                                                                     "test.toml");
   ASSERT_TRUE(scenario.has_value());
   for (std::uint64_t seed = 0; seed < 5; ++seed) {
     sg::sim::Scenario s = scenario.value();
@@ -662,7 +668,8 @@ p = [0.0, nan, 0.1]
 duration = 1
 )");
   EXPECT_EQ(e.rfind("test.toml:16: 'p'[1] is nan; expected a finite number", 0), 0u) << e;
-  const std::string d = error_of(std::string(kOneCubeHeader) + "\n[[step]]\naction = \"wait\"\nduration = nan\n");
+  const std::string d =
+      error_of(std::string(kOneCubeHeader) + "\n[[step]]\naction = \"wait\"\nduration = nan\n");
   EXPECT_EQ(d.rfind("test.toml:16: 'duration' is nan", 0), 0u) << d;
 }
 
@@ -674,7 +681,8 @@ duraton = 1
 )");
   // Both problems are reported, in line order: the missing duration at the
   // step's header, the typo at its own line.
-  EXPECT_NE(e.find("\ntest.toml:16: unknown key 'duraton' in [[step]]; did you mean 'duration'?"), std::string::npos)
+  EXPECT_NE(e.find("\ntest.toml:16: unknown key 'duraton' in [[step]]; did you mean 'duration'?"),
+            std::string::npos)
       << e;
   const std::string o = error_of(R"([[object]]
 id = "cube_1"
@@ -689,7 +697,9 @@ position = [0, 0, 0.025]
 
 TEST(SimErrors, InvalidValuesAreRefusedWithTheirLine) {
   const std::string h(kOneCubeHeader);
-  EXPECT_EQ(error_of(h + "\n[[step]]\naction = \"wait\"\nduration = -1\n").rfind("test.toml:16: 'duration' must be >= 0", 0), 0u);
+  EXPECT_EQ(error_of(h + "\n[[step]]\naction = \"wait\"\nduration = -1\n")
+                .rfind("test.toml:16: 'duration' must be >= 0", 0),
+            0u);
   EXPECT_EQ(error_of("[scenario]\nrate_hz = 0\n" + h.substr(h.find("[[object]]")))
                 .rfind("test.toml:2: 'rate_hz' must be > 0", 0),
             0u);

@@ -1,0 +1,19 @@
+# Topic /sg/status (transient-local): once a second.
+string<=63 cell
+float64 stamp
+uint64 cycles
+uint64 overruns
+float64 period_us
+float64 compute_p50_us
+float64 compute_p99_us
+float64 compute_max_us
+uint64 input_errors
+uint64 frames_received
+uint64 frames_dropped
+uint64 changes_dropped
+uint32 objects
+uint32 pool_used
+uint32 pool_capacity
+uint64 pool_full
+string<=63[<=1024] stale_objects
+string<=255 realtime

@@ -1,0 +1,16 @@
+# The scenario player (SPEC §6): a library, so that the unit tests drive the
+# very code sg-sim runs, and the executable around it.
+add_library(sg_sim STATIC
+  src/scenario.cpp
+  src/player.cpp
+  src/shape_footprint.cpp
+  src/cell_types.cpp
+)
+target_include_directories(sg_sim PUBLIC include PRIVATE src)
+target_link_libraries(sg_sim
+  PUBLIC sg_io sg::core Eigen3::Eigen
+  PRIVATE sg_warnings tomlplusplus::tomlplusplus)
+
+add_executable(sg-sim src/main.cpp)
+target_link_libraries(sg-sim PRIVATE sg_sim sg_io sg::core sg_warnings
+                      tomlplusplus::tomlplusplus Eigen3::Eigen)

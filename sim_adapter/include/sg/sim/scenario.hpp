@@ -1,0 +1,94 @@
+// A scripted pick-and-place scenario as written in TOML (docs/SCENARIOS.md):
+// a [scenario] table, [[object]] entries, then [[step]] entries. This layer
+// checks form and values (types, ranges, NaN, unknown keys, quaternion norms)
+// and keeps the line of every entry for later messages; it knows nothing of
+// the cell: object types and grippers are checked by Player::create.
+// Start-up code, not real-time: allocates.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "sg/expected.hpp"
+
+namespace sg::sim {
+
+inline constexpr double kDefaultRateHz = 100.0;
+inline constexpr double kDefaultGraspRadiusM = 0.02;
+inline constexpr std::uint64_t kDefaultSeed = 1;
+// The cell a scenario plays in when it names none, relative to the scenario
+// file: config/scenarios/ -> config/thesis_cell.toml.
+inline constexpr std::string_view kDefaultCell = "../thesis_cell.toml";
+
+struct ScenarioObject {
+  std::string id;
+  std::string type;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               // bounding-box centre / tool point
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // unit
+  bool closed = false;                                              // grippers: the flag at t = 0
+  bool closed_given = false;  // `closed` was written (an error on non-grippers)
+  double appear_at = 0;       // seconds; absent from frames before it
+  bool appear_given = false;
+  std::uint32_t line = 0;       // the [[object]] header
+  std::uint32_t type_line = 0;  // the `type = ...` line
+  std::uint32_t closed_line = 0;
+  std::uint32_t appear_line = 0;
+};
+
+enum class Action : std::uint8_t { kMove, kClose, kOpen, kWait };
+const char* to_string(Action a) noexcept;
+
+struct ScenarioStep {
+  Action action = Action::kWait;
+  std::string gripper;                            // empty: not named (the only gripper, if there is one)
+  std::string label;                              // free text, quoted in messages
+  std::optional<Eigen::Vector3d> position;        // move: `p`, absolute
+  std::optional<Eigen::Vector3d> offset;          // move: `dp`, relative to the step's start
+  std::optional<Eigen::Quaterniond> orientation;  // move: `q` or `rpy_deg`, absolute, unit
+  double duration = 0;                            // move, wait: seconds, >= 0
+  std::optional<double> at;                       // absolute start time, seconds
+  std::uint32_t line = 0;                         // the [[step]] header
+  std::uint32_t gripper_line = 0;                 // the `gripper = ...` line (0: not written)
+};
+
+struct Scenario {
+  std::filesystem::path source;  // the file it came from (as given)
+  std::string name;              // default: the file's stem
+  std::string description;
+  std::filesystem::path cell;   // resolved against the scenario's directory
+  std::uint32_t cell_line = 0;  // 0: the default cell
+  double rate_hz = kDefaultRateHz;
+  double table_z = 0;                          // metres, the table's top surface
+  double grasp_radius = kDefaultGraspRadiusM;  // metres, tool point to object centre
+  double noise_pos = 0;                        // metres, sigma per axis
+  double noise_rot = 0;                        // radians, sigma per axis of a rotation vector
+  std::uint64_t seed = kDefaultSeed;
+  std::vector<ScenarioObject> objects;  // in file order: the order of every frame
+  std::vector<ScenarioStep> steps;      // in file order
+};
+
+// Reads and parses a scenario file. Errors are "file:line: what is wrong and
+// what was expected", one a line when there are several.
+Expected<Scenario> load_scenario(const std::filesystem::path& file);
+
+// Same, from text. `source_name` appears in messages and is the base of the
+// relative `cell` path.
+Expected<Scenario> parse_scenario(std::string_view text, const std::filesystem::path& source_name);
+
+// [roll, pitch, yaw] in degrees, fixed axes x, then y, then z:
+// R = Rz(yaw) * Ry(pitch) * Rx(roll) (the ROS/URDF convention).
+Eigen::Quaterniond quaternion_from_rpy_deg(double roll, double pitch, double yaw);
+
+// Levenshtein distance, for "did you mean" suggestions.
+std::size_t edit_distance(std::string_view a, std::string_view b);
+
+// The candidate nearest to `word` if it is plausibly a typo of it, else empty.
+std::string_view nearest_word(std::string_view word, const std::vector<std::string_view>& candidates);
+
+}  // namespace sg::sim

@@ -1,0 +1,234 @@
+// sg-sim: plays a scripted scenario and writes a pose log (SPEC §5, §6).
+// Exit status: 0 success; 1 the output could not be written; 2 a bad command
+// line, scenario or cell config (the message names the file and line).
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <vector>
+
+#include "pose_log.hpp"
+#include "sg/cell_config.hpp"
+#include "sg/sim/player.hpp"
+#include "sg/sim/scenario.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitOutput = 1;
+constexpr int kExitBadInput = 2;
+
+constexpr std::string_view kUsage =
+    "usage: sg-sim --scenario FILE.toml --out LOG.jsonl [options]\n"
+    "\n"
+    "Plays a scripted pick-and-place scenario (docs/SCENARIOS.md) and writes its\n"
+    "pose log (JSON Lines, one frame a line).\n"
+    "\n"
+    "  --scenario FILE   the scenario (TOML)\n"
+    "  --out LOG         the pose log to write; '-' for standard output\n"
+    "  --config CELL     the cell config; default: the scenario's `cell`\n"
+    "                    (itself by default ../thesis_cell.toml next to the scenario)\n"
+    "  --rate-hz R       frames per second (default: the scenario's rate_hz, else 100)\n"
+    "  --noise-pos M     Gaussian position noise, sigma in metres per axis\n"
+    "  --noise-rot RAD   Gaussian rotation noise, sigma in radians per axis of a\n"
+    "                    rotation vector\n"
+    "  --seed N          seed of the noise (std::mt19937_64); same seed, same log\n"
+    "  --timeline        print each labelled step as 'START END LABEL' (seconds) on\n"
+    "                    standard output; with it, --out may be left out\n"
+    "  -h, --help        this text\n"
+    "\n"
+    "Command-line values override the scenario's. Exit status: 0 success,\n"
+    "1 the log could not be written, 2 a bad command line, scenario or cell.\n";
+
+struct Options {
+  std::filesystem::path scenario;
+  std::filesystem::path out;
+  std::optional<std::filesystem::path> config;
+  std::optional<double> rate_hz;
+  std::optional<double> noise_pos;
+  std::optional<double> noise_rot;
+  std::optional<std::uint64_t> seed;
+  bool help = false;
+  bool timeline = false;
+};
+
+std::string plural(std::size_t n, std::string_view word) {
+  return std::to_string(n) + " " + std::string(word) + (n == 1 ? "" : "s");
+}
+
+int usage_error(const std::string& message) {
+  std::cerr << "sg-sim: " << message << "\n(see sg-sim --help)\n";
+  return kExitBadInput;
+}
+
+std::optional<double> parse_double(std::string_view text) {
+  double v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+// Returns the exit code to stop with, or nullopt to go on.
+std::optional<int> parse_options(int argc, char** argv, Options& o) {
+  const std::vector<std::string_view> known = {"--scenario",  "--out",       "--config", "--rate-hz",
+                                               "--noise-pos", "--noise-rot", "--seed",   "--help", "--timeline"};
+  for (int i = 1; i < argc; ++i) {
+    std::string_view arg = argv[i];
+    if (arg == "-h" || arg == "--help") {
+      o.help = true;
+      continue;
+    }
+    if (arg == "--timeline") {
+      o.timeline = true;
+      continue;
+    }
+    std::string_view value;
+    bool has_value = false;
+    if (const auto eq = arg.find('='); arg.starts_with("--") && eq != std::string_view::npos) {
+      value = arg.substr(eq + 1);
+      arg = arg.substr(0, eq);
+      has_value = true;
+    }
+    if (std::find(known.begin(), known.end(), arg) == known.end()) {
+      std::string m = "unknown option '" + std::string(arg) + "'";
+      const std::string_view near = sg::sim::nearest_word(arg, known);
+      if (!near.empty()) m += "; did you mean '" + std::string(near) + "'?";
+      return usage_error(m);
+    }
+    if (!has_value) {
+      if (i + 1 >= argc) return usage_error(std::string(arg) + " needs a value");
+      value = argv[++i];
+    }
+    const std::string name(arg);
+    if (arg == "--scenario") {
+      o.scenario = std::string(value);
+    } else if (arg == "--out") {
+      o.out = std::string(value);
+    } else if (arg == "--config") {
+      o.config = std::filesystem::path(std::string(value));
+    } else if (arg == "--seed") {
+      std::uint64_t seed = 0;
+      const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), seed);
+      if (ec != std::errc() || end != value.data() + value.size()) {
+        return usage_error("--seed " + std::string(value) + ": expected an integer >= 0");
+      }
+      o.seed = seed;
+    } else {
+      const std::optional<double> v = parse_double(value);
+      if (arg == "--rate-hz") {
+        if (!v || *v <= 0)
+          return usage_error("--rate-hz " + std::string(value) + ": expected a rate > 0 (Hz)");
+        o.rate_hz = v;
+      } else if (arg == "--noise-pos") {
+        if (!v || *v < 0)
+          return usage_error("--noise-pos " + std::string(value) + ": expected a sigma >= 0 (metres)");
+        o.noise_pos = v;
+      } else if (arg == "--noise-rot") {
+        if (!v || *v < 0)
+          return usage_error("--noise-rot " + std::string(value) + ": expected a sigma >= 0 (radians)");
+        o.noise_rot = v;
+      }
+    }
+  }
+  if (o.help) return std::nullopt;
+  if (o.scenario.empty()) return usage_error("--scenario FILE.toml is required");
+  if (o.out.empty() && !o.timeline) return usage_error("--out LOG.jsonl is required");
+  return std::nullopt;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  if (const std::optional<int> stop = parse_options(argc, argv, options)) return *stop;
+  if (options.help) {
+    std::cout << kUsage;
+    return kExitOk;
+  }
+
+  sg::Expected<sg::sim::Scenario> scenario = sg::sim::load_scenario(options.scenario);
+  if (!scenario) {
+    std::cerr << scenario.error().message << '\n';
+    return kExitBadInput;
+  }
+  if (options.rate_hz) scenario->rate_hz = *options.rate_hz;
+  if (options.noise_pos) scenario->noise_pos = *options.noise_pos;
+  if (options.noise_rot) scenario->noise_rot = *options.noise_rot;
+  if (options.seed) scenario->seed = *options.seed;
+  if (options.config) {
+    scenario->cell = *options.config;
+    scenario->cell_line = 0;
+  }
+
+  const sg::Expected<sg::CellConfig> cell = sg::load_cell_config(scenario->cell);
+  if (!cell) {
+    std::cerr << cell.error().message << '\n';
+    if (scenario->cell_line != 0) {
+      std::cerr << options.scenario.string() << ':' << scenario->cell_line
+                << ": the cell config named here\n";
+    } else if (!options.config) {
+      std::cerr << options.scenario.string() << ": (the default cell " << sg::sim::kDefaultCell
+                << "; name another with `cell` in [scenario] or --config)\n";
+    }
+    return kExitBadInput;
+  }
+
+  sg::Expected<sg::sim::Player> player =
+      sg::sim::Player::create(std::move(scenario.value()), sg::sim::type_geometry_of(cell.value()));
+  if (!player) {
+    std::cerr << player.error().message << '\n';
+    return kExitBadInput;
+  }
+
+  if (options.timeline) {
+    std::cout << std::fixed << std::setprecision(3);
+    for (const sg::sim::StepTime& st : player->timeline()) {
+      if (!st.label.empty()) std::cout << st.start << ' ' << st.end << ' ' << st.label << '\n';
+    }
+    if (options.out.empty()) return kExitOk;
+  }
+
+  const bool to_stdout = options.out == "-";
+  std::ofstream file;
+  if (!to_stdout) {
+    file.open(options.out, std::ios::binary | std::ios::trunc);
+    if (!file) {
+      std::cerr << "sg-sim: cannot open " << options.out.string() << " for writing (" << std::strerror(errno)
+                << ")\n";
+      return kExitOutput;
+    }
+  }
+  std::ostream& out = to_stdout ? std::cout : file;
+
+  sg::io::LogFrame frame;
+  while (!player->done() && out) {
+    player->next_frame(frame);
+    out << sg::io::format_frame_line(frame) << '\n';
+  }
+  out.flush();
+  if (!out) {
+    std::cerr << "sg-sim: writing " << (to_stdout ? std::string("standard output") : options.out.string())
+              << " failed after " << player->frames_played() << " frames (" << std::strerror(errno) << ")\n";
+    return kExitOutput;
+  }
+
+  for (const std::string& note : player->notes()) std::cerr << "sg-sim: note: " << note << '\n';
+  const sg::sim::Scenario& sc = player->scenario();
+  std::cerr << "sg-sim: " << sc.name << ": " << player->frames_played() << " frames, 0 to "
+            << player->end_time() << " s at " << sc.rate_hz << " Hz, " << plural(sc.objects.size(), "object")
+            << ", " << plural(sc.steps.size(), "step") << ", noise " << sc.noise_pos << " m / "
+            << sc.noise_rot << " rad (seed " << sc.seed << ") -> "
+            << (to_stdout ? std::string("stdout") : options.out.string()) << '\n';
+  return kExitOk;
+}
