@@ -27,10 +27,12 @@ find_package(fcl 0.7 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(CycloneDDS 0.10 REQUIRED)
 
 include(cmake/sg_add_plugin.cmake)
 
 add_subdirectory(core)
+add_subdirectory(idl)
 add_subdirectory(plugins)
 add_subdirectory(tools)
 add_subdirectory(sim_adapter)

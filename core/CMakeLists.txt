@@ -18,6 +18,7 @@ add_library(sg_core STATIC
   src/geometry/faces.cpp
   src/geometry/geometry_world.cpp
   src/graph/triplet_pool.cpp
+  src/rt/pose_mailbox.cpp
 )
 add_library(sg::core ALIAS sg_core)
 target_include_directories(sg_core PUBLIC include PRIVATE src)

@@ -9,5 +9,20 @@ target_include_directories(sg_io PUBLIC common)
 target_link_libraries(sg_io PUBLIC sg::core PRIVATE sg_warnings nlohmann_json::nlohmann_json)
 target_compile_definitions(sg_io PRIVATE SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
-add_executable(sg sg/main.cpp sg/eval.cpp)
-target_link_libraries(sg PRIVATE sg_io sg::core sg_warnings)
+
+# The DDS edge: participants, topics, QoS, conversions (not on any cycle thread).
+add_library(sg_dds STATIC dds/dds_edge.cpp)
+target_include_directories(sg_dds PUBLIC dds)
+target_link_libraries(sg_dds PUBLIC sg_io sg_msgs CycloneDDS::ddsc PRIVATE sg_warnings)
+
+# sg: eval (offline) and the live tools over DDS.
+add_executable(sg
+  sg/main.cpp
+  sg/eval.cpp
+  sg/echo.cpp
+)
+target_link_libraries(sg PRIVATE sg_dds sg_io sg::core sg_warnings)
+
+# sgd: the service. The cycle thread (cycle_loop) and the I/O thread (main).
+add_executable(sgd sgd/main.cpp sgd/cycle_loop.cpp)
+target_link_libraries(sgd PRIVATE sg_dds sg_io sg::core sg_warnings Threads::Threads)

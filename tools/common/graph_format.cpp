@@ -6,6 +6,18 @@
 
 namespace sg::io {
 
+NamedTriplet named(const CellModel& model, const SceneState& state, const Triplet& t) {
+  return {std::string(state.object_id(t.subject)), model.relation(t.relation).name,
+          std::string(state.object_id(t.object))};
+}
+
+std::vector<NamedTriplet> named(const CellModel& model, const SceneState& state, std::span<const Triplet> list) {
+  std::vector<NamedTriplet> out;
+  out.reserve(list.size());
+  for (const Triplet& t : list) out.push_back(named(model, state, t));
+  return out;
+}
+
 std::string format_time_text(double t) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.3f", t);
@@ -20,49 +32,43 @@ std::string format_time_json(double t) {
   return s;
 }
 
-std::string triplet_text(const CellModel& model, const SceneState& state, const Triplet& t) {
-  return "(" + std::string(state.object_id(t.subject)) + ", " + model.relation(t.relation).name + ", " +
-         std::string(state.object_id(t.object)) + ")";
-}
+std::string triplet_text(const NamedTriplet& t) { return "(" + t.subject + ", " + t.relation + ", " + t.object + ")"; }
 
-std::string triplet_json(const CellModel& model, const SceneState& state, const Triplet& t) {
-  return nlohmann::json::array({std::string(state.object_id(t.subject)), model.relation(t.relation).name,
-                                std::string(state.object_id(t.object))})
-      .dump();
+std::string triplet_json(const NamedTriplet& t) {
+  return nlohmann::json::array({t.subject, t.relation, t.object}).dump();
 }
 
 namespace {
 
-std::string json_list(const CellModel& model, const SceneState& state, std::span<const Triplet> list) {
+std::string json_list(std::span<const NamedTriplet> list) {
   std::string out = "[";
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    out += (i ? ", " : "") + triplet_json(model, state, list[i]);
-  }
+  for (std::size_t i = 0; i < list.size(); ++i) out += (i ? ", " : "") + triplet_json(list[i]);
   return out + "]";
 }
 
 }  // namespace
 
-void write_changes(std::ostream& out, Format format, const CellModel& model, const SceneState& state, double t,
-                   std::uint64_t cycle, std::span<const Triplet> added, std::span<const Triplet> removed) {
+void write_changes(std::ostream& out, Format format, double t, std::uint64_t cycle,
+                   std::span<const NamedTriplet> added, std::span<const NamedTriplet> removed) {
   if (format == Format::kText) {
     const std::string when = "t=" + format_time_text(t);
-    for (const Triplet& x : added) out << when << " + " << triplet_text(model, state, x) << '\n';
-    for (const Triplet& x : removed) out << when << " - " << triplet_text(model, state, x) << '\n';
+    for (const NamedTriplet& x : added) out << when << " + " << triplet_text(x) << '\n';
+    for (const NamedTriplet& x : removed) out << when << " - " << triplet_text(x) << '\n';
   } else {
-    out << "{\"t\": " << format_time_json(t) << ", \"cycle\": " << cycle
-        << ", \"added\": " << json_list(model, state, added) << ", \"removed\": " << json_list(model, state, removed)
-        << "}\n";
+    out << "{\"t\": " << format_time_json(t) << ", \"cycle\": " << cycle << ", \"added\": " << json_list(added)
+        << ", \"removed\": " << json_list(removed) << "}\n";
   }
 }
 
-void write_graph(std::ostream& out, Format format, const CellModel& model, const SceneState& state, double t,
-                 std::span<const Triplet> graph) {
+void write_graph(std::ostream& out, Format format, double t, std::span<const NamedTriplet> graph,
+                 std::optional<std::uint64_t> cycle) {
   if (format == Format::kText) {
     out << "t=" << format_time_text(t) << '\n';
-    for (const Triplet& x : graph) out << triplet_text(model, state, x) << '\n';
+    for (const NamedTriplet& x : graph) out << triplet_text(x) << '\n';
   } else {
-    out << "{\"t\": " << format_time_json(t) << ", \"triplets\": " << json_list(model, state, graph) << "}\n";
+    out << "{\"t\": " << format_time_json(t);
+    if (cycle) out << ", \"cycle\": " << *cycle;
+    out << ", \"triplets\": " << json_list(graph) << "}\n";
   }
 }
 

@@ -164,7 +164,7 @@ int eval_main(int argc, char** argv) {
     while (next_at < at.size() && at[next_at] + tolerance < cycle_time) {
       graph.clear();
       state.snapshot(graph);
-      io::write_graph(std::cout, opt.format, *model, state, at[next_at], graph);
+      io::write_graph(std::cout, opt.format, at[next_at], io::named(*model, state, graph));
       ++next_at;
     }
   };
@@ -211,7 +211,7 @@ int eval_main(int argc, char** argv) {
         removed.assign(r.removed.begin(), r.removed.end());
         std::sort(added.begin(), added.end(), stable_less);
         std::sort(removed.begin(), removed.end(), stable_less);
-        io::write_changes(std::cout, opt.format, *model, state, t, k, added, removed);
+        io::write_changes(std::cout, opt.format, t, k, io::named(*model, state, added), io::named(*model, state, removed));
       }
     }
   }

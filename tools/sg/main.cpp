@@ -9,6 +9,7 @@
 
 namespace sg::tools {
 int eval_main(int argc, char** argv);
+int echo_main(int argc, char** argv);
 }
 
 namespace {
@@ -17,6 +18,7 @@ constexpr const char* kUsage = R"(usage: sg <command> [options]
 
 Commands:
   eval    evaluate a pose log offline, deterministically, with the engine of the service
+  echo    print the live scene graph of a cell (from sgd, over DDS)
 
 Run 'sg <command> --help' for the options of one command.
 )";
@@ -34,6 +36,7 @@ int main(int argc, char** argv) {
     return sg::cli::kExitOk;
   }
   if (command == "eval") return sg::tools::eval_main(argc - 1, argv + 1);
+  if (command == "echo") return sg::tools::echo_main(argc - 1, argv + 1);
   std::cerr << "sg: unknown command '" << command << "'\n" << kUsage;
   return sg::cli::kExitBadInput;
 }

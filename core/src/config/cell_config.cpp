@@ -153,9 +153,12 @@ class Reader {
 };
 
 void read_cell(const Reader& r, const toml::table& t, CellConfig& c) {
-  r.check_keys(t, "cell.", {"name", "period_ms"});
+  r.check_keys(t, "cell.", {"name", "period_ms", "stale_after_ms"});
   if (const auto* n = t.get("name")) c.name = r.string(*n, "cell.name");
   if (const auto* n = t.get("period_ms")) c.period_s = r.number_in(*n, "cell.period_ms", 0.01, 60000, "ms") / 1000.0;
+  if (const auto* n = t.get("stale_after_ms")) {
+    c.stale_after_s = r.number_in(*n, "cell.stale_after_ms", 1, 3.6e6, "ms") / 1000.0;
+  }
 }
 
 void read_change_detection(const Reader& r, const toml::table& t, CellConfig& c) {

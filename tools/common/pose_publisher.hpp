@@ -1,0 +1,104 @@
+// Publishing a pose stream over DDS at its own pace (sg-sim --publish,
+// sg replay), and what the live tools share: stopping on SIGINT/SIGTERM,
+// absolute sleeps, checking a --cell name. Not real-time code: a tool's main
+// thread, never a cycle thread (Cyclone may allocate and block).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "dds_edge.hpp"
+#include "pose_log.hpp"
+#include "sg/expected.hpp"
+
+namespace sg::tools {
+
+// From the call on, SIGINT and SIGTERM set a flag instead of ending the
+// process, so that a tool flushes its output and leaves DDS cleanly. A
+// second signal of either kind ends the process at once (the default
+// action), for a tool stuck in a call that does not return.
+void install_stop_handlers();
+[[nodiscard]] bool stop_requested() noexcept;
+
+// Sleeps until `deadline` on the steady clock (CLOCK_MONOTONIC, absolute:
+// a late wake-up does not shift later deadlines). Returns false, early, if
+// a stop was requested.
+bool sleep_until(std::chrono::steady_clock::time_point deadline);
+
+// "" if `cell` can be a cell key (1 to 63 characters: the IDL bound),
+// else the reason.
+std::string check_cell_name(std::string_view cell);
+
+// A --dds-config FILE that exists, or the reason it is unusable ("" if fine).
+std::string check_dds_config(const std::filesystem::path& file);
+
+struct PosePublisherOptions {
+  std::string tool;                                // "sg-sim", "sg replay": prefixes every message
+  std::string cell = dds::kDefaultCell;            // the key of every sample
+  double speed = 1.0;                              // > 0: the stream runs this many times faster
+  std::optional<std::filesystem::path> dds_config; // nullopt: CYCLONEDDS_URI or Cyclone's defaults
+  std::chrono::milliseconds reader_wait{10000};    // the longest wait for a first matched reader
+  std::chrono::milliseconds ack_wait{2000};        // the longest wait for acknowledgements at the end
+};
+
+// One writer of rt/sg/poses (reliable, volatile) and the clock that paces it.
+//   - publish(): frame k goes out at start + (t_k - t_0) / speed on the
+//     steady clock, where start is the moment of the first publish(). Frames
+//     are never skipped and never bunched to catch up beyond what lateness
+//     forces; each sample has the next sequence number (1, 2, ...) and
+//     stamp = the frame's t.
+//   - The writer keeps kRetransmitDepth unacknowledged samples (the topic's
+//     own QoS keeps 1): a reader that matched a moment after the writer
+//     did — discovery is not symmetric — still gets the first frames
+//     retransmitted; sgd's keep-last-1 reader is unaffected.
+class PosePublisher {
+ public:
+  static constexpr std::int32_t kRetransmitDepth = 1024;
+
+  // Creates the participant and the writer. Fails with a message naming the
+  // DDS config when there is one.
+  static Expected<PosePublisher> create(PosePublisherOptions options);
+
+  PosePublisher(PosePublisher&&) noexcept;
+  PosePublisher& operator=(PosePublisher&&) noexcept;
+  ~PosePublisher();
+
+  // Waits up to options.reader_wait for a matched reader, saying on stderr
+  // that it waits, so that a just-started subscriber does not miss the first
+  // frames; then lets discovery settle (until no new reader matched for
+  // 150 ms, at most 1 s), so that every subscriber already running is
+  // matched, not only the first one found. Returns the number of matched
+  // readers (0: none came; a warning was printed and the caller goes on).
+  std::uint32_t wait_for_readers();
+
+  enum class Sent { kSent, kStopped, kFailed };
+  // Waits for the frame's time, then writes it. kStopped: a stop was
+  // requested while waiting (nothing written); kFailed: Cyclone refused the
+  // write (error() says why). Precondition: frame times do not decrease.
+  Sent publish(const io::LogFrame& frame);
+
+  // Waits (up to options.ack_wait) until every matched reliable reader has
+  // acknowledged every sample, so that deleting the participant loses
+  // nothing. Returns false on time-out (a warning was printed).
+  bool finish();
+
+  [[nodiscard]] std::uint64_t frames_sent() const noexcept;
+  // The latest a frame went out after its time, seconds.
+  [[nodiscard]] double worst_lateness_s() const noexcept;
+  // Wall-clock seconds from the first frame to the last.
+  [[nodiscard]] double elapsed_s() const noexcept;
+  [[nodiscard]] std::uint32_t matched_readers() const noexcept;
+  [[nodiscard]] const std::string& error() const noexcept;
+
+ private:
+  struct Impl;
+  explicit PosePublisher(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sg::tools

@@ -1,0 +1,235 @@
+#include "dds_edge.hpp"
+
+#include <thread>
+
+namespace sg::dds {
+namespace {
+
+std::string dds_error(const char* what, dds_return_t rc) {
+  return std::string(what) + ": " + dds_strretcode(rc);
+}
+
+const dds_topic_descriptor_t* descriptor(Topic t) {
+  switch (t) {
+    case Topic::kPoses: return &sg_msgs_msg_dds__PoseArray__desc;
+    case Topic::kSceneGraph: return &sg_msgs_msg_dds__SceneGraph__desc;
+    case Topic::kEvents: return &sg_msgs_msg_dds__SceneGraphEvent__desc;
+    case Topic::kStatus: return &sg_msgs_msg_dds__Status__desc;
+  }
+  return nullptr;
+}
+
+const char* name(Topic t) {
+  switch (t) {
+    case Topic::kPoses: return kPosesTopic;
+    case Topic::kSceneGraph: return kSceneGraphTopic;
+    case Topic::kEvents: return kEventsTopic;
+    case Topic::kStatus: return kStatusTopic;
+  }
+  return "";
+}
+
+// ARCHITECTURE.md's table: poses reliable keep-last 1 (per cell: the cell is
+// the key); the graph and status reliable, transient-local, keep-last 1 so a
+// late joiner gets them at once; events reliable, keep-last N.
+dds_qos_t* qos_of(Topic t) {
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  switch (t) {
+    case Topic::kPoses:
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+      break;
+    case Topic::kSceneGraph:
+    case Topic::kStatus:
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+      break;
+    case Topic::kEvents:
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kEventsDepth);
+      dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+      break;
+  }
+  return q;
+}
+
+}  // namespace
+
+Expected<Participant> Participant::create(const std::optional<std::filesystem::path>& config) {
+  Participant p;
+  dds_domainid_t domain = DDS_DOMAIN_DEFAULT;
+  if (config) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(*config, ec)) {
+      return Error{config->string() + ": no such DDS config file"};
+    }
+    domain = 0;
+    const std::string uri = "file://" + std::filesystem::absolute(*config).string();
+    p.domain_ = dds_create_domain(domain, uri.c_str());
+    if (p.domain_ < 0) return Error{config->string() + ": " + dds_error("Cyclone DDS refused the config", p.domain_)};
+  }
+  p.participant_ = dds_create_participant(domain, nullptr, nullptr);
+  if (p.participant_ < 0) {
+    return Error{dds_error("cannot create a DDS participant (is the network config right?)", p.participant_)};
+  }
+  for (const Topic t : {Topic::kPoses, Topic::kSceneGraph, Topic::kEvents, Topic::kStatus}) {
+    const dds_entity_t topic = dds_create_topic(p.participant_, descriptor(t), name(t), nullptr, nullptr);
+    if (topic < 0) return Error{dds_error((std::string("cannot create topic ") + name(t)).c_str(), topic)};
+    p.topics_[static_cast<int>(t)] = topic;
+  }
+  return p;
+}
+
+Participant::Participant(Participant&& other) noexcept
+    : domain_(other.domain_), participant_(other.participant_) {
+  for (int i = 0; i < 4; ++i) topics_[i] = other.topics_[i];
+  other.domain_ = 0;
+  other.participant_ = 0;
+}
+
+Participant::~Participant() {
+  if (participant_ > 0) dds_delete(participant_);
+  if (domain_ > 0) dds_delete(domain_);
+}
+
+dds_entity_t Participant::topic(Topic t) const noexcept { return topics_[static_cast<int>(t)]; }
+
+Expected<dds_entity_t> Participant::reader(Topic t) const {
+  dds_qos_t* q = qos_of(t);
+  const dds_entity_t r = dds_create_reader(participant_, topic(t), q, nullptr);
+  dds_delete_qos(q);
+  if (r < 0) return Error{dds_error((std::string("cannot create a reader of ") + name(t)).c_str(), r)};
+  return r;
+}
+
+Expected<dds_entity_t> Participant::writer(Topic t) const {
+  dds_qos_t* q = qos_of(t);
+  const dds_entity_t w = dds_create_writer(participant_, topic(t), q, nullptr);
+  dds_delete_qos(q);
+  if (w < 0) return Error{dds_error((std::string("cannot create a writer of ") + name(t)).c_str(), w)};
+  return w;
+}
+
+namespace {
+void set_history(dds_qos_t* q, std::int32_t depth) {
+  if (depth == Participant::kKeepAll) {
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
+  } else {
+    dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
+  }
+}
+}  // namespace
+
+Expected<dds_entity_t> Participant::reader(Topic t, std::int32_t history_depth) const {
+  dds_qos_t* q = qos_of(t);
+  set_history(q, history_depth);
+  const dds_entity_t r = dds_create_reader(participant_, topic(t), q, nullptr);
+  dds_delete_qos(q);
+  if (r < 0) return Error{dds_error((std::string("cannot create a reader of ") + name(t)).c_str(), r)};
+  return r;
+}
+
+Expected<dds_entity_t> Participant::writer(Topic t, std::int32_t history_depth) const {
+  dds_qos_t* q = qos_of(t);
+  set_history(q, history_depth);
+  const dds_entity_t w = dds_create_writer(participant_, topic(t), q, nullptr);
+  dds_delete_qos(q);
+  if (w < 0) return Error{dds_error((std::string("cannot create a writer of ") + name(t)).c_str(), w)};
+  return w;
+}
+
+Waiter::Waiter(const Participant& p, std::initializer_list<dds_entity_t> readers) {
+  waitset_ = dds_create_waitset(p.handle());
+  guard_ = dds_create_guardcondition(p.handle());
+  dds_waitset_attach(waitset_, guard_, 0);
+  for (const dds_entity_t r : readers) {
+    const dds_entity_t c = dds_create_readcondition(r, DDS_ANY_STATE);
+    dds_waitset_attach(waitset_, c, r);
+    conditions_.push_back(c);
+  }
+}
+
+Waiter::~Waiter() {
+  for (const dds_entity_t c : conditions_) dds_delete(c);
+  if (guard_ > 0) dds_delete(guard_);
+  if (waitset_ > 0) dds_delete(waitset_);
+}
+
+void Waiter::wait(std::chrono::milliseconds timeout) const {
+  dds_waitset_wait(waitset_, nullptr, 0, DDS_MSECS(timeout.count()));
+  dds_set_guardcondition(guard_, false);
+}
+
+void Waiter::wake() const { dds_set_guardcondition(guard_, true); }
+
+bool wait_for_reader(dds_entity_t writer, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    dds_publication_matched_status_t st;
+    if (dds_get_publication_matched_status(writer, &st) == DDS_RETCODE_OK && st.current_count > 0) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+void PoseArrayMessage::fill(std::string_view cell, std::uint64_t sequence_number, const io::LogFrame& frame) {
+  objects_.resize(frame.objects.size());
+  for (std::size_t i = 0; i < frame.objects.size(); ++i) {
+    const io::LogObject& o = frame.objects[i];
+    sg_msgs_msg_dds__ObjectPose_& m = objects_[i];
+    copy_string(m.id, o.id);
+    copy_string(m.type, o.type);
+    for (int k = 0; k < 3; ++k) m.position[k] = o.p[k];
+    for (int k = 0; k < 4; ++k) m.orientation[k] = o.q[k];
+    m.closed = o.closed;
+  }
+  copy_string(sample_.cell, cell);
+  sample_.sequence_number = sequence_number;
+  sample_.stamp = frame.t;
+  sample_.objects._maximum = static_cast<uint32_t>(objects_.size());
+  sample_.objects._length = static_cast<uint32_t>(objects_.size());
+  sample_.objects._buffer = objects_.data();
+  sample_.objects._release = false;
+}
+
+io::LogFrame to_frame(const sg_msgs_msg_dds__PoseArray_& msg) {
+  io::LogFrame f;
+  f.t = msg.stamp;
+  f.objects.reserve(msg.objects._length);
+  for (uint32_t i = 0; i < msg.objects._length; ++i) {
+    const sg_msgs_msg_dds__ObjectPose_& m = msg.objects._buffer[i];
+    io::LogObject o;
+    o.id = m.id;
+    o.type = m.type;
+    for (int k = 0; k < 3; ++k) o.p[k] = m.position[k];
+    for (int k = 0; k < 4; ++k) o.q[k] = m.orientation[k];
+    o.closed = static_cast<std::int8_t>(m.closed < 0 ? -1 : (m.closed > 0 ? 1 : 0));
+    f.objects.push_back(std::move(o));
+  }
+  return f;
+}
+
+std::vector<io::NamedTriplet> to_triplets(const dds_sequence_sg_msgs_msg_dds__Triplet_& seq) {
+  std::vector<io::NamedTriplet> out;
+  out.reserve(seq._length);
+  for (uint32_t i = 0; i < seq._length; ++i) {
+    out.push_back({seq._buffer[i].subject, seq._buffer[i].relation, seq._buffer[i].object});
+  }
+  return out;
+}
+
+void fill_triplets(std::span<const io::NamedTriplet> list, std::vector<sg_msgs_msg_dds__Triplet_>& storage,
+                   dds_sequence_sg_msgs_msg_dds__Triplet_& seq) {
+  storage.resize(list.size());
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    copy_string(storage[i].subject, list[i].subject);
+    copy_string(storage[i].relation, list[i].relation);
+    copy_string(storage[i].object, list[i].object);
+  }
+  seq._maximum = static_cast<uint32_t>(storage.size());
+  seq._length = static_cast<uint32_t>(storage.size());
+  seq._buffer = storage.data();
+  seq._release = false;
+}
+
+}  // namespace sg::dds

@@ -1,0 +1,173 @@
+// sg echo: prints the live scene graph of a cell — first the current graph
+// (from the transient-local snapshot, as an `--at` record with its cycle),
+// then one change record per event, in the formats of `sg eval` (SPEC §6).
+// Events are numbered without gaps; on a gap it heals from the snapshot and
+// prints the whole graph again.
+
+#include <chrono>
+#include <csignal>
+#include <iostream>
+#include <map>
+
+#include "cli.hpp"
+#include "dds_edge.hpp"
+#include "graph_format.hpp"
+#include "sg/suggest.hpp"
+
+namespace sg::tools {
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+constexpr const char* kUsage = R"(usage: sg echo [--cell NAME] [--format text|json] [--timeout S] [--dds-config FILE.xml]
+
+Prints the live scene graph of a cell as sgd publishes it: first the current
+graph (text: a 't=...' line and one '(s, rel, o)' line per triplet; json:
+{"t": ..., "cycle": ..., "triplets": [...]}), then one record per change
+(text: 't=... + (s, rel, o)' / 't=... - (...)' lines; json: {"t": ...,
+"cycle": ..., "added": [...], "removed": [...]}), as sg eval prints them.
+Times are the pose source's.
+
+  --cell NAME         the cell; default: thesis_cell
+  --format text|json  default: text
+  --timeout S         exit when nothing arrived for S seconds (default: run
+                      until SIGINT or SIGTERM)
+  --dds-config XML    a Cyclone DDS config; default: CYCLONEDDS_URI or Cyclone's own
+)";
+
+struct Event {
+  std::uint64_t cycle = 0;
+  double stamp = 0;
+  std::vector<io::NamedTriplet> added, removed;
+};
+
+struct Snapshot {
+  std::uint64_t cycle = 0;
+  std::uint64_t event_number = 0;
+  double stamp = 0;
+  std::vector<io::NamedTriplet> triplets;
+};
+
+int usage_error(const std::string& m) {
+  std::cerr << "sg echo: " << m << "\n(run 'sg echo --help' for the options)\n";
+  return cli::kExitBadInput;
+}
+
+}  // namespace
+
+int echo_main(int argc, char** argv) {
+  std::string cell = "thesis_cell";
+  io::Format format = io::Format::kText;
+  std::optional<double> timeout;
+  std::optional<std::filesystem::path> dds_config;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      return cli::kExitOk;
+    }
+    if (i + 1 >= argc) return usage_error(std::string(a) + " needs a value");
+    const std::string v = argv[++i];
+    if (a == "--cell") {
+      cell = v;
+    } else if (a == "--format") {
+      if (v != "text" && v != "json") return usage_error("--format is text or json, not '" + v + "'");
+      format = v == "json" ? io::Format::kJson : io::Format::kText;
+    } else if (a == "--timeout") {
+      timeout = cli::parse_number(v);
+      if (!timeout || *timeout <= 0) return usage_error("--timeout needs a positive number of seconds");
+    } else if (a == "--dds-config") {
+      dds_config = v;
+    } else {
+      return usage_error("unknown option '" + std::string(a) + "'" +
+                         did_you_mean(a, {"--cell", "--format", "--timeout", "--dds-config", "--help"}));
+    }
+  }
+
+  Expected<dds::Participant> participant = dds::Participant::create(dds_config);
+  if (!participant) {
+    std::cerr << "sg echo: " << participant.error().message << '\n';
+    return cli::kExitFailure;
+  }
+  auto graph_reader = participant->reader(dds::Topic::kSceneGraph);
+  auto event_reader = participant->reader(dds::Topic::kEvents);
+  if (!graph_reader || !event_reader) {
+    std::cerr << "sg echo: " << (graph_reader ? event_reader.error() : graph_reader.error()).message << '\n';
+    return cli::kExitFailure;
+  }
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  const dds::Waiter waiter(*participant, {*graph_reader, *event_reader});
+  std::optional<Snapshot> latest;   // newest snapshot received
+  std::uint64_t printed_up_to = 0;  // the last event number the output reflects
+  bool started = false;
+  std::map<std::uint64_t, Event> pending;
+  auto last_activity = std::chrono::steady_clock::now();
+  std::optional<std::chrono::steady_clock::time_point> gap_since;
+
+  auto print_snapshot = [&](const Snapshot& s) {
+    io::write_graph(std::cout, format, s.stamp, s.triplets, s.cycle);
+    std::cout.flush();
+    printed_up_to = s.event_number;
+    started = true;
+    pending.erase(pending.begin(), pending.upper_bound(printed_up_to));
+    last_activity = std::chrono::steady_clock::now();
+  };
+
+  while (g_stop == 0) {
+    waiter.wait(std::chrono::milliseconds(50));
+    dds::take_each<sg_msgs_msg_dds__SceneGraph_>(*graph_reader, [&](const sg_msgs_msg_dds__SceneGraph_& m) {
+      if (cell != m.cell) return;
+      latest = Snapshot{m.cycle, m.event_number, m.stamp, dds::to_triplets(m.triplets)};
+      if (started && m.event_number < printed_up_to) {
+        // A restarted sgd numbers its events from 0 again: start over from its snapshot.
+        printed_up_to = 0;
+        pending.clear();
+        started = false;
+      }
+    });
+    dds::take_each<sg_msgs_msg_dds__SceneGraphEvent_>(*event_reader, [&](const sg_msgs_msg_dds__SceneGraphEvent_& m) {
+      if (cell != m.cell) return;
+      pending[m.event_number] = Event{m.cycle, m.stamp, dds::to_triplets(m.added), dds::to_triplets(m.removed)};
+    });
+
+    if (!started) {
+      if (latest) print_snapshot(*latest);
+      continue;
+    }
+    while (!pending.empty() && pending.begin()->first <= printed_up_to) pending.erase(pending.begin());
+    while (!pending.empty() && pending.begin()->first == printed_up_to + 1) {
+      const Event& e = pending.begin()->second;
+      io::write_changes(std::cout, format, e.stamp, e.cycle, e.added, e.removed);
+      std::cout.flush();
+      ++printed_up_to;
+      pending.erase(pending.begin());
+      last_activity = std::chrono::steady_clock::now();
+      gap_since.reset();
+    }
+    // A gap (events lost, or a reset in sgd): heal from the snapshot once it
+    // covers the missing events; if it never does, after a second anyway.
+    const bool gap = (!pending.empty()) || (latest && latest->event_number > printed_up_to);
+    if (gap) {
+      if (!gap_since) gap_since = std::chrono::steady_clock::now();
+      const bool covered = latest && latest->event_number > printed_up_to &&
+                           (pending.empty() || latest->event_number + 1 >= pending.begin()->first);
+      if ((covered && std::chrono::steady_clock::now() - *gap_since > std::chrono::milliseconds(200)) ||
+          std::chrono::steady_clock::now() - *gap_since > std::chrono::seconds(1)) {
+        if (latest) print_snapshot(*latest);
+        gap_since.reset();
+      }
+    }
+    if (timeout &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - last_activity).count() > *timeout) {
+      break;
+    }
+  }
+  return cli::kExitOk;
+}
+
+}  // namespace sg::tools

@@ -1,0 +1,113 @@
+#include "cycle_loop.hpp"
+
+#include <time.h>
+
+#include <cmath>
+
+namespace sg::service {
+namespace {
+
+constexpr long kNsPerSecond = 1'000'000'000L;
+
+void add_ns(timespec& t, long ns) noexcept {
+  t.tv_nsec += ns;
+  while (t.tv_nsec >= kNsPerSecond) {
+    t.tv_nsec -= kNsPerSecond;
+    ++t.tv_sec;
+  }
+}
+
+long diff_ns(const timespec& a, const timespec& b) noexcept {  // a - b
+  return (a.tv_sec - b.tv_sec) * kNsPerSecond + (a.tv_nsec - b.tv_nsec);
+}
+
+}  // namespace
+
+CycleLoop::CycleLoop(const CellModel& model, SceneState& state, double period_s, std::size_t change_capacity)
+    : model_(model),
+      state_(state),
+      period_ns_(static_cast<long>(std::llround(period_s * 1e9))),
+      mailbox_(model.config().max_objects),
+      changes_(change_capacity),
+      compute_ns_(1 << 16) {}
+
+CycleLoop::~CycleLoop() { stop(); }
+
+void CycleLoop::start() {
+  stop_.store(false);
+  thread_ = std::thread([this] { run(); });
+}
+
+void CycleLoop::stop() {
+  stop_.store(true);
+  if (thread_.joinable()) thread_.join();
+}
+
+void CycleLoop::emit(const StepResult& r, double stamp) noexcept {
+  const TripletPool& pool = state_.triplets();
+  if (reset_due_) {
+    // The whole graph, if it fits now; else try again next cycle.
+    if (changes_.free_slots() < std::size_t{pool.size()} + 2) return;
+    changes_.push({ChangeRecord::kReset, r.cycle, stamp, {}});
+    for (std::uint32_t i = 0; i < state_.object_count(); ++i) {
+      const ObjectIndex x(i);
+      for (TripletSlot t = pool.first_as_subject(x); t.valid(); t = pool.next_as_subject(t)) {
+        changes_.push({ChangeRecord::kAdded, r.cycle, stamp, {pool.subject(t), pool.relation(t), pool.object(t)}});
+      }
+    }
+    changes_.push({ChangeRecord::kEndOfCycle, r.cycle, stamp, {}});
+    reset_due_ = false;
+    return;
+  }
+  if (!r.changed) return;
+  if (changes_.free_slots() < r.added.size() + r.removed.size() + 1) {
+    counters_.changes_dropped.fetch_add(1, std::memory_order_relaxed);
+    reset_due_ = true;
+    return;
+  }
+  for (const Triplet& t : r.added) changes_.push({ChangeRecord::kAdded, r.cycle, stamp, t});
+  for (const Triplet& t : r.removed) changes_.push({ChangeRecord::kRemoved, r.cycle, stamp, t});
+  changes_.push({ChangeRecord::kEndOfCycle, r.cycle, stamp, {}});
+}
+
+void CycleLoop::run() noexcept {
+  timespec next{};
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  while (!stop_.load(std::memory_order_relaxed)) {
+    PoseFrame frame;
+    if (mailbox_.take(frame)) {
+      last_stamp_ = frame.t;
+    } else {
+      frame = PoseFrame{last_stamp_, {}};
+    }
+    timespec begin{}, end{};
+    clock_gettime(CLOCK_MONOTONIC, &begin);
+    const StepResult r = step(model_, state_, frame);
+    clock_gettime(CLOCK_MONOTONIC, &end);
+    compute_ns_.push(static_cast<std::uint32_t>(std::min<long>(diff_ns(end, begin), UINT32_MAX)));
+
+    counters_.cycles.fetch_add(1, std::memory_order_relaxed);
+    if (const std::uint32_t refused = r.stats.rejected_total(); refused > 0) {
+      counters_.input_errors.fetch_add(refused, std::memory_order_relaxed);
+    }
+    if (r.stats.pool_full > 0) counters_.pool_full.fetch_add(r.stats.pool_full, std::memory_order_relaxed);
+    counters_.objects.store(state_.object_count(), std::memory_order_relaxed);
+    counters_.pool_used.store(state_.triplets().size(), std::memory_order_relaxed);
+    emit(r, last_stamp_);
+
+    // Absolute deadlines; a missed period is counted and skipped, never
+    // caught up in a burst.
+    add_ns(next, period_ns_);
+    timespec now{};
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    const long late = diff_ns(now, next);
+    if (late > 0) {
+      const long missed = late / period_ns_ + 1;
+      counters_.overruns.fetch_add(static_cast<std::uint64_t>(missed), std::memory_order_relaxed);
+      add_ns(next, missed * period_ns_);
+    }
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+  }
+}
+
+}  // namespace sg::service

@@ -1,0 +1,72 @@
+// The cycle thread of sgd: the engine's step() at the cell's period, with
+// absolute deadlines, between two lock-free structures — the pose mailbox in,
+// the change queue out. Nothing here allocates, locks, or calls DDS after
+// start-up. The I/O thread reads the counters and drains the queues.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <thread>
+
+#include "sg/cell_model.hpp"
+#include "sg/rt/pose_mailbox.hpp"
+#include "sg/scene_state.hpp"
+#include "sg/step.hpp"
+
+namespace sg::service {
+
+// One entry of the change queue. A cycle's changes are pushed whole or not
+// at all, closed by kEndOfCycle; after a drop, the next cycle with room
+// pushes kReset and the whole graph, so the reader converges.
+struct ChangeRecord {
+  enum Kind : std::uint8_t { kAdded, kRemoved, kEndOfCycle, kReset };
+  Kind kind = kEndOfCycle;
+  std::uint64_t cycle = 0;
+  double stamp = 0;  // the newest pose's time in this cycle (the source's clock)
+  Triplet triplet{};
+};
+
+struct CycleCounters {
+  std::atomic<std::uint64_t> cycles{0};
+  std::atomic<std::uint64_t> overruns{0};       // periods missed (skipped, never caught up)
+  std::atomic<std::uint64_t> input_errors{0};   // samples step() refused
+  std::atomic<std::uint64_t> pool_full{0};
+  std::atomic<std::uint64_t> changes_dropped{0};// cycles whose changes did not fit the queue
+  std::atomic<std::uint32_t> objects{0};
+  std::atomic<std::uint32_t> pool_used{0};
+};
+
+class CycleLoop {
+ public:
+  // Start-up: sizes the queues (allocates).
+  CycleLoop(const CellModel& model, SceneState& state, double period_s, std::size_t change_capacity);
+  ~CycleLoop();
+  CycleLoop(const CycleLoop&) = delete;
+  CycleLoop& operator=(const CycleLoop&) = delete;
+
+  void start();
+  void stop();  // returns when the thread has ended
+
+  rt::PoseMailbox& mailbox() noexcept { return mailbox_; }
+  rt::SpscRing<ChangeRecord>& changes() noexcept { return changes_; }
+  rt::SpscRing<std::uint32_t>& compute_ns() noexcept { return compute_ns_; }
+  const CycleCounters& counters() const noexcept { return counters_; }
+
+ private:
+  void run() noexcept;  // REAL-TIME: the cycle thread's body
+  void emit(const StepResult& r, double stamp) noexcept;
+
+  const CellModel& model_;
+  SceneState& state_;
+  long period_ns_;
+  rt::PoseMailbox mailbox_;
+  rt::SpscRing<ChangeRecord> changes_;
+  rt::SpscRing<std::uint32_t> compute_ns_;
+  CycleCounters counters_;
+  std::atomic<bool> stop_{false};
+  bool reset_due_ = false;
+  double last_stamp_ = 0;
+  std::thread thread_;
+};
+
+}  // namespace sg::service
