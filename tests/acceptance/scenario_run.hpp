@@ -39,28 +39,42 @@ struct Evaluation {
   std::string log;
 };
 
+// The graphs a stream of JSON records passes through: whole-graph records
+// ({"t", "triplets"}) set the graph, change records apply to it.
+inline Evaluation graphs_of_records(const std::string& records) {
+  Evaluation e;
+  Graph g;
+  std::istringstream lines(records);
+  std::string line;
+  while (std::getline(lines, line)) {
+    const auto record = nlohmann::json::parse(line);
+    if (record.contains("triplets")) {
+      g.clear();
+      for (const auto& t : record["triplets"]) g.insert(to_fact(t));
+    } else {
+      for (const auto& t : record["removed"]) EXPECT_EQ(g.erase(to_fact(t)), 1u) << line;
+      for (const auto& t : record["added"]) EXPECT_TRUE(g.insert(to_fact(t)).second) << line;
+    }
+    e.graphs.emplace_back(record["t"].get<double>(), g);
+    e.log += line + "\n";
+  }
+  return e;
+}
+
+inline std::string scenario_path(const std::string& scenario) {
+  return std::string(SG_SOURCE_CONFIG_DIR) + "/scenarios/" + scenario;
+}
+
 // Plays a scenario and evaluates it; the graph after every change.
 inline Evaluation play(const std::string& scenario, const std::string& sim_flags = "") {
   TempDir dir;
-  const std::string scenario_file = std::string(SG_SOURCE_CONFIG_DIR) + "/scenarios/" + scenario;
-  const ProcessResult sim = run(bin("sg-sim") + " --scenario " + shell_quoted(scenario_file) + " --out " +
+  const ProcessResult sim = run(bin("sg-sim") + " --scenario " + shell_quoted(scenario_path(scenario)) + " --out " +
                                 shell_quoted(dir / "poses.jsonl") + " " + sim_flags);
   EXPECT_EQ(sim.exit_code, 0) << sim.err;
   const ProcessResult eval = run(bin("sg") + " eval --poses " + shell_quoted(dir / "poses.jsonl") + " --format json");
   EXPECT_EQ(eval.exit_code, 0) << eval.err;
   EXPECT_EQ(eval.err.find("skipped"), std::string::npos) << "sg-sim writes no bad frame: " << eval.err;
-  Evaluation e;
-  Graph g;
-  std::istringstream lines(eval.out);
-  std::string line;
-  while (std::getline(lines, line)) {
-    const auto record = nlohmann::json::parse(line);
-    for (const auto& t : record["removed"]) EXPECT_EQ(g.erase(to_fact(t)), 1u) << line;
-    for (const auto& t : record["added"]) EXPECT_TRUE(g.insert(to_fact(t)).second) << line;
-    e.graphs.emplace_back(record["t"].get<double>(), g);
-    e.log += line + "\n";
-  }
-  return e;
+  return graphs_of_records(eval.out);
 }
 
 // The states must appear in order among the graphs (others may come between).
