@@ -36,6 +36,7 @@ add_subdirectory(idl)
 add_subdirectory(plugins)
 add_subdirectory(tools)
 add_subdirectory(sim_adapter)
+add_subdirectory(perf)
 
 if(SG_BUILD_TESTS)
   enable_testing()

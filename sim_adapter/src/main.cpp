@@ -1,6 +1,8 @@
-// sg-sim: plays a scripted scenario and writes a pose log (SPEC §5, §6).
-// Exit status: 0 success; 1 the output could not be written; 2 a bad command
-// line, scenario or cell config (the message names the file and line).
+// sg-sim: plays a scripted scenario and writes a pose log (SPEC §5, §6), or
+// publishes it over DDS at real pace (--publish, rt/sg/poses).
+// Exit status: 0 success; 1 the output could not be written (or DDS failed);
+// 2 a bad command line, scenario, cell or DDS config (the message names the
+// file and line).
 
 #include <algorithm>
 #include <cerrno>
@@ -19,6 +21,7 @@
 #include <vector>
 
 #include "pose_log.hpp"
+#include "pose_publisher.hpp"
 #include "sg/cell_config.hpp"
 #include "sg/sim/player.hpp"
 #include "sg/sim/scenario.hpp"
@@ -31,12 +34,27 @@ constexpr int kExitBadInput = 2;
 
 constexpr std::string_view kUsage =
     "usage: sg-sim --scenario FILE.toml --out LOG.jsonl [options]\n"
+    "       sg-sim --scenario FILE.toml --publish [--cell NAME] [--speed X] [--dds-config FILE.xml] [options]\n"
     "\n"
     "Plays a scripted pick-and-place scenario (docs/SCENARIOS.md) and writes its\n"
-    "pose log (JSON Lines, one frame a line).\n"
+    "pose log (JSON Lines, one frame a line), or publishes it over DDS as a live\n"
+    "pose source would (docs/DDS.md).\n"
     "\n"
     "  --scenario FILE   the scenario (TOML)\n"
     "  --out LOG         the pose log to write; '-' for standard output\n"
+    "  --publish         instead of --out: publish the frames on rt/sg/poses at\n"
+    "                    real pace (frame k at start + k / (rate * speed), steady\n"
+    "                    clock, absolute deadlines), one sample per frame with an\n"
+    "                    increasing sequence number and stamp = the frame's t;\n"
+    "                    first wait up to 10 s for a subscriber (sgd, sg record),\n"
+    "                    exit after the last frame once it is acknowledged\n"
+    "  --cell NAME       with --publish: the cell key of the samples\n"
+    "                    (default: thesis_cell)\n"
+    "  --speed X         with --publish: play X times faster than real time\n"
+    "                    (default: 1)\n"
+    "  --dds-config XML  with --publish: a Cyclone DDS config (e.g.\n"
+    "                    config/dds/loopback.xml); default: CYCLONEDDS_URI or\n"
+    "                    Cyclone's own defaults\n"
     "  --config CELL     the cell config; default: the scenario's `cell`\n"
     "                    (itself by default ../thesis_cell.toml next to the scenario)\n"
     "  --rate-hz R       frames per second (default: the scenario's rate_hz, else 100)\n"
@@ -45,11 +63,13 @@ constexpr std::string_view kUsage =
     "                    rotation vector\n"
     "  --seed N          seed of the noise (std::mt19937_64); same seed, same log\n"
     "  --timeline        print each labelled step as 'START END LABEL' (seconds) on\n"
-    "                    standard output; with it, --out may be left out\n"
+    "                    standard output; with it, --out and --publish may be\n"
+    "                    left out\n"
     "  -h, --help        this text\n"
     "\n"
-    "Command-line values override the scenario's. Exit status: 0 success,\n"
-    "1 the log could not be written, 2 a bad command line, scenario or cell.\n";
+    "Command-line values override the scenario's. Exit status: 0 success (also\n"
+    "when --publish is stopped by SIGINT or SIGTERM), 1 the log could not be\n"
+    "written or DDS failed, 2 a bad command line, scenario, cell or DDS config.\n";
 
 struct Options {
   std::filesystem::path scenario;
@@ -61,6 +81,10 @@ struct Options {
   std::optional<std::uint64_t> seed;
   bool help = false;
   bool timeline = false;
+  bool publish = false;
+  std::optional<std::string> cell;
+  std::optional<double> speed;
+  std::optional<std::filesystem::path> dds_config;
 };
 
 std::string plural(std::size_t n, std::string_view word) {
@@ -81,8 +105,9 @@ std::optional<double> parse_double(std::string_view text) {
 
 // Returns the exit code to stop with, or nullopt to go on.
 std::optional<int> parse_options(int argc, char** argv, Options& o) {
-  const std::vector<std::string_view> known = {"--scenario",  "--out",       "--config", "--rate-hz",
-                                               "--noise-pos", "--noise-rot", "--seed",   "--help", "--timeline"};
+  const std::vector<std::string_view> known = {"--scenario",  "--out",   "--config",    "--rate-hz",  "--noise-pos",
+                                               "--noise-rot", "--seed",  "--help",      "--timeline", "--publish",
+                                               "--cell",      "--speed", "--dds-config"};
   for (int i = 1; i < argc; ++i) {
     std::string_view arg = argv[i];
     if (arg == "-h" || arg == "--help") {
@@ -91,6 +116,10 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
     }
     if (arg == "--timeline") {
       o.timeline = true;
+      continue;
+    }
+    if (arg == "--publish") {
+      o.publish = true;
       continue;
     }
     std::string_view value;
@@ -117,6 +146,14 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
       o.out = std::string(value);
     } else if (arg == "--config") {
       o.config = std::filesystem::path(std::string(value));
+    } else if (arg == "--cell") {
+      if (const std::string why = sg::tools::check_cell_name(value); !why.empty()) return usage_error(why);
+      o.cell = std::string(value);
+    } else if (arg == "--dds-config") {
+      if (const std::string why = sg::tools::check_dds_config(std::string(value)); !why.empty()) {
+        return usage_error(why);
+      }
+      o.dds_config = std::filesystem::path(std::string(value));
     } else if (arg == "--seed") {
       std::uint64_t seed = 0;
       const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), seed);
@@ -130,6 +167,10 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
         if (!v || *v <= 0)
           return usage_error("--rate-hz " + std::string(value) + ": expected a rate > 0 (Hz)");
         o.rate_hz = v;
+      } else if (arg == "--speed") {
+        if (!v || *v <= 0)
+          return usage_error("--speed " + std::string(value) + ": expected a factor > 0 (1: real time)");
+        o.speed = v;
       } else if (arg == "--noise-pos") {
         if (!v || *v < 0)
           return usage_error("--noise-pos " + std::string(value) + ": expected a sigma >= 0 (metres)");
@@ -143,8 +184,60 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
   }
   if (o.help) return std::nullopt;
   if (o.scenario.empty()) return usage_error("--scenario FILE.toml is required");
-  if (o.out.empty() && !o.timeline) return usage_error("--out LOG.jsonl is required");
+  if (!o.out.empty() && o.publish) {
+    return usage_error("--out and --publish exclude each other: write a log or publish it, not both");
+  }
+  if (o.out.empty() && !o.publish && !o.timeline) return usage_error("--out LOG.jsonl or --publish is required");
+  if (!o.publish) {
+    for (const auto& [given, flag] :
+         {std::pair{o.cell.has_value(), "--cell"}, std::pair{o.speed.has_value(), "--speed"},
+          std::pair{o.dds_config.has_value(), "--dds-config"}}) {
+      if (given) return usage_error(std::string(flag) + " applies only with --publish");
+    }
+  }
   return std::nullopt;
+}
+
+// --publish: the frames over DDS at real pace (or `speed` times faster).
+int publish(sg::sim::Player& player, const Options& options) {
+  sg::tools::install_stop_handlers();
+  sg::tools::PosePublisherOptions popt;
+  popt.tool = "sg-sim";
+  popt.cell = options.cell.value_or(sg::dds::kDefaultCell);
+  popt.speed = options.speed.value_or(1.0);
+  popt.dds_config = options.dds_config;
+  sg::Expected<sg::tools::PosePublisher> publisher = sg::tools::PosePublisher::create(popt);
+  if (!publisher) {
+    std::cerr << "sg-sim: " << publisher.error().message << '\n';
+    return options.dds_config ? kExitBadInput : kExitOutput;
+  }
+  publisher->wait_for_readers();
+
+  sg::io::LogFrame frame;
+  bool stopped = false;
+  while (!player.done()) {
+    player.next_frame(frame);
+    const sg::tools::PosePublisher::Sent sent = publisher->publish(frame);
+    if (sent == sg::tools::PosePublisher::Sent::kStopped) {
+      stopped = true;
+      break;
+    }
+    if (sent == sg::tools::PosePublisher::Sent::kFailed) {
+      std::cerr << "sg-sim: " << publisher->error() << '\n';
+      return kExitOutput;
+    }
+  }
+  publisher->finish();
+
+  for (const std::string& note : player.notes()) std::cerr << "sg-sim: note: " << note << '\n';
+  const sg::sim::Scenario& sc = player.scenario();
+  std::cerr << "sg-sim: " << sc.name << ": published " << publisher->frames_sent() << " of " << player.frame_count()
+            << " frames, 0 to " << player.end_time() << " s at " << sc.rate_hz << " Hz, speed " << popt.speed
+            << ", in " << std::fixed << std::setprecision(3) << publisher->elapsed_s() << " s (latest frame "
+            << publisher->worst_lateness_s() * 1000 << " ms after its time) on " << sg::dds::kPosesTopic
+            << " as cell " << popt.cell << ", " << publisher->matched_readers() << " subscribers (first matched after "
+            << publisher->discovery_s() * 1000 << " ms)" << (stopped ? " (stopped by signal)" : "") << '\n';
+  return kExitOk;
 }
 
 }  // namespace
@@ -196,8 +289,9 @@ int main(int argc, char** argv) {
     for (const sg::sim::StepTime& st : player->timeline()) {
       if (!st.label.empty()) std::cout << st.start << ' ' << st.end << ' ' << st.label << '\n';
     }
-    if (options.out.empty()) return kExitOk;
+    if (options.out.empty() && !options.publish) return kExitOk;
   }
+  if (options.publish) return publish(*player, options);
 
   const bool to_stdout = options.out == "-";
   std::ofstream file;

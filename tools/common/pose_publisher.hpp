@@ -38,12 +38,12 @@ std::string check_cell_name(std::string_view cell);
 std::string check_dds_config(const std::filesystem::path& file);
 
 struct PosePublisherOptions {
-  std::string tool;                                // "sg-sim", "sg replay": prefixes every message
-  std::string cell = dds::kDefaultCell;            // the key of every sample
-  double speed = 1.0;                              // > 0: the stream runs this many times faster
-  std::optional<std::filesystem::path> dds_config; // nullopt: CYCLONEDDS_URI or Cyclone's defaults
-  std::chrono::milliseconds reader_wait{10000};    // the longest wait for a first matched reader
-  std::chrono::milliseconds ack_wait{2000};        // the longest wait for acknowledgements at the end
+  std::string tool;                                 // "sg-sim", "sg replay": prefixes every message
+  std::string cell = dds::kDefaultCell;             // the key of every sample
+  double speed = 1.0;                               // > 0: the stream runs this many times faster
+  std::optional<std::filesystem::path> dds_config;  // nullopt: CYCLONEDDS_URI or Cyclone's defaults
+  std::chrono::milliseconds reader_wait{10000};     // the longest wait for a first matched reader
+  std::chrono::milliseconds ack_wait{2000};         // the longest wait for acknowledgements at the end
 };
 
 // One writer of rt/sg/poses (reliable, volatile) and the clock that paces it.
@@ -69,11 +69,13 @@ class PosePublisher {
   ~PosePublisher();
 
   // Waits up to options.reader_wait for a matched reader, saying on stderr
-  // that it waits, so that a just-started subscriber does not miss the first
-  // frames; then lets discovery settle (until no new reader matched for
-  // 150 ms, at most 1 s), so that every subscriber already running is
-  // matched, not only the first one found. Returns the number of matched
-  // readers (0: none came; a warning was printed and the caller goes on).
+  // that it waits (once 250 ms passed without one: finding a subscriber
+  // that already runs takes less), so that a just-started subscriber does
+  // not miss the first frames; then lets discovery settle (until no new
+  // reader matched for 150 ms, at most 1 s), so that every subscriber
+  // already running is matched, not only the first one found. Returns the
+  // number of matched readers (0: none came; a warning was printed and the
+  // caller goes on).
   std::uint32_t wait_for_readers();
 
   enum class Sent { kSent, kStopped, kFailed };
@@ -93,6 +95,8 @@ class PosePublisher {
   // Wall-clock seconds from the first frame to the last.
   [[nodiscard]] double elapsed_s() const noexcept;
   [[nodiscard]] std::uint32_t matched_readers() const noexcept;
+  // How long wait_for_readers() waited for the first match, seconds.
+  [[nodiscard]] double discovery_s() const noexcept;
   [[nodiscard]] const std::string& error() const noexcept;
 
  private:

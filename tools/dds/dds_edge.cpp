@@ -155,8 +155,8 @@ Waiter::~Waiter() {
   if (waitset_ > 0) dds_delete(waitset_);
 }
 
-void Waiter::wait(std::chrono::milliseconds timeout) const {
-  dds_waitset_wait(waitset_, nullptr, 0, DDS_MSECS(timeout.count()));
+void Waiter::wait(std::chrono::microseconds timeout) const {
+  dds_waitset_wait(waitset_, nullptr, 0, DDS_USECS(timeout.count()));
   dds_set_guardcondition(guard_, false);
 }
 

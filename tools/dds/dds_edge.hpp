@@ -78,7 +78,7 @@ class Waiter {
   ~Waiter();
   Waiter(const Waiter&) = delete;
   Waiter& operator=(const Waiter&) = delete;
-  void wait(std::chrono::milliseconds timeout) const;
+  void wait(std::chrono::microseconds timeout) const;
   // Wakes wait() from any thread or a signal-free context.
   void wake() const;
 

@@ -7,7 +7,11 @@
 #include <chrono>
 #include <csignal>
 #include <iostream>
+#include <limits>
+#include <algorithm>
 #include <map>
+#include <set>
+#include <tuple>
 
 #include "cli.hpp"
 #include "dds_edge.hpp"
@@ -20,7 +24,8 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
-constexpr const char* kUsage = R"(usage: sg echo [--cell NAME] [--format text|json] [--timeout S] [--dds-config FILE.xml]
+constexpr const char* kUsage = R"(usage: sg echo [--cell NAME] [--format text|json] [--at T1,T2,...] [--timeout S]
+               [--dds-config FILE.xml]
 
 Prints the live scene graph of a cell as sgd publishes it: first the current
 graph (text: a 't=...' line and one '(s, rel, o)' line per triplet; json:
@@ -31,6 +36,11 @@ Times are the pose source's.
 
   --cell NAME         the cell; default: thesis_cell
   --format text|json  default: text
+  --at T1,T2,...      instead of the changes, print the whole graph as it stood
+                      at each of these times of the pose source (as sg eval
+                      --at does), each once the stream has passed it; exit
+                      when all are printed (or at the timeout, with the last
+                      graph for the times not reached)
   --timeout S         exit when nothing arrived for S seconds (default: run
                       until SIGINT or SIGTERM)
   --dds-config XML    a Cyclone DDS config; default: CYCLONEDDS_URI or Cyclone's own
@@ -49,6 +59,40 @@ struct Snapshot {
   std::vector<io::NamedTriplet> triplets;
 };
 
+// The graph as echo follows it, printed in a stable order: subjects in the
+// order they were first seen, their attributes before their relations.
+class LiveGraph {
+ public:
+  void reset(const std::vector<io::NamedTriplet>& all) {
+    facts_.clear();
+    apply(all, {});
+  }
+  void apply(const std::vector<io::NamedTriplet>& added, const std::vector<io::NamedTriplet>& removed) {
+    for (const auto& t : removed) facts_.erase(t);
+    for (const auto& t : added) {
+      rank_of(t.subject);
+      rank_of(t.relation);
+      rank_of(t.object);
+      facts_.insert(t);
+    }
+  }
+  [[nodiscard]] std::vector<io::NamedTriplet> sorted() {
+    std::vector<io::NamedTriplet> out(facts_.begin(), facts_.end());
+    std::sort(out.begin(), out.end(), [&](const io::NamedTriplet& a, const io::NamedTriplet& b) {
+      const auto key = [&](const io::NamedTriplet& t) {
+        return std::tuple(rank_of(t.subject), t.subject != t.object, rank_of(t.relation), rank_of(t.object));
+      };
+      return key(a) < key(b);
+    });
+    return out;
+  }
+
+ private:
+  std::size_t rank_of(const std::string& name) { return ranks_.emplace(name, ranks_.size()).first->second; }
+  std::set<io::NamedTriplet> facts_;
+  std::map<std::string, std::size_t> ranks_;
+};
+
 int usage_error(const std::string& m) {
   std::cerr << "sg echo: " << m << "\n(run 'sg echo --help' for the options)\n";
   return cli::kExitBadInput;
@@ -61,6 +105,8 @@ int echo_main(int argc, char** argv) {
   io::Format format = io::Format::kText;
   std::optional<double> timeout;
   std::optional<std::filesystem::path> dds_config;
+  std::vector<double> at;
+  bool has_at = false;
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -79,9 +125,15 @@ int echo_main(int argc, char** argv) {
       if (!timeout || *timeout <= 0) return usage_error("--timeout needs a positive number of seconds");
     } else if (a == "--dds-config") {
       dds_config = v;
+    } else if (a == "--at") {
+      const auto list = cli::parse_number_list(v);
+      if (!list) return usage_error("--at needs comma-separated times in seconds, e.g. --at 1,11.5");
+      at = *list;
+      std::sort(at.begin(), at.end());
+      has_at = true;
     } else {
       return usage_error("unknown option '" + std::string(a) + "'" +
-                         did_you_mean(a, {"--cell", "--format", "--timeout", "--dds-config", "--help"}));
+                         did_you_mean(a, {"--cell", "--format", "--at", "--timeout", "--dds-config", "--help"}));
     }
   }
 
@@ -109,8 +161,23 @@ int echo_main(int argc, char** argv) {
   auto last_activity = std::chrono::steady_clock::now();
   std::optional<std::chrono::steady_clock::time_point> gap_since;
 
+  LiveGraph graph;
+  std::size_t next_at = 0;
+  // With --at: the graph at every requested time the stream has now passed.
+  auto print_until = [&](double stamp) {
+    for (; next_at < at.size() && at[next_at] < stamp; ++next_at) {
+      io::write_graph(std::cout, format, at[next_at], graph.sorted());
+    }
+    std::cout.flush();
+  };
+
   auto print_snapshot = [&](const Snapshot& s) {
-    io::write_graph(std::cout, format, s.stamp, s.triplets, s.cycle);
+    if (has_at) {
+      if (started) print_until(s.stamp);
+      graph.reset(s.triplets);
+    } else {
+      io::write_graph(std::cout, format, s.stamp, s.triplets, s.cycle);
+    }
     std::cout.flush();
     printed_up_to = s.event_number;
     started = true;
@@ -142,8 +209,13 @@ int echo_main(int argc, char** argv) {
     while (!pending.empty() && pending.begin()->first <= printed_up_to) pending.erase(pending.begin());
     while (!pending.empty() && pending.begin()->first == printed_up_to + 1) {
       const Event& e = pending.begin()->second;
-      io::write_changes(std::cout, format, e.stamp, e.cycle, e.added, e.removed);
-      std::cout.flush();
+      if (has_at) {
+        print_until(e.stamp);
+        graph.apply(e.added, e.removed);
+      } else {
+        io::write_changes(std::cout, format, e.stamp, e.cycle, e.added, e.removed);
+        std::cout.flush();
+      }
       ++printed_up_to;
       pending.erase(pending.begin());
       last_activity = std::chrono::steady_clock::now();
@@ -162,11 +234,13 @@ int echo_main(int argc, char** argv) {
         gap_since.reset();
       }
     }
+    if (has_at && started && next_at == at.size()) break;  // every requested time printed
     if (timeout &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - last_activity).count() > *timeout) {
       break;
     }
   }
+  if (has_at) print_until(std::numeric_limits<double>::infinity());
   return cli::kExitOk;
 }
 

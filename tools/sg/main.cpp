@@ -10,6 +10,9 @@
 namespace sg::tools {
 int eval_main(int argc, char** argv);
 int echo_main(int argc, char** argv);
+int dot_main(int argc, char** argv);
+int record_main(int argc, char** argv);
+int replay_main(int argc, char** argv);
 }
 
 namespace {
@@ -19,6 +22,9 @@ constexpr const char* kUsage = R"(usage: sg <command> [options]
 Commands:
   eval    evaluate a pose log offline, deterministically, with the engine of the service
   echo    print the live scene graph of a cell (from sgd, over DDS)
+  dot     render the live scene graph with Graphviz, again on every change
+  record  write the live pose stream of a cell as a pose log
+  replay  publish a pose log as a live pose stream
 
 Run 'sg <command> --help' for the options of one command.
 )";
@@ -37,6 +43,9 @@ int main(int argc, char** argv) {
   }
   if (command == "eval") return sg::tools::eval_main(argc - 1, argv + 1);
   if (command == "echo") return sg::tools::echo_main(argc - 1, argv + 1);
+  if (command == "dot") return sg::tools::dot_main(argc - 1, argv + 1);
+  if (command == "record") return sg::tools::record_main(argc - 1, argv + 1);
+  if (command == "replay") return sg::tools::replay_main(argc - 1, argv + 1);
   std::cerr << "sg: unknown command '" << command << "'\n" << kUsage;
   return sg::cli::kExitBadInput;
 }

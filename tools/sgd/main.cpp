@@ -208,9 +208,13 @@ int main(int argc, char** argv) {
   };
 
   publish_snapshot();  // the empty graph, event 0: late joiners see sgd is up
+  // The I/O thread wakes on poses, and at least twice a cycle to drain the
+  // change queue: the cycle thread makes no system call to wake it.
+  const auto drain_every = std::chrono::microseconds(std::clamp<long>(
+      static_cast<long>(model->config().period_s * 1e6 / 2), 200, 5000));
   auto next_status = started;
   while (g_stop == 0) {
-    waiter.wait(std::chrono::milliseconds(5));
+    waiter.wait(drain_every);
 
     sg::dds::take_each<sg_msgs_msg_dds__PoseArray_>(*poses, [&](const sg_msgs_msg_dds__PoseArray_& msg) {
       if (opt.cell != msg.cell) {  // another cell's
