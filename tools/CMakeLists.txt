@@ -29,3 +29,4 @@ target_link_libraries(sg PRIVATE sg_dds sg_io sg::core sg_warnings)
 # sgd: the service. The cycle thread (cycle_loop) and the I/O thread (main).
 add_executable(sgd sgd/main.cpp sgd/cycle_loop.cpp)
 target_link_libraries(sgd PRIVATE sg_dds sg_io sg::core sg_warnings Threads::Threads)
+add_subdirectory(alloc_probe)

@@ -17,3 +17,15 @@ target_compile_definitions(sg_unit_tests PRIVATE
   SG_TEST_PLUGIN_DIR="${SG_TEST_PLUGIN_DIR}")
 add_dependencies(sg_unit_tests sg_plugins sg_test_plugins)
 gtest_discover_tests(sg_unit_tests)
+
+# The allocation-free proof runs in its own executable: the probe replaces the
+# allocator of the executable it is linked into.
+add_executable(sg_alloc_tests test_allocation_free.cpp)
+target_include_directories(sg_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_link_libraries(sg_alloc_tests PRIVATE sg_alloc_probe sg_sim sg_io sg::core sg_warnings GTest::gtest_main
+                      Eigen3::Eigen Threads::Threads)
+target_compile_definitions(sg_alloc_tests PRIVATE
+  SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+  SG_PLUGIN_DIR_FOR_TESTS="${SG_PLUGIN_OUTPUT_DIR}")
+add_dependencies(sg_alloc_tests sg_plugins)
+gtest_discover_tests(sg_alloc_tests PROPERTIES TIMEOUT 300)

@@ -297,15 +297,20 @@ TEST(Engine, RandomRestackingAgreesWithAFreshEvaluation) {
     return f;
   };
   Cell sut;
+  Cell naive;  // the thesis's algorithm taken literally: must agree
+  naive.state().set_mode(EvaluationMode::kNaive);
   for (int move = 0; move < 200; ++move) {
     std::size_t from = rng() % stacks.size(), to = rng() % stacks.size();
     if (stacks[from].empty() || from == to) continue;
     stacks[to].push_back(stacks[from].back());
     stacks[from].pop_back();
-    sut.step(frame());
+    const StepResult incremental = sut.step(frame());
+    const StepResult literal = naive.step(frame());
+    EXPECT_GT(literal.stats.evaluations, incremental.stats.evaluations);
     Cell fresh;
     fresh.step(frame());
     ASSERT_EQ(sut.graph(), fresh.graph()) << "after move " << move;
+    ASSERT_EQ(naive.graph(), fresh.graph()) << "naive, after move " << move;
     for (const auto& [a, b] : {std::pair{"stacked", "blocked"}, std::pair{"graspable", "blocked"}}) {
       for (int c = 0; c < kCubes; ++c) {
         const std::string id = "cube_" + std::to_string(c) + " ";

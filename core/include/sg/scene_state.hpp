@@ -35,6 +35,12 @@ struct ObjectSlot {
   std::uint64_t dirty_cycle = 0;             // last cycle its derived attributes were due
 };
 
+// How step() decides what to evaluate. kIncremental is the product (SPEC §4).
+// kNaive is the thesis's algorithm taken literally, for benchmarks: every
+// object counts as changed every cycle, and every admissible pair is
+// evaluated, with no broadphase.
+enum class EvaluationMode { kIncremental, kNaive };
+
 class SceneState {
  public:
   // Allocates everything: object slots, geometry, broadphase, pool, scratch.
@@ -56,6 +62,9 @@ class SceneState {
   [[nodiscard]] std::optional<ObjectIndex> find_object(std::string_view id) const noexcept;
   [[nodiscard]] const TripletPool& triplets() const noexcept { return pool_; }
 
+  void set_mode(EvaluationMode mode) noexcept { mode_ = mode; }
+  [[nodiscard]] EvaluationMode mode() const noexcept { return mode_; }
+
   // The whole graph in the stable order of SPEC §6: objects in order of
   // first appearance; each object's attributes (in relation order), then its
   // relations (by relation, then object). NOT real-time (appends to `out`).
@@ -68,6 +77,7 @@ class SceneState {
   std::uint64_t id_bucket(std::string_view id) const noexcept;
 
   const CellModel* model_;
+  EvaluationMode mode_ = EvaluationMode::kIncremental;
   std::uint64_t cycle_ = 0;
   std::uint32_t object_count_ = 0;
   std::vector<ObjectSlot> objects_;

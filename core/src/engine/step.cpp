@@ -67,6 +67,7 @@ struct StepEngine {
   // --- bookkeeping ----------------------------------------------------------
 
   [[nodiscard]] bool changed(ObjectIndex x) const noexcept { return s.objects_[x.value()].changed_cycle == cycle; }
+  [[nodiscard]] bool naive() const noexcept { return s.mode_ == EvaluationMode::kNaive; }
 
   void mark_dirty(ObjectIndex x) noexcept {
     ObjectSlot& o = s.objects_[x.value()];
@@ -182,8 +183,8 @@ struct StepEngine {
       const auto& q = sample.orientation;
       const Eigen::Quaterniond q_new = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized();
       const Eigen::Vector3d p_new(sample.position[0], sample.position[1], sample.position[2]);
-      bool is_changed = appeared;
-      if (!appeared) {
+      bool is_changed = appeared || naive();
+      if (!is_changed) {
         const Eigen::Vector3d p_old(o.view.position[0], o.view.position[1], o.view.position[2]);
         const Eigen::Quaterniond q_old(o.orientation[3], o.orientation[0], o.orientation[1], o.orientation[2]);
         // The angle of R_old^T R_new, from the relative quaternion.
@@ -207,6 +208,17 @@ struct StepEngine {
       mark_dirty(*index);
       s.geometry_->place(*index, o.type, o.view);
     }
+    if (naive()) {
+      // No change detection: every object is evaluated again, moved or not.
+      for (std::uint32_t i = 0; i < s.object_count_; ++i) {
+        ObjectSlot& o = s.objects_[i];
+        if (o.changed_cycle == cycle) continue;
+        o.changed_cycle = cycle;
+        s.changed_.push_back(ObjectIndex(i));
+        mark_dirty(ObjectIndex(i));
+        s.geometry_->place(ObjectIndex(i), o.type, o.view);
+      }
+    }
     s.geometry_->commit();
     result.stats.changed_objects = static_cast<std::uint32_t>(s.changed_.size());
   }
@@ -217,7 +229,7 @@ struct StepEngine {
     if (s.pool_.stamp(t) == cycle) return;  // both members changed: checked once
     s.pool_.set_stamp(t, cycle);
     const ObjectIndex a = s.pool_.subject(t), b = s.pool_.object(t);
-    if (!s.geometry_->near(a, b) || evaluate(s.pool_.relation(t), SG_MODE_DESTROY, a, &b) == SG_DOES_NOT_HOLD) {
+    if ((!naive() && !s.geometry_->near(a, b)) || evaluate(s.pool_.relation(t), SG_MODE_DESTROY, a, &b) == SG_DOES_NOT_HOLD) {
       remove(t);
     }
   }
@@ -264,6 +276,16 @@ struct StepEngine {
   }
 
   void create_relations() noexcept {
+    if (naive()) {  // every pair, no broadphase
+      for (std::uint32_t i = 0; i < s.object_count_; ++i) {
+        for (std::uint32_t j = i + 1; j < s.object_count_; ++j) {
+          ++result.stats.candidate_pairs;
+          create_pair(ObjectIndex(i), ObjectIndex(j));
+          create_pair(ObjectIndex(j), ObjectIndex(i));
+        }
+      }
+      return;
+    }
     for (const ObjectIndex x : s.changed_) {
       const std::uint32_t n =
           s.geometry_->near_objects(x, s.near_.data(), static_cast<std::uint32_t>(s.near_.size()));

@@ -9,7 +9,7 @@
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision_object.h>
-#include <fcl/narrowphase/distance.h>
+#include <fcl/narrowphase/detail/gjk_solver_indep.h>
 #include <vector>
 
 #include "geometry/faces.hpp"
@@ -154,14 +154,49 @@ std::uint32_t GeometryWorld::near_objects(ObjectIndex a, ObjectIndex* out, std::
   return q.n;
 }
 
+namespace {
+
+// fcl::distance() allocates on every call in FCL 0.7 (its libccd path builds
+// each shape with new); FCL's own GJK solver works on the stack. So distances
+// go straight to GJKSolver_indep, with the shapes' static types.
+template <typename A, typename B>
+double gjk_distance(const A& a, const fcl::Transform3d& ta, const B& b, const fcl::Transform3d& tb) noexcept {
+  const fcl::detail::GJKSolver_indep<double> solver;
+  double d = 0;
+  if (!solver.shapeDistance(a, ta, b, tb, &d, nullptr, nullptr)) return 0;  // overlapping
+  return std::isfinite(d) ? std::max(0.0, d) : 0.0;
+}
+
+template <typename A>
+double gjk_distance(const A& a, const fcl::Transform3d& ta, const fcl::CollisionGeometryd& b,
+                    const fcl::Transform3d& tb) noexcept {
+  switch (b.getNodeType()) {
+    case fcl::GEOM_BOX: return gjk_distance(a, ta, static_cast<const fcl::Boxd&>(b), tb);
+    case fcl::GEOM_CYLINDER: return gjk_distance(a, ta, static_cast<const fcl::Cylinderd&>(b), tb);
+    case fcl::GEOM_CONE: return gjk_distance(a, ta, static_cast<const fcl::Coned&>(b), tb);
+    default: return gjk_distance(a, ta, static_cast<const fcl::Sphered&>(b), tb);
+  }
+}
+
+double gjk_distance(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) noexcept {
+  const fcl::CollisionGeometryd& ga = *a.collisionGeometry();
+  const fcl::CollisionGeometryd& gb = *b.collisionGeometry();
+  const fcl::Transform3d& ta = a.getTransform();
+  const fcl::Transform3d& tb = b.getTransform();
+  switch (ga.getNodeType()) {
+    case fcl::GEOM_BOX: return gjk_distance(static_cast<const fcl::Boxd&>(ga), ta, gb, tb);
+    case fcl::GEOM_CYLINDER: return gjk_distance(static_cast<const fcl::Cylinderd&>(ga), ta, gb, tb);
+    case fcl::GEOM_CONE: return gjk_distance(static_cast<const fcl::Coned&>(ga), ta, gb, tb);
+    default: return gjk_distance(static_cast<const fcl::Sphered&>(ga), ta, gb, tb);
+  }
+}
+
+}  // namespace
+
 std::int32_t GeometryWorld::surface_distance(ObjectIndex a, ObjectIndex b, double* out) const noexcept {
   const Impl& w = *impl_;
   if (!w.placed[a.value()] || !w.placed[b.value()]) return SG_ERR_STATE;
-  fcl::DistanceRequestd request;
-  fcl::DistanceResultd result;
-  const double d = fcl::distance(w.proxies[a.value()].get(), w.proxies[b.value()].get(), request, result);
-  // FCL answers a negative distance for overlapping shapes.
-  *out = std::isfinite(d) ? std::max(0.0, d) : 0.0;
+  *out = gjk_distance(*w.proxies[a.value()], *w.proxies[b.value()]);
   return SG_OK;
 }
 
