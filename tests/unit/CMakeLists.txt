@@ -1,6 +1,7 @@
 add_executable(sg_unit_tests
   test_triplet_pool.cpp
   test_pose_mailbox.cpp
+  test_realtime.cpp
   test_geometry.cpp
   test_engine.cpp
   test_pose_log.cpp

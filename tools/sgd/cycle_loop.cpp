@@ -3,6 +3,7 @@
 #include <time.h>
 
 #include <cmath>
+#include <future>
 
 namespace sg::service {
 namespace {
@@ -33,9 +34,19 @@ CycleLoop::CycleLoop(const CellModel& model, SceneState& state, double period_s,
 
 CycleLoop::~CycleLoop() { stop(); }
 
-void CycleLoop::start() {
+Expected<rt::RealtimeReport> CycleLoop::start(const rt::RealtimeRequest& request) {
   stop_.store(false);
-  thread_ = std::thread([this] { run(); });
+  std::promise<Expected<rt::RealtimeReport>> obtained;
+  std::future<Expected<rt::RealtimeReport>> result = obtained.get_future();
+  thread_ = std::thread([this, request, &obtained] {
+    Expected<rt::RealtimeReport> report = rt::apply_realtime(request);  // start-up, on this thread
+    const bool ok = report.has_value();
+    obtained.set_value(std::move(report));
+    if (ok) run();
+  });
+  Expected<rt::RealtimeReport> report = result.get();
+  if (!report) thread_.join();
+  return report;
 }
 
 void CycleLoop::stop() {

@@ -10,6 +10,7 @@
 
 #include "sg/cell_model.hpp"
 #include "sg/rt/pose_mailbox.hpp"
+#include "sg/rt/realtime.hpp"
 #include "sg/scene_state.hpp"
 #include "sg/step.hpp"
 
@@ -44,7 +45,9 @@ class CycleLoop {
   CycleLoop(const CycleLoop&) = delete;
   CycleLoop& operator=(const CycleLoop&) = delete;
 
-  void start();
+  // Starts the cycle thread, which first applies `rt` to itself. Returns what
+  // it obtained, or the error of a `require` policy (the thread then ends).
+  Expected<rt::RealtimeReport> start(const rt::RealtimeRequest& rt);
   void stop();  // returns when the thread has ended
 
   rt::PoseMailbox& mailbox() noexcept { return mailbox_; }

@@ -130,11 +130,21 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
+  const sg::RealtimeConfig& rt_config = model->config().realtime;
+  const sg::rt::RealtimeRequest rt_request{*sg::rt::parse_policy(rt_config.policy), rt_config.priority, rt_config.cpu,
+                                           rt_config.lock_memory};
   const auto started = std::chrono::steady_clock::now();
-  loop.start();
+  const sg::Expected<sg::rt::RealtimeReport> rt_report = loop.start(rt_request);
+  if (!rt_report) {
+    std::cerr << "sgd: " << rt_report.error().message << " ([realtime] policy = \"require\" refuses to start)\n";
+    return sg::cli::kExitFailure;
+  }
+  const std::string realtime = rt_config.policy == "off" ? "off" : rt_report->summary();
+  if (!rt_report->failures.empty()) std::cerr << "sgd: warning: real-time set-up: " << realtime << '\n';
   std::cerr << "sgd: cell '" << opt.cell << "', " << model->config().period_s * 1000 << " ms cycle, "
             << model->plugins().size() << " plugins, capacity " << model->config().max_objects << " objects / "
-            << model->config().max_triplets << " triplets; listening on " << sg::dds::kPosesTopic << '\n';
+            << model->config().max_triplets << " triplets; cycle thread: " << realtime << "; listening on "
+            << sg::dds::kPosesTopic << '\n';
 
   const sg::dds::Waiter waiter(*participant, {*poses});
   RateLimitedLog bad_input;
@@ -203,7 +213,7 @@ int main(int argc, char** argv) {
     msg.stale_objects._length = msg.stale_objects._maximum = static_cast<uint32_t>(stale.size());
     msg.stale_objects._buffer = reinterpret_cast<char(*)[64]>(stale.data());
     msg.stale_objects._release = false;
-    sg::dds::copy_string(msg.realtime, "cycle thread: default scheduling (real-time set-up not configured)");
+    sg::dds::copy_string(msg.realtime, realtime);
     dds_write(*status_writer, &msg);
   };
 

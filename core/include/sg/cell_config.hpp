@@ -67,6 +67,14 @@ struct ExclusiveGroup {
   SourcePos pos;
 };
 
+// [realtime]: what sgd (and sg-perf) ask for their cycle thread.
+struct RealtimeConfig {
+  std::string policy = "off";  // off | try | require
+  int priority = 80;           // SCHED_FIFO, 1..99
+  int cpu = -1;                // pin to this CPU; -1: leave it
+  bool lock_memory = true;     // mlockall
+};
+
 struct CellConfig {
   std::filesystem::path source;        // the file it came from
   std::string name = "cell";
@@ -76,6 +84,7 @@ struct CellConfig {
   double change_angle_rad = 0.0087266; // change detection (thesis: theta-bar), 0.5 deg
   std::uint32_t max_objects = 256;
   std::uint32_t max_triplets = 4096;
+  RealtimeConfig realtime;
   std::vector<TypeConfig> types;
   std::vector<std::filesystem::path> plugin_dirs;  // absolute, from [plugins].search_path
   std::vector<PluginConfig> plugins;

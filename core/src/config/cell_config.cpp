@@ -177,6 +177,24 @@ void read_capacity(const Reader& r, const toml::table& t, CellConfig& c) {
   if (const auto* n = t.get("triplets")) c.max_triplets = r.count(*n, "capacity.triplets", 1, 100'000'000);
 }
 
+void read_realtime(const Reader& r, const toml::table& t, CellConfig& c) {
+  r.check_keys(t, "realtime.", {"policy", "priority", "cpu", "lock_memory"});
+  if (const auto* n = t.get("policy")) {
+    c.realtime.policy = r.string(*n, "realtime.policy");
+    if (c.realtime.policy != "off" && c.realtime.policy != "try" && c.realtime.policy != "require") {
+      r.fail(*n, "realtime.policy", "expected \"off\", \"try\" or \"require\", got \"" + c.realtime.policy + "\"" +
+                                        did_you_mean(c.realtime.policy, {"off", "try", "require"}));
+    }
+  }
+  if (const auto* n = t.get("priority")) c.realtime.priority = static_cast<int>(r.count(*n, "realtime.priority", 1, 99));
+  if (const auto* n = t.get("cpu")) c.realtime.cpu = static_cast<int>(r.count(*n, "realtime.cpu", 0, 1023));
+  if (const auto* n = t.get("lock_memory")) {
+    const auto* b = n->as_boolean();
+    if (b == nullptr) r.fail(*n, "realtime.lock_memory", "expected true or false");
+    c.realtime.lock_memory = b->get();
+  }
+}
+
 TypeConfig read_type(const Reader& r, const std::string& name, const toml::node& node) {
   const std::string where = "types." + name;
   const toml::table& t = r.table(node, where);
@@ -310,12 +328,13 @@ void read_tables(const Reader& r, const toml::table& t, CellConfig& c) {
 CellConfig read_config(const Reader& r, const toml::table& root) {
   CellConfig c;
   c.source = r.source();
-  r.check_keys(root, "", {"cell", "change_detection", "capacity", "types", "plugins", "plugin", "tables"});
+  r.check_keys(root, "", {"cell", "change_detection", "capacity", "realtime", "types", "plugins", "plugin", "tables"});
   if (const auto* n = root.get("cell")) read_cell(r, r.table(*n, "cell"), c);
   if (const auto* n = root.get("change_detection")) {
     read_change_detection(r, r.table(*n, "change_detection"), c);
   }
   if (const auto* n = root.get("capacity")) read_capacity(r, r.table(*n, "capacity"), c);
+  if (const auto* n = root.get("realtime")) read_realtime(r, r.table(*n, "realtime"), c);
 
   const toml::node* types = root.get("types");
   if (types == nullptr) throw ConfigError{r.source().string() + ": types: missing: at least one [types.NAME] table"};
