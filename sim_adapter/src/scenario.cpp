@@ -3,6 +3,8 @@
 
 #include "sg/sim/scenario.hpp"
 
+#include "sg/suggest.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -41,39 +43,10 @@ Eigen::Quaterniond quaternion_from_rpy_deg(double roll, double pitch, double yaw
   return q.normalized();
 }
 
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
-                        std::tolower(static_cast<unsigned char>(b[j - 1]));
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
 std::string_view nearest_word(std::string_view word, const std::vector<std::string_view>& candidates) {
-  std::string_view best;
-  std::size_t best_distance = std::string_view::npos;
+  const std::string nearest = nearest_name(word, candidates);
   for (const std::string_view c : candidates) {
-    const std::size_t d = edit_distance(word, c);
-    if (d < best_distance) {
-      best_distance = d;
-      best = c;
-    }
-  }
-  if (best.empty()) return {};
-  // A typo is a few edits away; a truncation ("rpy" for "rpy_deg") is a prefix.
-  const std::size_t allowed = word.size() <= 3 ? 1 : std::max<std::size_t>(2, word.size() / 3);
-  if (best_distance <= allowed) return best;
-  for (const std::string_view c : candidates) {
-    if (word.size() >= 2 && (c.starts_with(word) || word.starts_with(c)) && !c.empty()) return c;
+    if (c == nearest) return c;
   }
   return {};
 }

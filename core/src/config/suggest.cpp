@@ -45,6 +45,7 @@ std::string nearest_name(std::string_view word, std::span<const std::string_view
     // A truncated name ("on_top" for "on_top_of") is a plausible slip too.
     for (const std::string_view c : candidates) {
       if (c.size() > word.size() && c.substr(0, word.size()) == word) return std::string(c);
+      if (word.size() > c.size() && c.size() >= 3 && word.substr(0, c.size()) == c) return std::string(c);
     }
   }
   return std::string(best);
