@@ -103,8 +103,8 @@ TEST_P(SteadyState, TenThousandCyclesAllocateNothing) {
       << "relations in the final graph";
 }
 
-INSTANTIATE_TEST_SUITE_P(MemoryLockedOrNot, SteadyState, ::testing::Values(false, true),
-                         [](const auto& info) { return info.param ? std::string("Locked") : std::string("Unlocked"); });
+std::string lock_name(const ::testing::TestParamInfo<bool>& p) { return p.param ? "Locked" : "Unlocked"; }
+INSTANTIATE_TEST_SUITE_P(MemoryLockedOrNot, SteadyState, ::testing::Values(false, true), lock_name);
 
 }  // namespace
 }  // namespace sg::test
