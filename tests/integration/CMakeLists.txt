@@ -22,3 +22,14 @@ target_compile_definitions(sg_dds_tool_tests PRIVATE
   SG_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(sg_dds_tool_tests sg sg-sim)
 gtest_discover_tests(sg_dds_tool_tests PROPERTIES TIMEOUT 120)
+
+# sg-perf, the benchmark harness, as a smoke test: every field, zero
+# allocations, both modes agree on the graph. Never asserts a time.
+add_executable(sg_perf_tests
+  test_sg_perf.cpp
+)
+target_include_directories(sg_perf_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sg_perf_tests PRIVATE sg_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(sg_perf_tests PRIVATE SG_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(sg_perf_tests sg-perf)
+gtest_discover_tests(sg_perf_tests PROPERTIES TIMEOUT 300)
