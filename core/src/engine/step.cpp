@@ -148,28 +148,26 @@ struct StepEngine {
     const CellConfig& config = model.config();
     for (const PoseSample& sample : frame.samples) {
       SampleError error = validate_sample(sample);
-      std::optional<TypeId> type;
-      if (error == SampleError::kOk) {
-        type = model.find_type(sample.type);
-        if (!type) error = SampleError::kUnknownType;
-      }
       std::optional<ObjectIndex> index;
       bool appeared = false;
       if (error == SampleError::kOk) {
         index = s.find_object(sample.id);
-        if (!index) {
-          const ObjectIndex fresh = s.insert_object(sample.id, *type);
-          if (fresh.valid()) {
-            index = fresh;
-            appeared = true;
-            s.objects_[fresh.value()].first_cycle = cycle;
-          } else {
-            error = SampleError::kCapacityFull;
+        if (index) {
+          // A known object's type is checked against its own, not searched for.
+          const ObjectSlot& known = s.objects_[index->value()];
+          if (sample.type != std::string_view(known.view.type)) {
+            error = model.find_type(sample.type) ? SampleError::kTypeMismatch : SampleError::kUnknownType;
+          } else if (known.seen_cycle == cycle) {
+            error = SampleError::kDuplicateId;
           }
-        } else if (s.objects_[index->value()].type != *type) {
-          error = SampleError::kTypeMismatch;
-        } else if (s.objects_[index->value()].seen_cycle == cycle) {
-          error = SampleError::kDuplicateId;
+        } else if (const std::optional<TypeId> type = model.find_type(sample.type); !type) {
+          error = SampleError::kUnknownType;
+        } else if (const ObjectIndex fresh = s.insert_object(sample.id, *type); fresh.valid()) {
+          index = fresh;
+          appeared = true;
+          s.objects_[fresh.value()].first_cycle = cycle;
+        } else {
+          error = SampleError::kCapacityFull;
         }
       }
       if (error != SampleError::kOk) {
