@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <optional>
 #include <string_view>
@@ -23,6 +24,24 @@ std::string RealtimeReport::summary() const {
   for (const std::string& f : failures) s += "; " + f;
   return s;
 }
+
+namespace {
+
+// CAP_IPC_LOCK (bit 14) in the effective set, from /proc/self/status: root in
+// a container may lack it, so the uid says nothing.
+bool has_ipc_lock() {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (f == nullptr) return false;
+  char line[256];
+  unsigned long long caps = 0;
+  while (std::fgets(line, sizeof line, f) != nullptr) {
+    if (std::sscanf(line, "CapEff: %llx", &caps) == 1) break;
+  }
+  std::fclose(f);
+  return (caps >> 14) & 1u;
+}
+
+}  // namespace
 
 std::optional<Policy> parse_policy(std::string_view text) {
   if (text == "off") return Policy::kOff;
@@ -42,7 +61,7 @@ Expected<RealtimeReport> apply_realtime(const RealtimeRequest& request) {
     rlimit limit{};
     getrlimit(RLIMIT_MEMLOCK, &limit);
     int flags = MCL_CURRENT | MCL_FUTURE;
-    if (limit.rlim_cur != RLIM_INFINITY && geteuid() != 0) {
+    if (limit.rlim_cur != RLIM_INFINITY && !has_ipc_lock()) {
       flags = MCL_CURRENT;
       report.failures.push_back("MCL_FUTURE not used: RLIMIT_MEMLOCK is " + std::to_string(limit.rlim_cur / 1024) +
                                 " KiB and the process lacks CAP_IPC_LOCK (later allocations would fail)");
