@@ -10,7 +10,15 @@
       </Interfaces>
       <AllowMulticast>false</AllowMulticast>
     </General>
+    <Internal>
+      <!-- A stopping process waits at most this long for readers to
+           acknowledge what it wrote: sgd ends within a second. -->
+      <WriterLingerDuration>100 ms</WriterLingerDuration>
+    </Internal>
     <Discovery>
+      <!-- A killed process is declared gone after this, so writers stop
+           waiting for its readers and a restarted sgd takes over quickly. -->
+      <LeaseDuration>2 s</LeaseDuration>
       <ParticipantIndex>auto</ParticipantIndex>
       <MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>
       <Peers>

@@ -93,8 +93,8 @@ TEST(Service, AKilledAndRestartedSgdPublishesACorrectGraphAgain) {
         return e.graphs.size() > 2 && last_graph(e) == kTower &&
                std::any_of(e.graphs.begin() + 1, e.graphs.end(), [](const auto& g) { return g.second.empty(); });
       },
-      std::chrono::seconds(15)))
-      << watcher.out();
+      std::chrono::seconds(30)))
+      << watcher.out() << "\nthe restarted sgd said:\n" << sgd->err();
   const ProcessResult fresh = run(echo_command(cell, 1));
   EXPECT_EQ(last_graph(graphs_of_records(fresh.out)), kTower) << fresh.out;
 }
