@@ -26,4 +26,3 @@ target_include_directories(sg_core PUBLIC include PRIVATE src)
 target_link_libraries(sg_core
   PUBLIC sg_plugin_api
   PRIVATE sg_warnings fcl Eigen3::Eigen tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS} Threads::Threads)
-target_compile_definitions(sg_core PRIVATE SG_BUILD_PLUGIN_DIR="${SG_PLUGIN_OUTPUT_DIR}")

@@ -1,6 +1,7 @@
 # Shared by the tools: the pose-log format (SPEC §5), graph printing (SPEC §6)
 # and small command-line helpers.
 add_library(sg_io STATIC
+  common/cell_input.cpp
   common/cli.cpp
   common/pose_log.cpp
   common/graph_format.cpp

@@ -5,7 +5,6 @@
 // prints the whole graph again.
 
 #include <chrono>
-#include <csignal>
 #include <iostream>
 #include <limits>
 #include <algorithm>
@@ -16,13 +15,11 @@
 #include "cli.hpp"
 #include "dds_edge.hpp"
 #include "graph_format.hpp"
+#include "pose_publisher.hpp"
 #include "sg/suggest.hpp"
 
 namespace sg::tools {
 namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
 
 constexpr const char* kUsage = R"(usage: sg echo [--cell NAME] [--format text|json] [--at T1,T2,...] [--timeout S]
                [--dds-config FILE.xml]
@@ -116,6 +113,7 @@ int echo_main(int argc, char** argv) {
     if (i + 1 >= argc) return usage_error(std::string(a) + " needs a value");
     const std::string v = argv[++i];
     if (a == "--cell") {
+      if (const std::string why = check_cell_name(v); !why.empty()) return usage_error(why);
       cell = v;
     } else if (a == "--format") {
       if (v != "text" && v != "json") return usage_error("--format is text or json, not '" + v + "'");
@@ -124,6 +122,7 @@ int echo_main(int argc, char** argv) {
       timeout = cli::parse_number(v);
       if (!timeout || *timeout <= 0) return usage_error("--timeout needs a positive number of seconds");
     } else if (a == "--dds-config") {
+      if (const std::string why = check_dds_config(v); !why.empty()) return usage_error(why);
       dds_config = v;
     } else if (a == "--at") {
       const auto list = cli::parse_number_list(v);
@@ -148,10 +147,7 @@ int echo_main(int argc, char** argv) {
     std::cerr << "sg echo: " << (graph_reader ? event_reader.error() : graph_reader.error()).message << '\n';
     return cli::kExitFailure;
   }
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  install_stop_handlers();
 
   const dds::Waiter waiter(*participant, {*graph_reader, *event_reader});
   std::optional<Snapshot> latest;   // newest snapshot received
@@ -185,7 +181,7 @@ int echo_main(int argc, char** argv) {
     last_activity = std::chrono::steady_clock::now();
   };
 
-  while (g_stop == 0) {
+  while (!stop_requested()) {
     waiter.wait(std::chrono::milliseconds(50));
     dds::take_each<sg_msgs_msg_dds__SceneGraph_>(*graph_reader, [&](const sg_msgs_msg_dds__SceneGraph_& m) {
       if (cell != m.cell) return;

@@ -10,6 +10,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "cell_input.hpp"
 #include "cli.hpp"
 #include "graph_format.hpp"
 #include "pose_log.hpp"
@@ -115,23 +116,11 @@ int eval_main(int argc, char** argv) {
   }
 
   // What the cell refuses, found here so that it is reported with its line.
-  const std::uint32_t capacity = model->config().max_objects;
-  std::unordered_map<std::string, std::string> type_of;
-  std::vector<std::string_view> type_names;
-  for (const ObjectType& t : model->types()) type_names.emplace_back(t.name);
+  io::CellInputCheck cell_input(*model);
   for (io::LogFrame& f : *frames) {
     std::erase_if(f.objects, [&](const io::LogObject& o) {
-      std::string why;
-      if (!model->find_type(o.type)) {
-        why = "unknown type '" + o.type + "'" + did_you_mean(o.type, type_names);
-      } else if (const auto it = type_of.find(o.id); it != type_of.end() && it->second != o.type) {
-        why = "type '" + o.type + "', but it was '" + it->second + "' before";
-      } else if (it == type_of.end() && type_of.size() >= capacity) {
-        why = "more objects than the cell's capacity.objects (" + std::to_string(capacity) + ")";
-      } else {
-        type_of.emplace(o.id, o.type);
-        return false;
-      }
+      const std::string why = cell_input.refusal(o);
+      if (why.empty()) return false;
       issues.push_back({f.line, "object '" + o.id + "': " + why + "; object skipped"});
       return true;
     });

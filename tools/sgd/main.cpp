@@ -2,7 +2,6 @@
 // engine (cycle_loop.hpp); this file is the I/O thread: it owns every DDS
 // call — poses in, the graph, its events and the status out.
 
-#include <csignal>
 #include <cstring>
 #include <iostream>
 #include <map>
@@ -11,16 +10,15 @@
 #include <unordered_map>
 #include <vector>
 
+#include "cell_input.hpp"
 #include "cli.hpp"
 #include "cycle_loop.hpp"
 #include "dds_edge.hpp"
 #include "graph_format.hpp"
+#include "pose_publisher.hpp"
 #include "sg/suggest.hpp"
 
 namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
 
 constexpr const char* kUsage = R"(usage: sgd [--config CELL.toml] [--cell NAME] [--dds-config FILE.xml]
 
@@ -89,6 +87,7 @@ int main(int argc, char** argv) {
     } else if (a == "--cell") {
       opt.cell = v;
     } else if (a == "--dds-config") {
+      if (const std::string why = sg::tools::check_dds_config(v); !why.empty()) return usage_error(why);
       opt.dds_config = v;
     } else {
       return usage_error("unknown option '" + std::string(a) + "'" +
@@ -102,7 +101,7 @@ int main(int argc, char** argv) {
     return sg::cli::kExitBadInput;
   }
   if (opt.cell.empty()) opt.cell = model->config().name;
-  if (opt.cell.size() > sg::kMaxIdLength) return usage_error("--cell: a name of at most 63 bytes");
+  if (const std::string why = sg::tools::check_cell_name(opt.cell); !why.empty()) return usage_error(why);
 
   sg::Expected<sg::dds::Participant> participant = sg::dds::Participant::create(opt.dds_config);
   if (!participant) {
@@ -125,10 +124,7 @@ int main(int argc, char** argv) {
   const std::size_t change_capacity = std::size_t{model->config().max_triplets} * 4 + 1024;
   sg::service::CycleLoop loop(*model, state, model->config().period_s, change_capacity);
 
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  sg::tools::install_stop_handlers();
 
   const sg::RealtimeConfig& rt_config = model->config().realtime;
   const sg::rt::RealtimeRequest rt_request{*sg::rt::parse_policy(rt_config.policy), rt_config.priority, rt_config.cpu,
@@ -149,10 +145,8 @@ int main(int argc, char** argv) {
   const sg::dds::Waiter waiter(*participant, {*poses});
   RateLimitedLog bad_input;
   std::uint64_t frames_received = 0, frames_dropped = 0;
-  std::unordered_map<std::string, std::string> type_of;
+  sg::io::CellInputCheck cell_input(*model);
   std::map<std::string, std::chrono::steady_clock::time_point> last_seen;
-  std::vector<std::string_view> type_names;
-  for (const sg::ObjectType& t : model->types()) type_names.emplace_back(t.name);
 
   // The graph as the I/O thread mirrors it from the change queue.
   auto less = [](const sg::Triplet& a, const sg::Triplet& b) { return sg::stable_less(a, b); };
@@ -223,7 +217,7 @@ int main(int argc, char** argv) {
   const auto drain_every = std::chrono::microseconds(std::clamp<long>(
       static_cast<long>(model->config().period_s * 1e6 / 2), 200, 5000));
   auto next_status = started;
-  while (g_stop == 0) {
+  while (!sg::tools::stop_requested()) {
     waiter.wait(drain_every);
 
     sg::dds::take_each<sg_msgs_msg_dds__PoseArray_>(*poses, [&](const sg_msgs_msg_dds__PoseArray_& msg) {
@@ -236,25 +230,13 @@ int main(int argc, char** argv) {
       const auto now = std::chrono::steady_clock::now();
       for (std::size_t i = 0; i < frame.objects.size(); ++i) {
         const sg::io::LogObject& o = frame.objects[i];
-        const sg::PoseSample s{o.id, o.type, o.p, o.q, o.closed};
-        std::string why;
-        if (const sg::SampleError e = sg::validate_sample(s); e != sg::SampleError::kOk) {
-          why = sg::describe(e);
-        } else if (!model->find_type(o.type)) {
-          why = "unknown type '" + o.type + "'" + sg::did_you_mean(o.type, type_names);
-        } else if (const auto it = type_of.find(o.id); it != type_of.end() && it->second != o.type) {
-          why = "type '" + o.type + "', but it was '" + it->second + "' before";
-        } else if (it == type_of.end() && type_of.size() >= model->config().max_objects) {
-          why = "more objects than the cell's capacity.objects";
-        }
-        if (!why.empty()) {
+        if (const std::string why = cell_input.refusal(o); !why.empty()) {
           bad_input.report("frame " + std::to_string(msg.sequence_number) + ", object " + std::to_string(i) + " ('" +
                            o.id + "'): " + why + "; sample skipped");
           continue;
         }
-        type_of.emplace(o.id, o.type);
         last_seen[o.id] = now;
-        if (!loop.mailbox().put(s, frame.t)) {
+        if (!loop.mailbox().put(sg::PoseSample{o.id, o.type, o.p, o.q, o.closed}, frame.t)) {
           bad_input.report("object '" + o.id + "': more objects in one cycle than capacity.objects; skipped");
         }
       }

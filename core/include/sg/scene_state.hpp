@@ -28,8 +28,6 @@ struct ObjectSlot {
   TypeId type;
   sg_object_view view{};                     // the pose the graph was last evaluated at
   std::array<double, 4> orientation{0, 0, 0, 1};  // [x, y, z, w] of that pose
-  double last_seen_t = 0;                    // time of the newest sample
-  std::uint64_t first_cycle = 0;             // cycle it first appeared in
   std::uint64_t seen_cycle = 0;              // last cycle a sample came (duplicates)
   std::uint64_t changed_cycle = 0;           // last cycle it counted as changed
   std::uint64_t dirty_cycle = 0;             // last cycle its derived attributes were due

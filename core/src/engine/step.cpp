@@ -165,7 +165,6 @@ struct StepEngine {
         } else if (const ObjectIndex fresh = s.insert_object(sample.id, *type); fresh.valid()) {
           index = fresh;
           appeared = true;
-          s.objects_[fresh.value()].first_cycle = cycle;
         } else {
           error = SampleError::kCapacityFull;
         }
@@ -176,7 +175,6 @@ struct StepEngine {
       }
       ObjectSlot& o = s.objects_[index->value()];
       o.seen_cycle = cycle;
-      o.last_seen_t = frame.t;
 
       const auto& q = sample.orientation;
       const Eigen::Quaterniond q_new = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized();
