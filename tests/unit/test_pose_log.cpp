@@ -54,6 +54,44 @@ TEST(PoseLog, WriterAndReaderRoundTrip) {
   EXPECT_NEAR(back->objects[1].q[3], 0.7071067812, 1e-8);
 }
 
+// A recorder writes what it was sent, however large: no number may be cut
+// short and no line left unreadable (a fixed buffer once truncated these).
+TEST(PoseLog, WriterKeepsHugeNumbersWhole) {
+  LogFrame frame;
+  frame.t = 1e15;
+  frame.objects.push_back({"cube_1", "cube", {1e300, -1.7e308, 3.25}, {0, 0, 0.6, 0.8}, -1});
+  frame.objects.push_back({"cube_2", "cube", {0.5, 0.25, 0.125}, {0, 0, 0, 1}, 0});
+  const std::string line = format_frame_line(frame);
+  const auto back = parse(line);
+  ASSERT_TRUE(back) << line;
+  EXPECT_TRUE(issues.empty()) << issues.front().message;
+  ASSERT_EQ(back->objects.size(), 2u);
+  EXPECT_DOUBLE_EQ(back->t, 1e15);
+  EXPECT_DOUBLE_EQ(back->objects[0].p[0], 1e300);
+  EXPECT_DOUBLE_EQ(back->objects[0].p[1], -1.7e308);
+  EXPECT_DOUBLE_EQ(back->objects[0].q[3], 0.8);
+  EXPECT_DOUBLE_EQ(back->objects[1].p[2], 0.125);
+  EXPECT_EQ(back->objects[1].closed, 0);
+}
+
+// A recorder that was sent NaN or infinity writes them as the readers of
+// the format expect them, so that reading back skips that object only.
+TEST(PoseLog, WriterWritesNonFiniteNumbersSoOnlyTheirObjectIsSkipped) {
+  LogFrame frame;
+  frame.t = 2.0;
+  frame.objects.push_back({"cube_1", "cube", {std::nan(""), 0, 0}, {0, 0, 0, 1}, -1});
+  frame.objects.push_back({"cube_2", "cube", {0, -INFINITY, 0}, {0, 0, 0, 1}, -1});
+  frame.objects.push_back({"cube_3", "cube", {0.1, 0.2, 0.3}, {0, 0, 0, 1}, -1});
+  const std::string line = format_frame_line(frame);
+  EXPECT_NE(line.find("NaN"), std::string::npos) << line;
+  EXPECT_NE(line.find("-Infinity"), std::string::npos) << line;
+  const auto back = parse(line);
+  ASSERT_TRUE(back) << line;
+  ASSERT_EQ(back->objects.size(), 1u);
+  EXPECT_EQ(back->objects[0].id, "cube_3");
+  EXPECT_EQ(issues.size(), 2u);
+}
+
 TEST(PoseLog, MalformedAndTruncatedLinesAreSkippedWithTheirLine) {
   EXPECT_FALSE(parse(R"({"t": 1.0, "objects": [{"id": "cube_1", "type": "cube", "p": [0, 0)", 12));
   ASSERT_EQ(issues.size(), 1u);

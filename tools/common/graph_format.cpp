@@ -1,8 +1,9 @@
 #include "graph_format.hpp"
 
-#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <ostream>
+
+#include "number_text.hpp"
 
 namespace sg::io {
 
@@ -18,16 +19,10 @@ std::vector<NamedTriplet> named(const CellModel& model, const SceneState& state,
   return out;
 }
 
-std::string format_time_text(double t) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3f", t);
-  return buf;
-}
+std::string format_time_text(double t) { return fixed_text(t, 3); }
 
 std::string format_time_json(double t) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6f", t);
-  std::string s = buf;
+  std::string s = fixed_text(t, 6);
   while (s.size() > 1 && s.back() == '0' && s[s.size() - 2] != '.') s.pop_back();
   return s;
 }

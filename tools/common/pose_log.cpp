@@ -3,10 +3,11 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
-#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <unordered_set>
+
+#include "number_text.hpp"
 
 namespace sg::io {
 namespace {
@@ -204,17 +205,26 @@ Expected<std::vector<LogFrame>> read_pose_log(const std::filesystem::path& file,
 }
 
 std::string format_frame_line(const LogFrame& frame) {
-  std::string out;
-  char buf[512];
-  std::snprintf(buf, sizeof buf, "{\"t\": %.6f, \"objects\": [", frame.t);
-  out += buf;
+  std::string out = "{\"t\": ";
+  append_fixed(out, frame.t, 6);
+  out += ", \"objects\": [";
   for (std::size_t i = 0; i < frame.objects.size(); ++i) {
     const LogObject& o = frame.objects[i];
-    out += i == 0 ? "" : ", ";
-    out += "{\"id\": " + json(o.id).dump() + ", \"type\": " + json(o.type).dump();
-    std::snprintf(buf, sizeof buf, ", \"p\": [%.6f, %.6f, %.6f], \"q\": [%.9f, %.9f, %.9f, %.9f]", o.p[0], o.p[1],
-                  o.p[2], o.q[0], o.q[1], o.q[2], o.q[3]);
-    out += buf;
+    out += i == 0 ? "{\"id\": " : ", {\"id\": ";
+    out += json(o.id).dump();
+    out += ", \"type\": ";
+    out += json(o.type).dump();
+    out += ", \"p\": [";
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (k != 0) out += ", ";
+      append_fixed(out, o.p[k], 6);
+    }
+    out += "], \"q\": [";
+    for (std::size_t k = 0; k < 4; ++k) {
+      if (k != 0) out += ", ";
+      append_fixed(out, o.q[k], 9);
+    }
+    out += "]";
     if (o.closed >= 0) out += o.closed ? ", \"closed\": true" : ", \"closed\": false";
     out += "}";
   }
