@@ -21,7 +21,7 @@ add_executable(sg-perf
   sg_perf/sweep.cpp
 )
 target_include_directories(sg-perf PRIVATE sg_perf ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(sg-perf PRIVATE sg::core sg_alloc_probe sg_warnings Threads::Threads
+target_link_libraries(sg-perf PRIVATE sg::core sg_io sg_alloc_probe sg_warnings Threads::Threads
                       nlohmann_json::nlohmann_json)
 # Figures from an unoptimised build mean little: sg-perf reports its build type.
 target_compile_definitions(sg-perf PRIVATE SG_PERF_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

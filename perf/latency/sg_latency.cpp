@@ -32,7 +32,7 @@ double percentile(std::vector<double> v, double p) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run_tool(int argc, char** argv) {
   std::string cell;
   int rounds = 1000;
   bool json = false;
@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
   for (int k = 0; k < rounds + 20; ++k) {  // the first 20 warm up
     sg::io::LogFrame& f = k % 2 == 0 ? tilted : upright;
     f.t = k;
-    msg.fill(cell, static_cast<std::uint64_t>(k + 1), f);
+    msg.fill(cell, static_cast<std::uint64_t>(k) + 1, f);
     const auto written = std::chrono::steady_clock::now();
     dds_write(*writer, &msg.sample());
     bool got = false;
@@ -115,3 +115,5 @@ int main(int argc, char** argv) {
   }
   return lost > 0 ? 1 : 0;
 }
+
+int main(int argc, char** argv) { return sg::cli::guarded_main("sg-latency", run_tool, argc, argv); }

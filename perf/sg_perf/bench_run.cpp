@@ -66,6 +66,7 @@ std::vector<std::string> graph_lines(const CellModel& model, const SceneState& s
   std::vector<Triplet> all;
   state.snapshot(all);
   std::vector<std::string> lines;
+  lines.reserve(all.size());
   for (const Triplet& t : all) {
     lines.push_back(std::string(state.object_id(t.subject)) + " " + model.relation(t.relation).name + " " +
                     std::string(state.object_id(t.object)));
@@ -86,7 +87,7 @@ std::string graph_hash(const std::vector<std::string>& lines) {
     mix("\n");
   }
   char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  (void)std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
   return text;
 }
 

@@ -7,11 +7,12 @@
 #include <variant>
 
 #include "bench_run.hpp"
+#include "cli.hpp"
 #include "options.hpp"
 #include "report.hpp"
 #include "sweep.hpp"
 
-int main(int argc, char** argv) {
+static int run_tool(int argc, char** argv) {
   using namespace sg::perf;
   std::variant<Options, UsageError> parsed = parse_options(argc, argv);
   if (const auto* e = std::get_if<UsageError>(&parsed)) {
@@ -54,3 +55,5 @@ int main(int argc, char** argv) {
   }
   return kExitOk;
 }
+
+int main(int argc, char** argv) { return sg::cli::guarded_main("sg-perf", run_tool, argc, argv); }

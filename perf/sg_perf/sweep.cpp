@@ -85,6 +85,7 @@ Outcome run_child(const Plan& plan, const RunOptions& base, const std::filesyste
   for (std::string& f : common_flags(base)) args.push_back(std::move(f));
   if (!plan.samples.empty()) args.insert(args.end(), {"--samples", plan.samples.string()});
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   const std::string err_file = (log_dir / (run_name(plan) + ".stderr")).string();
@@ -260,14 +261,15 @@ std::string machine_line(const Machine& m) {
 }
 
 void progress(std::size_t i, std::size_t n, const Outcome& o) {
-  std::fprintf(stderr, "[%2zu/%zu] %-11s N=%-5u moving %5.1f %%  ", i, n, to_string(o.plan.mode), o.plan.objects,
-               o.plan.moving * 100);
+  (void)std::fprintf(stderr, "[%2zu/%zu] %-11s N=%-5u moving %5.1f %%  ", i, n, to_string(o.plan.mode), o.plan.objects,
+                     o.plan.moving * 100);
   if (o.status == "ok") {
-    std::fprintf(stderr, "compute p50 %9.1f us  p99 %9.1f us  wake-up p99 %7.1f us  (%u cycles @ %u us, %.1f s)\n",
-                 figure(o, "compute_us", "p50"), figure(o, "compute_us", "p99"), figure(o, "wakeup_us", "p99"),
-                 o.plan.cycles, o.plan.period_us, o.wall_s);
+    (void)std::fprintf(stderr,
+                       "compute p50 %9.1f us  p99 %9.1f us  wake-up p99 %7.1f us  (%u cycles @ %u us, %.1f s)\n",
+                       figure(o, "compute_us", "p50"), figure(o, "compute_us", "p99"), figure(o, "wakeup_us", "p99"),
+                       o.plan.cycles, o.plan.period_us, o.wall_s);
   } else {
-    std::fprintf(stderr, "%s\n", o.status.c_str());
+    (void)std::fprintf(stderr, "%s\n", o.status.c_str());
   }
 }
 

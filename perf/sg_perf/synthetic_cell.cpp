@@ -131,8 +131,9 @@ SyntheticCell::SyntheticCell(const SceneOptions& options, double cube_height, do
   std::shuffle(order.begin(), order.end(), rng_);
   cells_.resize(cells);
   for (std::uint32_t c = 0; c < cells; ++c) {
-    cells_[c].x = (c % grid_width_) * options.spacing_m;
-    cells_[c].y = (c / grid_width_) * options.spacing_m;
+    const std::uint32_t row = c / grid_width_, column = c % grid_width_;
+    cells_[c].x = column * options.spacing_m;
+    cells_[c].y = row * options.spacing_m;
   }
   for (std::uint32_t t = 0; t < towers_; ++t) {
     Cell& cell = cells_[order[t]];

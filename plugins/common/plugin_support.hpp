@@ -24,7 +24,7 @@ inline void write_error(char* err, std::size_t err_size, const char* format, ...
   if (err == nullptr || err_size == 0) return;
   va_list args;
   va_start(args, format);
-  std::vsnprintf(err, err_size, format, args);
+  (void)std::vsnprintf(err, err_size, format, args);  // a longer message is cut to err_size
   va_end(args);
 }
 

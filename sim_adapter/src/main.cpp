@@ -22,6 +22,7 @@
 #include <system_error>
 #include <vector>
 
+#include "cli.hpp"
 #include "pose_log.hpp"
 #include "pose_publisher.hpp"
 #include "sg/cell_config.hpp"
@@ -268,7 +269,7 @@ int publish(sg::sim::FrameSource& player, const Options& options) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run_tool(int argc, char** argv) {
   Options options;
   if (const std::optional<int> stop = parse_options(argc, argv, options)) return *stop;
   if (options.help) {
@@ -342,8 +343,8 @@ int main(int argc, char** argv) {
   if (!to_stdout) {
     file.open(options.out, std::ios::binary | std::ios::trunc);
     if (!file) {
-      std::cerr << "sg-sim: cannot open " << options.out.string() << " for writing (" << std::strerror(errno)
-                << ")\n";
+      std::cerr << "sg-sim: cannot open " << options.out.string() << " for writing ("
+                << std::generic_category().message(errno) << ")\n";
       return kExitOutput;
     }
   }
@@ -364,7 +365,8 @@ int main(int argc, char** argv) {
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (!out) {
     std::cerr << "sg-sim: writing " << (to_stdout ? std::string("standard output") : options.out.string())
-              << " failed after " << player->frames_played() << " frames (" << std::strerror(errno) << ")\n";
+              << " failed after " << player->frames_played() << " frames (" << std::generic_category().message(errno)
+              << ")\n";
     return kExitOutput;
   }
 
@@ -382,3 +384,5 @@ int main(int argc, char** argv) {
             << (to_stdout ? std::string("stdout") : options.out.string()) << '\n';
   return kExitOk;
 }
+
+int main(int argc, char** argv) { return sg::cli::guarded_main("sg-sim", run_tool, argc, argv); }

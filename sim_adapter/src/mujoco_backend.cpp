@@ -553,7 +553,8 @@ Expected<MujocoPlayer> MujocoPlayer::create(Plan plan) {
         const std::string name = finger_joint_name(o.id, k == 0);
         const int j = mj_name2id(s.model.get(), mjOBJ_JOINT, name.c_str());
         for (int a = 0; a < s.model->nu; ++a) {
-          if (s.model->actuator_trnid[2 * a] == j) s.fingers[i][static_cast<std::size_t>(k)] = a;
+          if (s.model->actuator_trnid[2 * static_cast<std::ptrdiff_t>(a)] == j)
+            s.fingers[i][static_cast<std::size_t>(k)] = a;
         }
       }
       s.closed_target[i] = -opening;

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <system_error>
 #include <utility>
 
 #include <toml++/toml.h>
@@ -614,13 +615,13 @@ Expected<Scenario> load_scenario(const std::filesystem::path& file) {
   }
   std::ifstream in(file, std::ios::binary);
   if (!in) {
-    return Error{file.string() + ": cannot open the scenario file (" + std::strerror(errno) +
+    return Error{file.string() + ": cannot open the scenario file (" + std::generic_category().message(errno) +
                  "); expected a readable TOML file"};
   }
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad())
-    return Error{file.string() + ": cannot read the scenario file (" + std::strerror(errno) + ")"};
+    return Error{file.string() + ": cannot read the scenario file (" + std::generic_category().message(errno) + ")"};
   return parse_scenario(text.str(), file);
 }
 

@@ -13,6 +13,9 @@
 #include <cstdlib>
 #include <new>
 
+// glibc's own allocator entry points, which the probe forwards to: their
+// reserved names are glibc's, not ours.
+// NOLINTBEGIN(bugprone-reserved-identifier)
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
@@ -20,6 +23,7 @@ void* __libc_realloc(void*, std::size_t);
 void* __libc_memalign(std::size_t, std::size_t);
 void __libc_free(void*);
 }
+// NOLINTEND(bugprone-reserved-identifier)
 
 namespace {
 
@@ -34,7 +38,7 @@ bool g_trap = false;
 inline void count() noexcept {
   if (!t_armed) return;
   g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (g_trap) raise(SIGTRAP);
+  if (g_trap) (void)raise(SIGTRAP);
 }
 
 }  // namespace
@@ -123,8 +127,13 @@ bool canary() noexcept {
   t_armed = true;
   void* volatile p = malloc(64);
   free(p);
-  int* volatile q = new int(7);
-  delete q;
+  try {
+    int* volatile q = new int(7);
+    delete q;
+  } catch (const std::bad_alloc&) {
+    t_armed = was;
+    return false;
+  }
   t_armed = was;
   return allocations() - before == 2;
 }

@@ -2,13 +2,26 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <exception>
+#include <iostream>
 #include <system_error>
 
 namespace sg::cli {
 
+int guarded_main(const char* tool, int (*body)(int, char**), int argc, char** argv) noexcept {
+  try {
+    return body(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << tool << ": stopped by an unexpected error: " << e.what() << "\n";
+  } catch (...) {
+    std::cerr << tool << ": stopped by an unexpected error of unknown kind\n";
+  }
+  return kExitFailure;
+}
+
 std::filesystem::path default_cell_config_for(const std::filesystem::path& exe) {
   const std::filesystem::path bin = exe.parent_path();
-  const auto installed = (bin / ".." / "share" / "sg" / "thesis_cell.toml").lexically_normal();
+  auto installed = (bin / ".." / "share" / "sg" / "thesis_cell.toml").lexically_normal();
   std::error_code ec;
   if (std::filesystem::exists(installed, ec)) return installed;
   if (std::filesystem::equivalent(bin, SG_BUILD_BIN_DIR, ec) && !ec) {

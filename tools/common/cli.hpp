@@ -14,6 +14,12 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;   // the run itself failed
 inline constexpr int kExitBadInput = 2;  // bad arguments, config or unreadable file
 
+// Runs a tool's body. An exception that escapes it (memory exhausted, a
+// filesystem error nobody foresaw) ends the tool with one line on stderr
+// naming the tool and the exception, and kExitFailure, instead of
+// std::terminate's abort and core dump. Every sg executable's main is this.
+int guarded_main(const char* tool, int (*body)(int, char**), int argc, char** argv) noexcept;
+
 // The cell config used when --config is not given: the thesis cell.
 // An installed executable takes <exe dir>/../share/sg/thesis_cell.toml (the
 // layout of cmake --install). Only an executable in the build tree's bin/

@@ -170,7 +170,7 @@ void PoseArrayMessage::fill(std::string_view cell, std::uint64_t sequence_number
     copy_string(m.type, o.type);
     for (int k = 0; k < 3; ++k) m.position[k] = o.p[k];
     for (int k = 0; k < 4; ++k) m.orientation[k] = o.q[k];
-    m.closed = o.closed;
+    m.closed = o.closed;  // -1 unknown, 0 open, 1 closed
   }
   copy_string(sample_.cell, cell);
   sample_.sequence_number = sequence_number;

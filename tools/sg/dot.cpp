@@ -21,6 +21,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "cli.hpp"
@@ -187,6 +188,7 @@ ProgramRun run_program(const std::vector<std::string>& args) {
   posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_adddup2(&fa, fds[1], 2);
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   pid_t pid = 0;
@@ -223,7 +225,7 @@ std::optional<std::filesystem::path> temp_beside(const std::filesystem::path& ta
   std::string pattern = (dir / ("." + target.filename().string() + "." + tag + ".XXXXXX")).string();
   const int fd = mkstemp(pattern.data());
   if (fd < 0) {
-    why = "cannot create a file in " + dir.string() + " (" + std::strerror(errno) + ")";
+    why = "cannot create a file in " + dir.string() + " (" + std::generic_category().message(errno) + ")";
     return std::nullopt;
   }
   const mode_t mask = umask(0);
@@ -249,7 +251,7 @@ std::string render(const Options& opt, const std::string& dot_text) {
   if (opt.kind == OutputKind::kDot) {
     if (!write_text(*out_tmp, dot_text)) {
       std::filesystem::remove(*out_tmp, ec);
-      return "cannot write " + out_tmp->string() + " (" + std::strerror(errno) + ")";
+      return "cannot write " + out_tmp->string() + " (" + std::generic_category().message(errno) + ")";
     }
   } else {
     const std::optional<std::filesystem::path> dot_tmp = temp_beside(opt.out, "gv", why);
@@ -260,14 +262,15 @@ std::string render(const Options& opt, const std::string& dot_text) {
     if (!write_text(*dot_tmp, dot_text)) {
       std::filesystem::remove(*out_tmp, ec);
       std::filesystem::remove(*dot_tmp, ec);
-      return "cannot write " + dot_tmp->string() + " (" + std::strerror(errno) + ")";
+      return "cannot write " + dot_tmp->string() + " (" + std::generic_category().message(errno) + ")";
     }
     const char* format = opt.kind == OutputKind::kSvg ? "-Tsvg" : "-Tpng";
     const ProgramRun run = run_program({"dot", format, "-o", out_tmp->string(), dot_tmp->string()});
     std::filesystem::remove(*dot_tmp, ec);
     if (run.spawn_error != 0 || run.exit_code != 0) {
       std::filesystem::remove(*out_tmp, ec);
-      if (run.spawn_error != 0) return std::string("cannot run Graphviz's 'dot': ") + std::strerror(run.spawn_error);
+      if (run.spawn_error != 0)
+        return std::string("cannot run Graphviz's 'dot': ") + std::generic_category().message(run.spawn_error);
       return "Graphviz's 'dot' failed (exit " + std::to_string(run.exit_code) + "): " + run.err;
     }
   }
@@ -342,7 +345,7 @@ int dot_main(int argc, char** argv) {
     const ProgramRun probe = run_program({"dot", "-V"});
     if (probe.spawn_error != 0 || probe.exit_code != 0) {
       std::cerr << "sg dot: Graphviz's 'dot' program is needed for " << ext << " and cannot be run ("
-                << (probe.spawn_error != 0 ? std::strerror(probe.spawn_error) : probe.err)
+                << (probe.spawn_error != 0 ? std::generic_category().message(probe.spawn_error) : probe.err)
                 << "); install Graphviz (Debian: apt-get install graphviz), or write --out FILE.dot\n";
       return cli::kExitFailure;
     }

@@ -36,7 +36,7 @@ Run 'sg <command> --help' for the options of one command.
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run_tool(int argc, char** argv) {
   if (argc < 2) {
     std::cerr << kUsage;
     return sg::cli::kExitBadInput;
@@ -56,3 +56,5 @@ int main(int argc, char** argv) {
   std::cerr << "sg: unknown command '" << command << "'\n" << kUsage;
   return sg::cli::kExitBadInput;
 }
+
+int main(int argc, char** argv) { return sg::cli::guarded_main("sg", run_tool, argc, argv); }

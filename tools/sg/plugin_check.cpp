@@ -27,6 +27,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -40,6 +41,13 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+
+// A signal's description: glibc's sigdescr_np is strsignal without its
+// shared static buffer.
+const char* signal_text(int sig) {
+  const char* text = sigdescr_np(sig);
+  return text != nullptr ? text : "unknown signal";
+}
 
 constexpr const char* kUsage = R"(usage: sg plugin-check PATH.so [options]
 
@@ -122,8 +130,9 @@ struct Shared {
 };
 
 void copy_view(const sg_object_view& v, ViewCopy& out) noexcept {
-  std::snprintf(out.id, sizeof out.id, "%s", v.id != nullptr ? v.id : "");
-  std::snprintf(out.type, sizeof out.type, "%s", v.type != nullptr ? v.type : "");
+  // Fixed buffers (the child may not allocate): a longer id is cut short here.
+  (void)std::snprintf(out.id, sizeof out.id, "%s", v.id != nullptr ? v.id : "");
+  (void)std::snprintf(out.type, sizeof out.type, "%s", v.type != nullptr ? v.type : "");
   out.shape = v.shape;
   std::memcpy(out.dims, v.dims, sizeof out.dims);
   std::memcpy(out.position, v.position, sizeof out.position);
@@ -258,7 +267,7 @@ void drive(const sg::CellModel& model, const Target& target, const std::vector<G
   std::vector<double> times_us;
   times_us.reserve(calls_wanted + 4096);
   std::vector<std::int32_t> first_answers;
-  first_answers.reserve(4096 * 4);
+  first_answers.reserve(std::size_t{4096} * 4);
   std::vector<sg::ObjectIndex> index;
 
   r.canary_ok = sg::probe::canary() ? 1 : 0;
@@ -266,7 +275,7 @@ void drive(const sg::CellModel& model, const Target& target, const std::vector<G
   double t = 0;
   auto step_to = [&](const std::vector<sg::PoseSample>& s, std::uint32_t scene, const char* kind) {
     r.current.scene = scene;
-    std::snprintf(r.current.scene_kind, sizeof r.current.scene_kind, "%s", kind);
+    (void)std::snprintf(r.current.scene_kind, sizeof r.current.scene_kind, "%s", kind);
     r.current.relation = -1;  // a crash now is in the engine's own step()
     const sg::StepResult res = sg::step(model, state, sg::PoseFrame{t += 0.01, std::span(s)});
     r.engine_plugin_errors += res.stats.plugin_errors;
@@ -491,7 +500,7 @@ std::string generated_cell(const fs::path& dir, const std::string& name, const s
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run_tool(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
@@ -675,14 +684,14 @@ int main(int argc, char** argv) {
   // 3. evaluate, in a child: the parent survives whatever the plugin does.
   void* mem = mmap(nullptr, sizeof(Shared), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
   if (mem == MAP_FAILED) {
-    std::cerr << "sg plugin-check: mmap: " << std::strerror(errno) << "\n";
+    std::cerr << "sg plugin-check: mmap: " << std::generic_category().message(errno) << "\n";
     return sg::cli::kExitFailure;
   }
   Shared& r = *new (mem) Shared{};
   std::cout.flush();
   const pid_t child = fork();
   if (child < 0) {
-    std::cerr << "sg plugin-check: fork: " << std::strerror(errno) << "\n";
+    std::cerr << "sg plugin-check: fork: " << std::generic_category().message(errno) << "\n";
     return sg::cli::kExitFailure;
   }
   if (child == 0) {
@@ -713,10 +722,11 @@ int main(int argc, char** argv) {
                       {{"input", input_json(r.current, d)}}});
   } else if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
-    checks.push_back({"crash", false,
-                      std::string("the child died of signal ") + std::to_string(sig) + " (" + strsignal(sig) +
+    checks.push_back({"crash",
+                      false,
+                      std::string("the child died of signal ") + std::to_string(sig) + " (" + signal_text(sig) +
                           ") on " + input_text(r.current, d),
-                      {{"signal", sig}, {"signal_name", strsignal(sig)}, {"input", input_json(r.current, d)}}});
+                      {{"signal", sig}, {"signal_name", signal_text(sig)}, {"input", input_json(r.current, d)}}});
   } else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || r.finished == 0) {
     checks.push_back({"crash", false, "the child ended with status " + std::to_string(WEXITSTATUS(status)) +
                                           " on " + input_text(r.current, d)});
@@ -775,3 +785,5 @@ int main(int argc, char** argv) {
                     {{"p50_us", r.p50_us}, {"p99_us", r.p99_us}, {"max_us", r.max_us}}});
   return finish(sg::cli::kExitOk);
 }
+
+int main(int argc, char** argv) { return sg::cli::guarded_main("sg plugin-check", run_tool, argc, argv); }

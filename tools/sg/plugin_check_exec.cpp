@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "cli.hpp"
@@ -29,7 +30,8 @@ int plugin_check_main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) args.push_back(argv[i]);
   args.push_back(nullptr);
   execv(helper.c_str(), args.data());  // an absolute path: no PATH search
-  std::cerr << "sg plugin-check: cannot run " << helper.string() << ": " << std::strerror(errno) << "\n";
+  std::cerr << "sg plugin-check: cannot run " << helper.string() << ": " << std::generic_category().message(errno)
+            << "\n";
   return cli::kExitFailure;
 }
 

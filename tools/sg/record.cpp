@@ -11,6 +11,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <system_error>
 #include <unordered_set>
 
 #include "cli.hpp"
@@ -111,7 +112,8 @@ int record_main(int argc, char** argv) {
   if (!to_stdout) {
     file.open(opt.out, std::ios::binary | std::ios::trunc);
     if (!file) {
-      std::cerr << "sg record: cannot open " << opt.out << " for writing (" << std::strerror(errno) << ")\n";
+      std::cerr << "sg record: cannot open " << opt.out << " for writing (" << std::generic_category().message(errno)
+                << ")\n";
       return cli::kExitBadInput;
     }
   }
@@ -207,7 +209,7 @@ int record_main(int argc, char** argv) {
   out.flush();
   if (write_failed || !out) {
     std::cerr << "sg record: writing " << (to_stdout ? std::string("standard output") : opt.out) << " failed after "
-              << tally.frames << " frames (" << std::strerror(errno) << ")\n";
+              << tally.frames << " frames (" << std::generic_category().message(errno) << ")\n";
     return cli::kExitFailure;
   }
 

@@ -74,7 +74,7 @@ class RateLimitedLog {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run_tool(int argc, char** argv) {
   Options opt;
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
@@ -315,3 +315,5 @@ int main(int argc, char** argv) {
             << " input errors\n";
   return sg::cli::kExitOk;
 }
+
+int main(int argc, char** argv) { return sg::cli::guarded_main("sgd", run_tool, argc, argv); }

@@ -43,9 +43,9 @@ extern "C" {
 
 /* Status codes returned across the boundary. */
 #define SG_OK 0
-#define SG_ERR_PARAM -1   /* create: parameters rejected (message in err) */
-#define SG_ERR_NOMEM -2   /* create: allocation failed */
-#define SG_ERR_STATE -3   /* evaluate: the request makes no sense (bug)   */
+#define SG_ERR_PARAM (-1) /* create: parameters rejected (message in err) */
+#define SG_ERR_NOMEM (-2) /* create: allocation failed */
+#define SG_ERR_STATE (-3) /* evaluate: the request makes no sense (bug)   */
 
 /* evaluate's answer (non-negative values). */
 #define SG_HOLDS 1

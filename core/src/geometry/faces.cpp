@@ -11,7 +11,7 @@ using Eigen::Vector2d;
 using Eigen::Vector3d;
 
 struct Polygon2 {
-  std::array<Vector2d, kMaxPolygon * 2> v;
+  std::array<Vector2d, std::size_t{kMaxPolygon} * 2> v;
   int n = 0;
 };
 

@@ -116,7 +116,7 @@ std::string world_writable_problem(const std::filesystem::path& file) {
     if (::stat(p.c_str(), &st) != 0) continue;  // vanished: dlopen will say so
     if ((st.st_mode & S_IWOTH) != 0) {
       char mode[8];
-      std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
+      (void)std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
       const bool is_dir = p != file;
       return (is_dir ? "its directory " + p.string() : std::string("the file")) + " is writable by every user (mode " +
              mode + "): a cell runs as a service and would run whatever anyone puts there; refused (chmod o-w " +

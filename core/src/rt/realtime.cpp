@@ -8,9 +8,11 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <optional>
 #include <string_view>
+#include <system_error>
 
 namespace sg::rt {
 
@@ -52,9 +54,12 @@ bool has_ipc_lock() {
   char line[256];
   unsigned long long caps = 0;
   while (std::fgets(line, sizeof line, f) != nullptr) {
-    if (std::sscanf(line, "CapEff: %llx", &caps) == 1) break;
+    if (std::strncmp(line, "CapEff:", 7) == 0) {
+      caps = std::strtoull(line + 7, nullptr, 16);
+      break;
+    }
   }
-  std::fclose(f);
+  (void)std::fclose(f);  // read only: nothing to lose
   return (caps >> 14) & 1u;
 }
 
@@ -89,8 +94,9 @@ Expected<RealtimeReport> apply_realtime(const RealtimeRequest& request) {
     if (mlockall(flags) == 0) {
       report.mlocked = true;
     } else {
-      report.failures.push_back(std::string("mlockall failed: ") + std::strerror(errno) +
-                                (errno == ENOMEM || errno == EPERM ? " (raise RLIMIT_MEMLOCK or grant CAP_IPC_LOCK)" : ""));
+      report.failures.push_back(
+          std::string("mlockall failed: ") + std::generic_category().message(errno) +
+          (errno == ENOMEM || errno == EPERM ? " (raise RLIMIT_MEMLOCK or grant CAP_IPC_LOCK)" : ""));
     }
   }
 
@@ -100,7 +106,8 @@ Expected<RealtimeReport> apply_realtime(const RealtimeRequest& request) {
     report.sched_fifo = true;
     report.priority = request.priority;
   } else {
-    report.failures.push_back("SCHED_FIFO " + std::to_string(request.priority) + " refused: " + std::strerror(rc) +
+    report.failures.push_back("SCHED_FIFO " + std::to_string(request.priority) +
+                              " refused: " + std::generic_category().message(rc) +
                               (rc == EPERM ? " (grant CAP_SYS_NICE or an rtprio limit)" : ""));
   }
 
@@ -116,7 +123,8 @@ Expected<RealtimeReport> apply_realtime(const RealtimeRequest& request) {
       if (const int rc = pthread_setaffinity_np(pthread_self(), sizeof set, &set); rc == 0) {
         report.cpu = request.cpu;
       } else {
-        report.failures.push_back("pinning to cpu " + std::to_string(request.cpu) + " failed: " + std::strerror(rc));
+        report.failures.push_back("pinning to cpu " + std::to_string(request.cpu) +
+                                  " failed: " + std::generic_category().message(rc));
       }
     }
   }

@@ -256,16 +256,17 @@ FrameError parse_frame(std::string_view payload, const Map& map, BridgeFrame& ou
     } else if (component < kPerPose) {
       angles[component - 3] = v * map.radians_per_unit;
     } else {  // the gripper state
-      std::int8_t closed = -1;
+      constexpr std::int8_t kOpen = 0, kClosed = 1, kUnknown = -1;
+      std::int8_t closed = kUnknown;
       switch (o.gripper) {
         case GripperEncoding::kClosedFlag:
-          closed = v == 0 ? 0 : v == 1 ? 1 : -1;
+          closed = v == 0 ? kOpen : v == 1 ? kClosed : kUnknown;
           break;
         case GripperEncoding::kOpenFlag:
-          closed = v == 1 ? 0 : v == 0 ? 1 : -1;
+          closed = v == 1 ? kOpen : v == 0 ? kClosed : kUnknown;
           break;
         case GripperEncoding::kOpening:
-          closed = v < 0 ? -1 : (v < o.closed_below ? 1 : 0);
+          closed = v < 0 ? kUnknown : (v < o.closed_below ? kClosed : kOpen);
           break;
         case GripperEncoding::kNone:
           break;

@@ -235,8 +235,8 @@ class Bridge {
  public:
   Bridge(Options options, sg::bridge::Map map, sg::tools::PosePublisher publisher)
       : o_(std::move(options)), map_(std::move(map)), publisher_(std::move(publisher)),
-        deframer_(o_.framing, o_.max_frame_bytes.value_or(map_.max_frame_bytes)),
-        read_buffer_(64 * 1024), rng_(std::random_device{}()) {
+        deframer_(o_.framing, o_.max_frame_bytes.value_or(map_.max_frame_bytes)), read_buffer_(std::size_t{64} * 1024),
+        rng_(std::random_device{}()) {
     sg::bridge::prepare_frame(map_, frame_);
     log_frame_.objects.resize(map_.objects.size());
     for (std::size_t i = 0; i < map_.objects.size(); ++i) {
@@ -435,7 +435,7 @@ class Bridge {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run_tool(int argc, char** argv) {
   Options options;
   options.publisher.tool = kTool;
   if (const std::optional<int> exit = parse_options(argc, argv, options)) return *exit;
@@ -467,3 +467,5 @@ int main(int argc, char** argv) {
   Bridge bridge(std::move(options), std::move(map.value()), std::move(publisher.value()));
   return bridge.run();
 }
+
+int main(int argc, char** argv) { return sg::cli::guarded_main("sg-bridge-tcp", run_tool, argc, argv); }

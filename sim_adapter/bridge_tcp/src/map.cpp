@@ -9,6 +9,7 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <system_error>
 #include <utility>
 
 #include <toml++/toml.h>
@@ -99,7 +100,7 @@ class Parser {
                                     std::span<const std::string_view> choices) {
     const toml::node* n = t.get(key);
     if (n == nullptr) return std::nullopt;
-    const std::optional<std::string> v = n->value<std::string>();
+    std::optional<std::string> v = n->value<std::string>();
     if (!v) {
       error(line_of(*n), std::string(where) + "." + std::string(key) + " must be a string, one of: " + join(choices));
       return std::nullopt;
@@ -257,11 +258,12 @@ Expected<Map> load_map(const std::filesystem::path& file, const CellConfig* cell
   if (std::filesystem::is_directory(file, ec)) return Error{file.string() + ": is a directory; expected a map (TOML)"};
   std::ifstream in(file, std::ios::binary);
   if (!in) {
-    return Error{file.string() + ": cannot open the map (" + std::strerror(errno) + "); expected a readable TOML file"};
+    return Error{file.string() + ": cannot open the map (" + std::generic_category().message(errno) +
+                 "); expected a readable TOML file"};
   }
   std::ostringstream text;
   text << in.rdbuf();
-  if (in.bad()) return Error{file.string() + ": cannot read the map (" + std::strerror(errno) + ")"};
+  if (in.bad()) return Error{file.string() + ": cannot read the map (" + std::generic_category().message(errno) + ")"};
   return parse_map(text.str(), file, cell);
 }
 

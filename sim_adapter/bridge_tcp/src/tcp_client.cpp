@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <system_error>
 #include <utility>
 
 namespace sg::bridge {
@@ -88,7 +89,7 @@ std::string reason_of(int err) {
     case ENETUNREACH:
       return "network unreachable";
     default:
-      return std::strerror(err);
+      return std::generic_category().message(err);
   }
 }
 

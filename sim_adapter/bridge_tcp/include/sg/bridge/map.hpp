@@ -39,8 +39,8 @@ struct MapObject {
   std::uint32_t first = 0;   // index of its x among the frame's numbers (0-based)
 };
 
-inline constexpr std::size_t kDefaultMaxFrameBytes = 64 * 1024;
-inline constexpr std::size_t kMaxFrameBytesLimit = 16 * 1024 * 1024;
+inline constexpr std::size_t kDefaultMaxFrameBytes = std::size_t{64} * 1024;
+inline constexpr std::size_t kMaxFrameBytesLimit = std::size_t{16} * 1024 * 1024;
 
 struct Map {
   std::filesystem::path source;

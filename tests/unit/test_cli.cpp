@@ -1,0 +1,54 @@
+// The command-line helpers every sg executable shares (tools/common/cli.hpp).
+
+#include <gtest/gtest.h>
+
+#include <new>
+#include <stdexcept>
+
+#include "cli.hpp"
+
+namespace sg::cli {
+namespace {
+
+int returns_seven(int, char**) { return 7; }
+int throws_runtime_error(int, char**) { throw std::runtime_error("the disk is gone"); }
+int throws_bad_alloc(int, char**) { throw std::bad_alloc(); }
+int throws_an_int(int, char**) { throw 42; }
+
+TEST(Cli, GuardedMainPassesTheBodysExitCodeThrough) {
+  char name[] = "sg-test";
+  char* argv[] = {name, nullptr};
+  EXPECT_EQ(guarded_main("sg-test", returns_seven, 1, argv), 7);
+}
+
+TEST(Cli, AnEscapingExceptionEndsTheToolWithOneLineAndExitFailure) {
+  char name[] = "sg-test";
+  char* argv[] = {name, nullptr};
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(guarded_main("sg-test", throws_runtime_error, 1, argv), kExitFailure);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "sg-test: stopped by an unexpected error: the disk is gone\n");
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(guarded_main("sg-test", throws_bad_alloc, 1, argv), kExitFailure);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("sg-test: stopped by an unexpected error: std::bad_alloc"),
+            std::string::npos);
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(guarded_main("sg-test", throws_an_int, 1, argv), kExitFailure);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "sg-test: stopped by an unexpected error of unknown kind\n");
+}
+
+TEST(Cli, NumbersMustBeWholeAndFinite) {
+  EXPECT_EQ(parse_number("0.25"), 0.25);
+  EXPECT_EQ(parse_number("-3e2"), -300.0);
+  for (const char* bad : {"", " ", "1.5x", "nan", "inf", "-Infinity", "1e999", "0x"}) {
+    EXPECT_FALSE(parse_number(bad)) << bad;
+  }
+  const auto list = parse_number_list("1,2.5,-3");
+  ASSERT_TRUE(list);
+  EXPECT_EQ(*list, (std::vector<double>{1, 2.5, -3}));
+  EXPECT_FALSE(parse_number_list("1,,2"));
+  EXPECT_FALSE(parse_number_list("1,nan"));
+  EXPECT_FALSE(parse_number_list(""));
+}
+
+}  // namespace
+}  // namespace sg::cli
