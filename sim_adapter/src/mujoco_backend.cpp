@@ -20,6 +20,8 @@
 #include <sstream>
 #include <utility>
 
+#include "number_text.hpp"
+
 namespace sg::sim {
 
 namespace {
@@ -50,14 +52,6 @@ std::string num(double v) {
 }
 
 std::string vec(double a, double b, double c) { return num(a) + " " + num(b) + " " + num(c); }
-
-std::string fmt3(double v) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(3);
-  s << v;
-  return s.str();
-}
 
 std::string xml_escaped(const std::string& text) {
   std::string out;
@@ -452,7 +446,7 @@ struct MujocoPlayer::Impl {
     const int bad = data->warning[mjWARN_BADQACC].number;
     if (bad > bad_qacc_seen) {
       bad_qacc_seen = bad;
-      return "t=" + fmt3(t) + " s: the physics diverged (MuJoCo: " +
+      return "t=" + sg::io::fixed_text(t, 3) + " s: the physics diverged (MuJoCo: " +
              (warnings.empty() ? std::string("bad acceleration, state reset") : warnings) +
              "); objects placed inside each other, or a [mujoco] timestep too large?";
     }
@@ -464,12 +458,14 @@ struct MujocoPlayer::Impl {
       bool finite = true;
       for (int k = 0; k < 7; ++k) finite = finite && std::isfinite(q[k]);
       for (int k = 0; k < 6; ++k) finite = finite && std::isfinite(v[k]);
-      if (!finite) return "t=" + fmt3(t) + " s: the physics diverged: " + o.id + "'s pose is not a number";
+      if (!finite) {
+        return "t=" + sg::io::fixed_text(t, 3) + " s: the physics diverged: " + o.id + "'s pose is not a number";
+      }
       const double speed = Eigen::Vector3d(v[0], v[1], v[2]).norm();
       const double travel = (Eigen::Vector3d(q[0], q[1], q[2]) - o.position).norm();
       if (speed > kMaxSpeedMps || travel > kMaxTravelM) {
-        return "t=" + fmt3(t) + " s: the physics exploded: " + o.id + " moves at " + num(speed) + " m/s, " +
-               num(travel) + " m from where it started (limits " + num(kMaxSpeedMps) + " m/s, " +
+        return "t=" + sg::io::fixed_text(t, 3) + " s: the physics exploded: " + o.id + " moves at " + num(speed) +
+               " m/s, " + num(travel) + " m from where it started (limits " + num(kMaxSpeedMps) + " m/s, " +
                num(kMaxTravelM) + " m); objects placed inside each other, or a [mujoco] timestep too large?";
       }
     }
@@ -483,7 +479,7 @@ struct MujocoPlayer::Impl {
       const int b1 = model->geom_bodyid[con.geom1];
       const int b2 = model->geom_bodyid[con.geom2];
       const std::string a = body_label(b1), b = body_label(b2);
-      const std::string m = "t=0.000 s: " + a + " and " + b + " start " + fmt3(-con.dist * 1000) +
+      const std::string m = "t=0.000 s: " + a + " and " + b + " start " + sg::io::fixed_text(-con.dist * 1000, 3) +
                             " mm inside each other (MuJoCo's contact depth); MuJoCo pushes them apart";
       if (std::find(notes.begin(), notes.end(), m) == notes.end()) notes.push_back(m);
     }

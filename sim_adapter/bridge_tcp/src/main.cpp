@@ -8,16 +8,15 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <iomanip>
 #include <iostream>
 #include <optional>
 #include <random>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "cli.hpp"
+#include "number_text.hpp"
 #include "pose_log.hpp"
 #include "pose_publisher.hpp"
 #include "sg/bridge/frame.hpp"
@@ -93,12 +92,6 @@ struct Options {
   double reader_wait_s = 2;
   sg::tools::PosePublisherOptions publisher;
 };
-
-std::string fixed(double v, int digits) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
 
 // Returns an exit code to stop with, or nullopt to go on.
 std::optional<int> parse_options(int argc, char** argv, Options& o) {
@@ -176,8 +169,8 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
   if (!o.endpoint) return usage_error("--connect HOST:PORT is required");
   if (o.map.empty()) return usage_error("--map MAP.toml is required");
   if (o.retry_max_s < o.retry_initial_s) {
-    return usage_error("--retry-max (" + fixed(o.retry_max_s, 3) + " s) is below --retry-initial (" +
-                       fixed(o.retry_initial_s, 3) + " s)");
+    return usage_error("--retry-max (" + sg::io::fixed_text(o.retry_max_s, 3) + " s) is below --retry-initial (" +
+                       sg::io::fixed_text(o.retry_initial_s, 3) + " s)");
   }
   return std::nullopt;
 }
@@ -282,7 +275,7 @@ class Bridge {
       const double jittered = o_.jitter > 0 ? wait_s * std::uniform_real_distribution<double>(1 - o_.jitter, 1 + o_.jitter)(rng_)
                                             : wait_s;
       state_ = "retrying";
-      say(reason + "; retrying in " + fixed(jittered, 3) + " s");
+      say(reason + "; retrying in " + sg::io::fixed_text(jittered, 3) + " s");
       wait_s = std::min(o_.retry_max_s, wait_s * 2);
       const Clock::time_point until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                                          std::chrono::duration<double>(jittered));
@@ -351,7 +344,7 @@ class Bridge {
       maybe_status();
       if (r == sg::bridge::TcpConnection::Read::kNothing) {
         if (o_.timeout_s > 0 && Clock::now() - last_byte > timeout) {
-          return truncated_or("no data for " + fixed(o_.timeout_s, 3) + " s");
+          return truncated_or("no data for " + sg::io::fixed_text(o_.timeout_s, 3) + " s");
         }
         continue;
       }
