@@ -226,6 +226,32 @@ TEST_F(PluginDirs, AnExplicitPathMustBeAPluginInAConfiguredDirectory) {
       << renamed.error().message;
 }
 
+// An explicit path obeys the very rule a name does: what counts is the entry
+// in the plugin directory, and a symlink there must stay there.
+TEST_F(PluginDirs, AnExplicitPathFollowsTheSameSymlinkRuleAsAName) {
+  const std::string section = "[plugins]\nsearch_path = [\"plugins\"]\n";
+  copy_good(plugins() / "fake_good.so.1.0");
+  std::filesystem::create_symlink("fake_good.so.1.0", plugins() / "fake_good.so");
+  Expected<CellModel> versioned = build(section, "name = \"fake_good\"\npath = \"plugins/fake_good.so\"\n");
+  ASSERT_TRUE(versioned) << versioned.error().message;
+  EXPECT_EQ(versioned->plugins()[0].file().filename(), "fake_good.so.1.0");
+  // A link outside the directories that points into one is still outside.
+  std::filesystem::create_directories(root_ / "elsewhere");
+  std::filesystem::create_symlink(plugins() / "fake_good.so.1.0", root_ / "elsewhere" / "fake_good.so");
+  Expected<CellModel> linked = build(section, "name = \"fake_good\"\npath = \"../elsewhere/fake_good.so\"\n");
+  ASSERT_FALSE(linked);
+  EXPECT_NE(linked.error().message.find("outside the plugin directories"), std::string::npos)
+      << linked.error().message;
+  // And a link in the directory that points out is refused as by name.
+  std::filesystem::remove(plugins() / "fake_good.so");
+  std::filesystem::create_directories(root_ / "elsewhere" / "real");
+  copy_good(root_ / "elsewhere" / "real" / "fake_good.so");
+  std::filesystem::create_symlink(root_ / "elsewhere" / "real" / "fake_good.so", plugins() / "fake_good.so");
+  Expected<CellModel> out = build(section, "name = \"fake_good\"\npath = \"plugins/fake_good.so\"\n");
+  ASSERT_FALSE(out);
+  EXPECT_NE(out.error().message.find("resolves to"), std::string::npos) << out.error().message;
+}
+
 TEST_F(PluginDirs, AWorldWritableFileIsRefused) {
   copy_good(plugins() / "fake_good.so");
   std::filesystem::permissions(plugins() / "fake_good.so", std::filesystem::perms::others_write,

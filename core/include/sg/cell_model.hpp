@@ -104,7 +104,8 @@ std::variant<std::filesystem::path, PluginFailure> find_plugin_file(
     std::string_view name, std::span<const std::filesystem::path> dirs);
 
 // An explicit `path = ` of a [[plugin]] entry, checked against the same rule:
-// it must be <dir>/<name>.so for one of `dirs`, after resolving symlinks.
+// the path as written must be <dir>/<name>.so for one of `dirs`, and that
+// entry then passes find_plugin_file's rule (a symlink stays in its dir).
 std::variant<std::filesystem::path, PluginFailure> check_plugin_path(
     const std::filesystem::path& file, std::string_view name, std::span<const std::filesystem::path> dirs);
 

@@ -198,11 +198,15 @@ std::variant<std::filesystem::path, PluginFailure> check_plugin_path(
   if (!is_plugin_name(name)) {
     return find_plugin_file(name, dirs);  // the same kBadName sentence
   }
-  const fs::path canonical_file = fs::canonical(file, ec);
-  if (!ec && canonical_file.filename() == std::string(name) + ".so") {
+  // The file must be <dir>/<name>.so for one of the directories; then the
+  // directory rule itself decides (symlinks, canonical path), as for a name.
+  const fs::path absolute = fs::absolute(file, ec).lexically_normal();
+  if (!ec && absolute.filename() == std::string(name) + ".so") {
     for (const fs::path& given : dirs) {
-      const fs::path canonical_dir = fs::canonical(fs::absolute(given, ec), ec);
-      if (!ec && canonical_file.parent_path() == canonical_dir) return canonical_file;
+      if (fs::equivalent(absolute.parent_path(), given, ec) && !ec) {
+        const fs::path its_dir[] = {absolute.parent_path()};
+        return find_plugin_file(name, its_dir);
+      }
     }
   }
   std::string listed;
