@@ -78,7 +78,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       check(state.object_count() <= state.object_capacity());
       check(state.triplets().size() <= state.triplets().capacity());
       for (const sg::Triplet& t : r.added) {
-        check(t.subject.value() < state.object_count() && t.object.value() < state.object_count());
+        check(state.live(t.subject) && state.live(t.object));
       }
     }
     sg::fuzz::PoseArrayCdr::free_sample(msg);

@@ -77,10 +77,14 @@ class Cell {
     state_ = std::make_unique<SceneState>(*model_);
   }
 
-  StepResult step(const std::vector<Obj>& objects, double t = 0) {
+  StepResult step(const std::vector<Obj>& objects, double t = 0) { return step(objects, {}, t); }
+
+  // A frame that also lists ids leaving the cell.
+  StepResult step(const std::vector<Obj>& objects, const std::vector<std::string>& leaving, double t = 0) {
     samples_.clear();
     for (const Obj& o : objects) samples_.push_back(PoseSample{o.id, o.type, o.p, o.q, o.closed});
-    last_ = sg::step(*model_, *state_, PoseFrame{t, samples_});
+    leaving_.assign(leaving.begin(), leaving.end());
+    last_ = sg::step(*model_, *state_, PoseFrame{t, samples_, leaving_});
     return last_;
   }
 
@@ -112,6 +116,7 @@ class Cell {
   std::unique_ptr<CellModel> model_;
   std::unique_ptr<SceneState> state_;
   std::vector<PoseSample> samples_;
+  std::vector<std::string_view> leaving_;
   StepResult last_;
 };
 

@@ -4,6 +4,7 @@ add_executable(sg_unit_tests
   test_realtime.cpp
   test_geometry.cpp
   test_engine.cpp
+  test_objects_leave.cpp
   test_pose_log.cpp
   test_cli.cpp
   test_cell_config.cpp

@@ -103,6 +103,53 @@ TEST_P(SteadyState, TenThousandCyclesAllocateNothing) {
       << "relations in the final graph";
 }
 
+// Objects leaving and coming (ids back as other types, slots reused) cost no
+// allocation either: 10,000 cycles, each removing one part and bringing one.
+TEST(AllocationFree, PartsLeavingAndComingAllocateNothing) {
+  Cell cell;
+  constexpr int kIds = 40;
+  std::vector<std::string> ids;
+  for (int i = 0; i < kIds; ++i) ids.push_back("part_" + std::to_string(i));
+  // Frame k brings ids[k % kIds] (a cube on the table or a cone on a cube,
+  // by turns) and removes the one that came 20 frames before.
+  struct Frame {
+    std::vector<PoseSample> samples;
+    std::vector<std::string_view> removed;
+  };
+  std::vector<Frame> frames(2 * kIds);
+  for (int k = 0; k < 2 * kIds; ++k) {
+    const int place = k % kIds;
+    const bool cone = (k / kIds) % 2 == 1;
+    const std::string_view type = cone ? "cone" : "cube";
+    frames[k].samples.push_back(
+        PoseSample{ids[place], type, {0.1 * (place % 20), place < 20 ? 0.0 : 0.1, 0.025}, {0, 0, 0, 1}, -1});
+    frames[k].removed.push_back(ids[(k + 2 * kIds - 20) % kIds]);
+  }
+  const std::vector<PoseSample> hand = {PoseSample{"gripper_1", "gripper", {0.5, 0.5, 0.5}, {0, 0, 0, 1}, 0}};
+  ASSERT_TRUE(probe::canary());
+  std::uint64_t allocations = 0, removed = 0, cycles = 0;
+  std::thread cycle_thread([&] {
+    step(cell.model(), cell.state(), PoseFrame{0, hand});
+    for (int round = 0; round < 2; ++round) {  // warm-up: every frame once
+      for (const Frame& f : frames) step(cell.model(), cell.state(), PoseFrame{0, f.samples, f.removed});
+    }
+    const std::uint64_t before = probe::allocations();
+    probe::arm();
+    while (cycles < 10'000) {
+      for (const Frame& f : frames) {
+        removed += step(cell.model(), cell.state(), PoseFrame{0, f.samples, f.removed}).stats.objects_removed;
+        ++cycles;
+      }
+    }
+    probe::disarm();
+    allocations = probe::allocations() - before;
+  });
+  cycle_thread.join();
+  EXPECT_EQ(allocations, 0u) << "allocations on the cycle thread in " << cycles << " cycles";
+  EXPECT_EQ(removed, cycles) << "every cycle must remove a part, or the test proves little";
+  EXPECT_EQ(cell.state().object_count(), 21u);
+}
+
 std::string lock_name(const ::testing::TestParamInfo<bool>& p) { return p.param ? "Locked" : "Unlocked"; }
 INSTANTIATE_TEST_SUITE_P(MemoryLockedOrNot, SteadyState, ::testing::Values(false, true), lock_name);
 

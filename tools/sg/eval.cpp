@@ -198,8 +198,8 @@ int eval_main(int argc, char** argv) {
       if (!opt.has_at) {
         added.assign(r.added.begin(), r.added.end());
         removed.assign(r.removed.begin(), r.removed.end());
-        std::sort(added.begin(), added.end(), stable_less);
-        std::sort(removed.begin(), removed.end(), stable_less);
+        std::sort(added.begin(), added.end(), state.stable_order());
+        std::sort(removed.begin(), removed.end(), state.stable_order());
         io::write_changes(std::cout, opt.format, t, k, io::named(*model, state, added), io::named(*model, state, removed));
       }
     }

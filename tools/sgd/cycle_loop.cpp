@@ -60,7 +60,7 @@ void CycleLoop::emit(const StepResult& r, double stamp) noexcept {
     // The whole graph, if it fits now; else try again next cycle.
     if (changes_.free_slots() < std::size_t{pool.size()} + 2) return;
     changes_.push({ChangeRecord::kReset, r.cycle, stamp, {}});
-    for (std::uint32_t i = 0; i < state_.object_count(); ++i) {
+    for (std::uint32_t i = 0; i < state_.slot_count(); ++i) {
       const ObjectIndex x(i);
       for (TripletSlot t = pool.first_as_subject(x); t.valid(); t = pool.next_as_subject(t)) {
         changes_.push({ChangeRecord::kAdded, r.cycle, stamp, {pool.subject(t), pool.relation(t), pool.object(t)}});

@@ -8,6 +8,7 @@
 #include <map>
 #include <random>
 #include <set>
+#include <tuple>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -151,8 +152,12 @@ static int run_tool(int argc, char** argv) {
   std::map<std::string, std::chrono::steady_clock::time_point> last_seen;
 
   // The graph as the I/O thread mirrors it from the change queue.
-  auto less = [](const sg::Triplet& a, const sg::Triplet& b) { return sg::stable_less(a, b); };
-  std::set<sg::Triplet, decltype(less)> mirror(less);
+  // Ordered by slot numbers, which never change for a triplet; sorted into
+  // the stable order when published.
+  auto by_slots = [](const sg::Triplet& a, const sg::Triplet& b) {
+    return std::tuple(a.subject, a.relation, a.object) < std::tuple(b.subject, b.relation, b.object);
+  };
+  std::set<sg::Triplet, decltype(by_slots)> mirror(by_slots);
   std::vector<sg::Triplet> added, removed;
   std::uint64_t event_number = 0, last_cycle = 0;
   // This run's identity on the graph topics: a restarted sgd numbers its
@@ -171,6 +176,7 @@ static int run_tool(int argc, char** argv) {
 
   auto publish_snapshot = [&] {
     std::vector<sg::Triplet> all(mirror.begin(), mirror.end());
+    std::sort(all.begin(), all.end(), state.stable_order());
     sg_msgs_msg_dds__SceneGraph_ msg{};
     sg::dds::copy_string(msg.cell, opt.cell);
     msg.cycle = last_cycle;
@@ -281,8 +287,8 @@ static int run_tool(int argc, char** argv) {
             removed.clear();
             break;
           }
-          std::sort(added.begin(), added.end(), sg::stable_less);
-          std::sort(removed.begin(), removed.end(), sg::stable_less);
+          std::sort(added.begin(), added.end(), state.stable_order());
+          std::sort(removed.begin(), removed.end(), state.stable_order());
           sg_msgs_msg_dds__SceneGraphEvent_ ev{};
           sg::dds::copy_string(ev.cell, opt.cell);
           ev.event_number = ++event_number;

@@ -23,9 +23,14 @@ struct PoseSample {
   std::int8_t closed = -1;  // grippers: 1 closed, 0 open, -1 not given (keep last)
 };
 
+// One frame of a source: the samples it brings, and the ids of the objects
+// that leave the cell with it (docs/SEMANTICS.md "Objects that leave"). The
+// engine takes the removals first, then the samples: an id both removed and
+// sampled in one frame leaves and comes back as a new object (of any type).
 struct PoseFrame {
   double t = 0;  // seconds
   std::span<const PoseSample> samples;
+  std::span<const std::string_view> removed{};
 };
 
 // Why a sample was refused. The first group is found by validate_sample()

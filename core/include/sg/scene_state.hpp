@@ -31,6 +31,8 @@ struct ObjectSlot {
   std::uint64_t seen_cycle = 0;              // last cycle a sample came (duplicates)
   std::uint64_t changed_cycle = 0;           // last cycle it counted as changed
   std::uint64_t dirty_cycle = 0;             // last cycle its derived attributes were due
+  std::uint64_t appearance = 0;              // when it came (1, 2, ...): the stable print order
+  bool live = false;                         // in the cell now (false: free, or left)
 };
 
 // How step() decides what to evaluate. kIncremental is the product (SPEC §4).
@@ -49,10 +51,18 @@ class SceneState {
 
   // Read access for tools. REAL-TIME safe.
   [[nodiscard]] std::uint64_t cycle() const noexcept { return cycle_; }
-  [[nodiscard]] std::uint32_t object_count() const noexcept { return object_count_; }
+  // Objects in the cell now.
+  [[nodiscard]] std::uint32_t object_count() const noexcept { return live_count_; }
+  // Slots ever taken: every live object's index is below it (iterate up to
+  // it and skip the slots that are not live()).
+  [[nodiscard]] std::uint32_t slot_count() const noexcept { return slot_count_; }
   [[nodiscard]] std::uint32_t object_capacity() const noexcept {
     return static_cast<std::uint32_t>(objects_.size());
   }
+  [[nodiscard]] bool live(ObjectIndex i) const noexcept { return objects_[i.value()].live; }
+  // A slot keeps the id and type of the object that left it until the slot
+  // is taken again, never in the cycle it was freed: the removals a step()
+  // reports still name the object that left.
   [[nodiscard]] const ObjectSlot& object(ObjectIndex i) const noexcept { return objects_[i.value()]; }
   [[nodiscard]] std::string_view object_id(ObjectIndex i) const noexcept {
     return objects_[i.value()].view.id;
@@ -67,23 +77,43 @@ class SceneState {
   void set_mode(EvaluationMode mode) noexcept { mode_ = mode; }
   [[nodiscard]] EvaluationMode mode() const noexcept { return mode_; }
 
-  // The whole graph in the stable order of SPEC §6: objects in order of
-  // first appearance; each object's attributes (in relation order), then its
-  // relations (by relation, then object). NOT real-time (appends to `out`).
+  // The stable order of triplets (docs/SEMANTICS.md "Output order"): by
+  // subject in order of appearance, its attributes before its relations,
+  // then by relation (plugin order), then by object in order of appearance.
+  // REAL-TIME safe.
+  [[nodiscard]] bool stable_less(const Triplet& a, const Triplet& b) const noexcept;
+  // stable_less as a function object, for std::sort and ordered sets.
+  struct StableOrder {
+    const SceneState* state;
+    bool operator()(const Triplet& a, const Triplet& b) const noexcept { return state->stable_less(a, b); }
+  };
+  [[nodiscard]] StableOrder stable_order() const noexcept { return StableOrder{this}; }
+
+  // The whole graph in the stable order. NOT real-time (appends to `out`).
   void snapshot(std::vector<Triplet>& out) const;
 
  private:
   friend struct StepEngine;
 
   ObjectIndex insert_object(std::string_view id, TypeId type) noexcept;
+  // Frees a live object's slot (its triplets must be gone): off the id index
+  // now, taken again from the next cycle on.
+  void release_object(ObjectIndex i) noexcept;
+  // Slots freed in earlier cycles become free to take.
+  void recycle_released() noexcept;
   std::uint64_t id_bucket(std::string_view id) const noexcept;
+  [[nodiscard]] bool valid_object(std::uint32_t i) const noexcept { return i < slot_count_ && objects_[i].live; }
 
   const CellModel* model_;
   EvaluationMode mode_ = EvaluationMode::kIncremental;
   std::uint64_t cycle_ = 0;
-  std::uint32_t object_count_ = 0;
+  std::uint32_t slot_count_ = 0;   // slots ever taken
+  std::uint32_t live_count_ = 0;   // objects in the cell
+  std::uint64_t appearances_ = 0;  // objects that ever came
   std::vector<ObjectSlot> objects_;
-  std::vector<std::uint32_t> id_index_;  // open addressing over object ids
+  std::vector<std::uint32_t> free_slots_;      // reusable now (a stack)
+  std::vector<std::uint32_t> released_slots_;  // freed this cycle: reusable from the next
+  std::vector<std::uint32_t> id_index_;  // open addressing over the live objects' ids
   TripletPool pool_;
   std::unique_ptr<GeometryWorld> geometry_;
   sg_host host_{};

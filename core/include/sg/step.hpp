@@ -21,16 +21,7 @@ struct Triplet {
   constexpr bool operator==(const Triplet&) const noexcept = default;
 };
 
-// The stable order of SPEC §6: by subject (object slots are in order of first
-// appearance), its attributes before its relations, then by relation (plugin
-// order), then by object.
-constexpr bool stable_less(const Triplet& a, const Triplet& b) noexcept {
-  if (a.subject != b.subject) return a.subject < b.subject;
-  const bool a_attr = a.subject == a.object, b_attr = b.subject == b.object;
-  if (a_attr != b_attr) return a_attr;
-  if (a.relation != b.relation) return a.relation < b.relation;
-  return a.object < b.object;
-}
+// The stable order in which tools print triplets: SceneState::stable_less.
 
 // Counters of one cycle. Nothing on the cycle path logs: it counts.
 struct StepStats {
@@ -41,6 +32,8 @@ struct StepStats {
   std::uint32_t plugin_errors = 0;      // evaluate returned a negative status
   std::uint32_t pool_full = 0;          // triplets that did not fit the pool
   std::uint32_t change_overflow = 0;    // changes that did not fit the change list
+  std::uint32_t objects_removed = 0;    // objects that left with the frame
+  std::uint32_t removals_unknown = 0;   // removed ids that were not in the cell
   std::array<std::uint32_t, static_cast<std::size_t>(SampleError::kCount)> rejected{};
   [[nodiscard]] std::uint32_t rejected_total() const noexcept;
 };

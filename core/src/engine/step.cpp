@@ -28,21 +28,21 @@ struct StepEngine {
 
   static int32_t host_surface_distance(void* ctx, uint32_t a, uint32_t b, double* out) {
     const auto* state = static_cast<const SceneState*>(ctx);
-    if (a >= state->object_count_ || b >= state->object_count_ || out == nullptr) return SG_ERR_STATE;
+    if (!state->valid_object(a) || !state->valid_object(b) || out == nullptr) return SG_ERR_STATE;
     return state->geometry_->surface_distance(ObjectIndex(a), ObjectIndex(b), out);
   }
 
   static int32_t host_support_contact(void* ctx, uint32_t upper, uint32_t lower, double max_tilt,
                                       sg_support_contact* out) {
     const auto* state = static_cast<const SceneState*>(ctx);
-    if (upper >= state->object_count_ || lower >= state->object_count_ || out == nullptr) return SG_ERR_STATE;
+    if (!state->valid_object(upper) || !state->valid_object(lower) || out == nullptr) return SG_ERR_STATE;
     return state->geometry_->support_contact(state->objects_[upper].view, state->objects_[lower].view, max_tilt,
                                              out);
   }
 
   static uint32_t host_count_relations(void* ctx, uint32_t x, uint32_t relation, uint32_t role) {
     const auto* state = static_cast<const SceneState*>(ctx);
-    if (x >= state->object_count_) return 0;
+    if (!state->valid_object(x)) return 0;
     const TripletPool& pool = state->pool_;
     const ObjectIndex object(x);
     std::uint32_t n = 0;
@@ -142,6 +142,36 @@ struct StepEngine {
     return v;
   }
 
+  // --- phase 0: objects that leave (docs/SEMANTICS.md "Objects that leave") -
+
+  // Its triplets go (its neighbours' derived attributes follow: remove()
+  // marks them dirty), its geometry leaves the broadphase, its slot is free
+  // from the next cycle on.
+  void leave(const PoseFrame& frame) noexcept {
+    for (const std::string_view id : frame.removed) {
+      const std::optional<ObjectIndex> index = s.find_object(id);
+      if (!index) {
+        ++result.stats.removals_unknown;
+        continue;
+      }
+      TripletSlot t = s.pool_.first_as_subject(*index);
+      while (t.valid()) {
+        const TripletSlot next = s.pool_.next_as_subject(t);
+        remove(t);
+        t = next;
+      }
+      t = s.pool_.first_as_object(*index);
+      while (t.valid()) {
+        const TripletSlot next = s.pool_.next_as_object(t);
+        remove(t);
+        t = next;
+      }
+      s.geometry_->remove(*index);
+      s.release_object(*index);
+      ++result.stats.objects_removed;
+    }
+  }
+
   // --- phase 1: newest pose per object, change detection (thesis alg. 2.2) -
 
   void ingest(const PoseFrame& frame) noexcept {
@@ -206,9 +236,9 @@ struct StepEngine {
     }
     if (naive()) {
       // No change detection: every object is evaluated again, moved or not.
-      for (std::uint32_t i = 0; i < s.object_count_; ++i) {
+      for (std::uint32_t i = 0; i < s.slot_count_; ++i) {
         ObjectSlot& o = s.objects_[i];
-        if (o.changed_cycle == cycle) continue;
+        if (!o.live || o.changed_cycle == cycle) continue;
         o.changed_cycle = cycle;
         s.changed_.push_back(ObjectIndex(i));
         mark_dirty(ObjectIndex(i));
@@ -273,8 +303,10 @@ struct StepEngine {
 
   void create_relations() noexcept {
     if (naive()) {  // every pair, no broadphase
-      for (std::uint32_t i = 0; i < s.object_count_; ++i) {
-        for (std::uint32_t j = i + 1; j < s.object_count_; ++j) {
+      for (std::uint32_t i = 0; i < s.slot_count_; ++i) {
+        if (!s.objects_[i].live) continue;
+        for (std::uint32_t j = i + 1; j < s.slot_count_; ++j) {
+          if (!s.objects_[j].live) continue;
           ++result.stats.candidate_pairs;
           create_pair(ObjectIndex(i), ObjectIndex(j));
           create_pair(ObjectIndex(j), ObjectIndex(i));
@@ -300,6 +332,7 @@ struct StepEngine {
   void derive() noexcept {
     for (std::size_t i = 0; i < s.dirty_.size(); ++i) {
       const ObjectIndex x = s.dirty_[i];
+      if (!s.objects_[x.value()].live) continue;  // it left this cycle
       for (const RelationId d : model.derived_of(s.objects_[x.value()].type)) {
         const int32_t v = evaluate(d, SG_MODE_CREATE, x, nullptr);
         if (v < 0) continue;
@@ -324,15 +357,17 @@ struct StepEngine {
     s.dirty_.clear();
     s.added_.clear();
     s.removed_.clear();
+    s.recycle_released();
     result.cycle = cycle;
     result.stats.samples = static_cast<std::uint32_t>(frame.samples.size());
+    leave(frame);
     ingest(frame);
     if (!s.changed_.empty()) {
       prune();
       create_attributes();
       create_relations();
-      derive();
     }
+    derive();  // also after removals alone: the neighbours of what left
     result.added = s.added_;
     result.removed = s.removed_;
     result.changed = !s.added_.empty() || !s.removed_.empty();

@@ -50,6 +50,12 @@ class Proxy : public fcl::CollisionObjectd {
   std::uint32_t slot_;
 };
 
+// Parked (never placed, or removed) slots sit on a line far from any cell,
+// apart from each other.
+Eigen::Vector3d parking_position(std::uint32_t slot) {
+  return {kParkingDistance + 10.0 * slot, kParkingDistance, kParkingDistance};
+}
+
 }  // namespace
 
 struct GeometryWorld::Impl {
@@ -57,6 +63,7 @@ struct GeometryWorld::Impl {
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> shapes;  // per type
   std::vector<std::unique_ptr<Proxy>> proxies;                  // per slot
   std::vector<bool> placed;
+  std::vector<Eigen::Vector3d> parking;                         // per slot, far from any cell
   std::vector<fcl::CollisionObjectd*> pending;                  // reserved: no growth
   fcl::DynamicAABBTreeCollisionManagerd broadphase;
 };
@@ -83,13 +90,14 @@ GeometryWorld::GeometryWorld(const CellModel& model, std::uint32_t capacity, dou
   all.reserve(capacity);
   for (std::uint32_t i = 0; i < capacity; ++i) {
     auto proxy = std::make_unique<Proxy>(w.shapes.front(), i);
-    proxy->place(Eigen::Matrix3d::Identity(),
-                 Eigen::Vector3d(kParkingDistance + 10.0 * i, kParkingDistance, kParkingDistance), 0);
+    proxy->place(Eigen::Matrix3d::Identity(), parking_position(i), 0);
     all.push_back(proxy.get());
     w.proxies.push_back(std::move(proxy));
   }
   w.placed.assign(capacity, false);
-  w.pending.reserve(capacity);
+  w.parking.reserve(capacity);
+  for (std::uint32_t i = 0; i < capacity; ++i) w.parking.push_back(parking_position(i));
+  w.pending.reserve(std::size_t{capacity} * 2);  // a cycle removes and places each slot at most once
   // Never rebalance top-down on the cycle path (it allocates); incremental
   // rebalancing reuses the tree's nodes.
   w.broadphase.max_tree_nonbalanced_level = INT_MAX / 2;
@@ -106,6 +114,15 @@ void GeometryWorld::place(ObjectIndex i, TypeId type, const sg_object_view& pose
   const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(pose.rotation);
   proxy.place(R, Eigen::Vector3d(pose.position[0], pose.position[1], pose.position[2]), w.half_margin);
   w.placed[i.value()] = true;
+  if (w.pending.size() < w.pending.capacity()) w.pending.push_back(&proxy);
+}
+
+void GeometryWorld::remove(ObjectIndex i) noexcept {
+  Impl& w = *impl_;
+  if (!w.placed[i.value()]) return;
+  Proxy& proxy = *w.proxies[i.value()];
+  proxy.place(Eigen::Matrix3d::Identity(), w.parking[i.value()], 0);
+  w.placed[i.value()] = false;
   if (w.pending.size() < w.pending.capacity()) w.pending.push_back(&proxy);
 }
 

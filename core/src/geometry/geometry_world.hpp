@@ -30,6 +30,9 @@ class GeometryWorld {
   // REAL-TIME from here on.
   // Binds slot i to its type's shape and places it; queued for the broadphase.
   void place(ObjectIndex i, TypeId type, const sg_object_view& pose) noexcept;
+  // Takes slot i out of the cell: parked far away, paired with nothing,
+  // until place() binds it again; queued for the broadphase.
+  void remove(ObjectIndex i) noexcept;
   // Applies the queued placements to the broadphase.
   void commit() noexcept;
   // Close enough to interact (inflated boxes overlap).
