@@ -18,6 +18,7 @@ add_library(sg_core STATIC
   src/engine/scene_state.cpp
   src/engine/step.cpp
   src/geometry/faces.cpp
+  src/geometry/support.cpp
   src/geometry/geometry_world.cpp
   src/graph/triplet_pool.cpp
   src/rt/pose_mailbox.cpp

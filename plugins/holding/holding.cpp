@@ -1,14 +1,18 @@
-// holding — decides the predicate holding(g, x) (SPEC §2): g is a closed
-// gripper, x is not a gripper, and the Euclidean distance from g's tool point
-// to x's bounding-box centre is at most distance_m. The gripper's closing
-// flag, not contact geometry, says whether it grasps: a closed gripper that
-// ends near an object's centre holds it.
+// holding — decides the predicate holding(g, x) (docs/SEMANTICS.md
+// "holding"): g is a closed gripper, x is not a gripper, and g's tool point
+// is inside x: its signed distance to x's surface (negative inside) is at
+// most surface_distance_m. Wherever x is grasped — a plank at its end, a
+// lying can off its centre, a box near a corner — not only near its centre.
+// The gripper's closing flag, not contact geometry, says whether it grasps;
+// a tool point inside two touching parts holds both.
 #include <sg/plugin.h>
 
+#include <algorithm>
 #include <cmath>
 #include <new>
 
 #include "plugin_support.hpp"
+#include "shape_distance.hpp"
 
 namespace {
 
@@ -20,8 +24,9 @@ enum Param : uint32_t { kDistance = 0, kParamCount = 1 };
 constexpr sg_relation_spec kRelations[kRelationCount] = {{"holding"}};
 
 constexpr sg_param_spec kParams[kParamCount] = {
-    {"distance_m", SG_PARAM_UPPER, 0.015, 0.03, 0.0, 1.0,
-     "largest distance in metres from the gripper's tool point to the held object's centre"},
+    {"surface_distance_m", SG_PARAM_UPPER, 0.0, 0.01, -1.0, 1.0,
+     "largest signed distance in metres from the gripper's tool point to the held object's "
+     "surface (negative: inside it; 0: inside or on it)"},
 };
 
 struct Holding {
@@ -52,19 +57,17 @@ int32_t evaluate(void* instance, uint32_t relation, uint32_t mode, const sg_obje
   if (subject->is_gripper == 0 || subject->closed == 0 || object->is_gripper != 0) {
     return SG_DOES_NOT_HOLD;
   }
-  const double dx = object->position[0] - subject->position[0];
-  const double dy = object->position[1] - subject->position[1];
-  const double dz = object->position[2] - subject->position[2];
-  const double distance = std::sqrt(dx * dx + dy * dy + dz * dz);
-  if (!std::isfinite(distance)) return SG_ERR_STATE;
+  const double distance = sg::plugins::signed_distance(*object, subject->position);
+  if (!std::isfinite(distance)) return SG_ERR_STATE;  // a shape without an inside, or a bad pose
   const auto& self = *static_cast<const Holding*>(instance);
   return distance <= self.distance_m[mode] ? SG_HOLDS : SG_DOES_NOT_HOLD;
 }
 
-// NOT real-time. The object's surface is no farther than its centre, so the
-// centre distance bounds the surface distance.
+// NOT real-time. The tool point is at most the destroy distance from the
+// object's surface (nothing when it must be inside).
 double reach(void* instance, uint32_t /*relation*/) noexcept {
-  return instance == nullptr ? 0.0 : static_cast<const Holding*>(instance)->distance_m[SG_MODE_DESTROY];
+  return instance == nullptr ? 0.0
+                             : std::max(0.0, static_cast<const Holding*>(instance)->distance_m[SG_MODE_DESTROY]);
 }
 
 // NOT real-time.

@@ -1,10 +1,14 @@
-// on_top_of — decides the predicate on_top_of(a, b) (SPEC §2): a has a bottom
-// face and b a top face (outward normals within face_tilt_deg of world -z /
-// +z), the vertical gap between them is within contact_gap_m either way
-// (|gap|: a small interpenetration from pose noise still counts as contact),
-// and their vertical projections overlap by at least overlap_fraction of the
-// smaller face. The geometry is the host's (support_contact, with FCL); this
-// plugin holds the thresholds. Grippers are never on top of or under anything.
+// on_top_of — decides the predicate on_top_of(a, b) (docs/SEMANTICS.md
+// "on_top_of"): where they meet, a's surface faces down and b's up (a flat
+// face, or a curved surface at its lowest / highest region, within
+// face_tilt_deg of the vertical), the vertical gap between those surfaces
+// where they face each other is within contact_gap_m either way (|gap|: a
+// small interpenetration from pose noise still counts as contact), and the
+// contact covers at least overlap_fraction (two faces: of the smaller face;
+// a line on a face: of the line or the face's width along it; a point: it
+// lies over the face). The geometry is the host's (support_contact), which
+// also finds that a rests on b and not b on a; this plugin holds the
+// thresholds. Grippers are never on top of or under anything.
 #include <sg/plugin.h>
 
 #include <cmath>
@@ -24,12 +28,13 @@ constexpr sg_relation_spec kRelations[kRelationCount] = {{"on_top_of"}};
 
 constexpr sg_param_spec kParams[kParamCount] = {
     {"contact_gap_m", SG_PARAM_UPPER, 0.005, 0.01, 0.0, 0.1,
-     "largest vertical gap in metres, either way, between the upper's bottom face and the "
-     "lower's top face"},
+     "largest vertical gap in metres, either way, between the upper's support surface and the "
+     "lower's where they face each other"},
     {"face_tilt_deg", SG_PARAM_UPPER, 10.0, 20.0, 0.0, 45.0,
-     "largest angle in degrees between a support face's normal and the world vertical"},
+     "largest angle in degrees between a support surface's normal and the world vertical"},
     {"overlap_fraction", SG_PARAM_LOWER, 0.2, 0.1, 0.0, 1.0,
-     "smallest overlap of the two faces' vertical projections, as a fraction of the smaller"},
+     "smallest overlap of the two support surfaces in vertical projection, as a fraction of the "
+     "smaller (faces) or of the line (a lying can or cone)"},
 };
 
 constexpr double kRadiansPerDegree = std::numbers::pi / 180.0;
@@ -68,18 +73,13 @@ int32_t evaluate(void* instance, uint32_t relation, uint32_t mode, const sg_obje
     return SG_ERR_STATE;
   }
   if (subject->is_gripper != 0 || object->is_gripper != 0) return SG_DOES_NOT_HOLD;
-  // Whatever the gap's sign convention, the upper object's centre lies above
-  // the lower's whenever one rests on the other (its centre is above its own
-  // bottom face, the lower's below its top face). Checking it keeps the
-  // reversed pair of a touching stack from ever passing.
-  if (!(subject->position[2] > object->position[2])) return SG_DOES_NOT_HOLD;
 
   const auto& self = *static_cast<const OnTopOf*>(instance);
   sg_support_contact contact{};
   const int32_t found = host->support_contact(host->ctx, subject->index, object->index,
                                               self.face_tilt_rad[mode], &contact);
   if (found < 0) return found;
-  if (found == SG_DOES_NOT_HOLD) return SG_DOES_NOT_HOLD;  // no bottom or no top face
+  if (found == SG_DOES_NOT_HOLD) return SG_DOES_NOT_HOLD;  // no support surfaces facing each other
   if (found != SG_HOLDS) return SG_ERR_STATE;
   if (!std::isfinite(contact.gap) || !std::isfinite(contact.overlap_fraction)) {
     return SG_ERR_STATE;
@@ -89,7 +89,8 @@ int32_t evaluate(void* instance, uint32_t relation, uint32_t mode, const sg_obje
   return in_contact && overlapping ? SG_HOLDS : SG_DOES_NOT_HOLD;
 }
 
-// NOT real-time. Beyond the destroy gap the faces cannot be in contact.
+// NOT real-time. Beyond the destroy gap the surfaces cannot be in contact
+// (the objects' distance is at most the vertical gap).
 double reach(void* instance, uint32_t /*relation*/) noexcept {
   return instance == nullptr ? 0.0
                              : static_cast<const OnTopOf*>(instance)->contact_gap_m[SG_MODE_DESTROY];

@@ -1,8 +1,15 @@
 // orientation — decides the attributes upright, on_a_side and upside_down of
-// one object from its rotation alone (SPEC §2):
+// one object from its rotation alone (docs/SEMANTICS.md "Orientation"):
 //   upright      angle(body z+, world z+)                      <= upright_deg
 //   upside_down  angle(body z+, world z-)                      <= upside_down_deg
-//   on_a_side    min over body x, y of angle(axis line, world z) <= on_a_side_deg
+//   on_a_side    a box (and any other shape): min over body x, y of
+//                angle(axis line, world z) <= on_a_side_deg;
+//                a cylinder: its axis (body z) within on_a_side_deg of the
+//                horizontal, whatever its roll about it (a rolling can);
+//                a cone: the same, or within on_a_side_deg of the slant it
+//                rests on when it falls over (axis atan(r/h) below the
+//                horizontal, apex down) — but never within upside_down's
+//                destroy band, so that a wide cone's bands cannot meet.
 // Between the bands none holds (a cube half-way through a tilt). create()
 // refuses thresholds whose destroy bands could meet, so no pose is ever two of
 // the three at once. Whether a type may be upside_down at all (a cone) is the
@@ -97,16 +104,30 @@ int32_t evaluate(void* instance, uint32_t relation, uint32_t mode, const sg_obje
   // three body axes: r[6] = x·z, r[7] = y·z, r[8] = z·z.
   const double* r = subject->rotation;
   if (!sg::plugins::all_finite(r + 6, 3)) return SG_ERR_STATE;
+  const auto& self = *static_cast<const Orientation*>(instance);
+  const double limit = self.limit_rad[relation][mode] + kAngleToleranceRad;
 
   double angle = 0.0;
   switch (relation) {
     case kUpright: angle = angle_from_cosine(r[8]); break;
     case kUpsideDown: angle = angle_from_cosine(-r[8]); break;
-    default: angle = angle_from_cosine(std::max(std::fabs(r[6]), std::fabs(r[7]))); break;
+    default:
+      if (subject->shape == SG_SHAPE_CYLINDER || subject->shape == SG_SHAPE_CONE) {
+        // The axis's elevation above the horizontal, by the axis alone.
+        const double elevation = std::asin(std::clamp(r[8], -1.0, 1.0));
+        angle = std::fabs(elevation);
+        if (subject->shape == SG_SHAPE_CONE && subject->dims[1] > 0) {
+          const double slant = std::atan2(subject->dims[0], subject->dims[1]);  // half-angle
+          const bool upside_down =
+              angle_from_cosine(-r[8]) <= self.limit_rad[kUpsideDown][SG_MODE_DESTROY] + kAngleToleranceRad;
+          if (!upside_down) angle = std::min(angle, std::fabs(elevation + slant));
+        }
+      } else {
+        angle = angle_from_cosine(std::max(std::fabs(r[6]), std::fabs(r[7])));
+      }
+      break;
   }
-  const auto& self = *static_cast<const Orientation*>(instance);
-  return angle <= self.limit_rad[relation][mode] + kAngleToleranceRad ? SG_HOLDS
-                                                                      : SG_DOES_NOT_HOLD;
+  return angle <= limit ? SG_HOLDS : SG_DOES_NOT_HOLD;
 }
 
 // NOT real-time. Attributes have no reach.

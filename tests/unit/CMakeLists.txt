@@ -3,6 +3,8 @@ add_executable(sg_unit_tests
   test_pose_mailbox.cpp
   test_realtime.cpp
   test_geometry.cpp
+  test_support_property.cpp
+  test_support_scenes.cpp
   test_engine.cpp
   test_objects_leave.cpp
   test_pose_log.cpp

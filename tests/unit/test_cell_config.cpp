@@ -60,7 +60,7 @@ TEST(CellConfig, TheThesisCellLoads) {
   EXPECT_TRUE(m->predicates_of(cube, cone).empty() ||
               std::count(m->predicates_of(cube, cone).begin(), m->predicates_of(cube, cone).end(), on_top_of) == 0);
   EXPECT_TRUE(m->exclusive_with(*m->find_relation("upright")) >> upside_down.value() & 1u);
-  EXPECT_DOUBLE_EQ(m->max_reach(), 0.03) << "holding's destroy distance is the widest reach";
+  EXPECT_DOUBLE_EQ(m->max_reach(), 0.01) << "on_top_of's destroy gap and holding's destroy distance";
 }
 
 TEST(CellConfig, AllShapesAreDescribedInTomlAlone) {
@@ -121,8 +121,8 @@ TEST(CellConfig, ModelErrorsNameTheLineAtFault) {
   struct Case {
     std::string from, to, says, line_of;
   } cases[] = {
-      {"distance_m = { create = 0.015, destroy = 0.03 }", "distance_m = { create = 0.04, destroy = 0.03 }",
-       "create 0.04 is looser than destroy 0.03", "distance_m = { create = 0.04"},
+      {"surface_distance_m = { create = 0.0, destroy = 0.01 }", "surface_distance_m = { create = 0.04, destroy = 0.01 }",
+       "create 0.04 is looser than destroy 0.01", "surface_distance_m = { create = 0.04"},
       {"overlap_fraction = { create = 0.2, destroy = 0.1 }", "overlap_fraction = { create = 0.05, destroy = 0.1 }",
        "create must be >= destroy", "overlap_fraction"},
       {"contact_gap_m = { create = 0.005, destroy = 0.01 }", "contact_gap_m = { create = 0.005, destroy = 5.0 }",
@@ -256,10 +256,10 @@ TEST(CellConfigErrors, WrongTomlType) {
       {"", "[plugins]\nsearch_path = \"plugins\"\n", "search_path", "plugins.search_path", "expected an array, got a string"},
       {"", "[plugin]\nname = \"x\"\n", "[plugin]\nname = \"x\"", "", "cannot redefine existing array 'plugin' as table"},
       {"name = \"holding\"", "name = 3", "name = 3", "plugin[2].name", "expected a string, got an integer"},
-      {"distance_m = { create = 0.015, destroy = 0.03 }", "distance_m = \"close\"", "\"close\"",
-       "plugin 'holding'.distance_m", "expected a number, got a string"},
-      {"distance_m = { create = 0.015, destroy = 0.03 }", "distance_m = { create = true, destroy = 0.03 }",
-       "create = true", "plugin 'holding'.distance_m.create", "expected a number, got a boolean"},
+      {"surface_distance_m = { create = 0.0, destroy = 0.01 }", "surface_distance_m = \"close\"", "\"close\"",
+       "plugin 'holding'.surface_distance_m", "expected a number, got a string"},
+      {"surface_distance_m = { create = 0.0, destroy = 0.01 }", "surface_distance_m = { create = true, destroy = 0.01 }",
+       "create = true", "plugin 'holding'.surface_distance_m.create", "expected a number, got a boolean"},
       {"gripper = [\"open\", \"closed\"]", "gripper = \"open\"", "gripper = \"open\"", "tables.attributes.gripper",
        "expected an array, got a string"},
       {"[\"cube\", \"close_to\", \"cube\"],", "\"cube\",", "\"cube\",\n", "tables.predicates[4]",
@@ -305,8 +305,8 @@ TEST(CellConfigErrors, OutOfRange) {
 TEST(CellConfigErrors, CreateMustBeTheStricterThreshold) {
   const ErrorCase cases[] = {
       // UPPER (a distance, an angle): the value must stay below; create <= destroy.
-      {"distance_m = { create = 0.015, destroy = 0.03 }", "distance_m = { create = 0.04, destroy = 0.03 }",
-       "create = 0.04", "plugin 'holding'.distance_m", "create 0.04 is looser than destroy 0.03"},
+      {"surface_distance_m = { create = 0.0, destroy = 0.01 }", "surface_distance_m = { create = 0.04, destroy = 0.01 }",
+       "create = 0.04", "plugin 'holding'.surface_distance_m", "create 0.04 is looser than destroy 0.01"},
       {"face_tilt_deg = { create = 10.0, destroy = 20.0 }", "face_tilt_deg = { create = 30.0, destroy = 20.0 }",
        "face_tilt_deg", "plugin 'on_top_of'.face_tilt_deg", "so create must be <= destroy"},
       // LOWER (an overlap fraction): the value must reach; create >= destroy.
@@ -316,7 +316,7 @@ TEST(CellConfigErrors, CreateMustBeTheStricterThreshold) {
   expect_errors(cases);
   // Equal values are no hysteresis, not an error, in either direction.
   std::string text = thesis_text();
-  replace(text, "distance_m = { create = 0.015, destroy = 0.03 }", "distance_m = { create = 0.02, destroy = 0.02 }");
+  replace(text, "surface_distance_m = { create = 0.0, destroy = 0.01 }", "surface_distance_m = { create = 0.01, destroy = 0.01 }");
   replace(text, "overlap_fraction = { create = 0.2, destroy = 0.1 }", "overlap_fraction = 0.15");
   EXPECT_EQ(model_error(text), "");
 }
@@ -337,8 +337,8 @@ TEST(CellConfigErrors, UnknownAndMissingKeys) {
        "(did you mean 'size_m'?)"},
       {"", "[types.ball]\nshape = \"sphere\"\nradius = 0.02\n", "radius =", "types.ball.radius", "(did you mean 'radius_m'?)"},
       {"", "[plugins]\nsearch_paths = [\"plugins\"]\n", "search_paths", "plugins.search_paths", "(did you mean 'search_path'?)"},
-      {"distance_m = { create = 0.015, destroy = 0.03 }", "distance_m = { create = 0.015, destory = 0.03 }",
-       "destory", "plugin 'holding'.distance_m.destory", "unknown key (did you mean 'destroy'?)"},
+      {"surface_distance_m = { create = 0.0, destroy = 0.01 }", "surface_distance_m = { create = 0.0, destory = 0.01 }",
+       "destory", "plugin 'holding'.surface_distance_m.destory", "unknown key (did you mean 'destroy'?)"},
       {"contact_gap_m =", "contact_gapm =", "contact_gapm", "plugin 'on_top_of'.contact_gapm",
        "unknown parameter (did you mean 'contact_gap_m'?); it takes: contact_gap_m, face_tilt_deg, overlap_fraction"},
       {"name = \"gripper_state\"", "name = \"gripper_state\"\nlevel = 1.0", "level", "plugin 'gripper_state'.level",
@@ -348,8 +348,8 @@ TEST(CellConfigErrors, UnknownAndMissingKeys) {
       {"radius_m = 0.025\n", "", "[types.cone]", "types.cone.radius_m", "missing: a cone needs it"},
       {"[[plugin]]\nname = \"holding\"\n", "[[plugin]]  # holding, unnamed\n", "# holding, unnamed", "plugin[2].name",
        "missing: the plugin to load"},
-      {"distance_m = { create = 0.015, destroy = 0.03 }", "distance_m = { create = 0.015 }", "create = 0.015 }",
-       "plugin 'holding'.distance_m", "missing destroy"},
+      {"surface_distance_m = { create = 0.0, destroy = 0.01 }", "surface_distance_m = { create = 0.0 }", "create = 0.0 }",
+       "plugin 'holding'.surface_distance_m", "missing destroy"},
   };
   expect_errors(cases);
 }
@@ -382,8 +382,8 @@ TEST(CellConfigErrors, Duplicates) {
       // TOML itself refuses a key or a table defined twice.
       {"", "[types.cube]\nshape = \"cube\"\nedge_m = 0.06\n", "[types.cube]\nshape = \"cube\"\nedge_m = 0.06", "",
        "types.cube"},
-      {"distance_m = { create = 0.015, destroy = 0.03 }",
-       "distance_m = { create = 0.015, destroy = 0.03 }\ndistance_m = 0.02", "distance_m = 0.02", "", "distance_m"},
+      {"surface_distance_m = { create = 0.0, destroy = 0.01 }",
+       "surface_distance_m = { create = 0.0, destroy = 0.01 }\nsurface_distance_m = 0.02", "surface_distance_m = 0.02", "", "surface_distance_m"},
       {"[\"cube\", \"close_to\", \"cone\"],", "[\"cube\", \"close_to\", \"cube\"],", "[\"cube\", \"close_to\", \"cube\"],\n  [\"cone\"",
        "tables.predicates[5]", "the triplet [cube, close_to, cube] is listed twice (first at " + file + ":"},
       {"\"on_a_side\", \"upside_down\", \"held\"", "\"upright\", \"upside_down\", \"held\"", "cube = [",

@@ -141,20 +141,23 @@ TEST_F(World, SupportContactGapAndOverlap) {
   upper = place(1, {0, 0, 0.073});  // 2 mm into it
   ASSERT_EQ(sut_->support_contact(upper, lower, 10 * kDeg, &c), SG_HOLDS);
   EXPECT_NEAR(c.gap, -0.002, 1e-9);
-  // Reversed: the lower box's bottom face is far below the upper's top face.
-  ASSERT_EQ(sut_->support_contact(lower, upper, 10 * kDeg, &c), SG_HOLDS);
-  EXPECT_LT(c.gap, -0.05);
-  upper = place(1, {0.05, 0, 0.025});  // beside, touching
+  // Reversed: the lower box is the one underneath.
+  EXPECT_EQ(sut_->support_contact(lower, upper, 10 * kDeg, &c), SG_DOES_NOT_HOLD);
+  upper = place(1, {0.05, 0, 0.025});  // beside, touching: the faces do not face each other
+  EXPECT_EQ(sut_->support_contact(upper, lower, 10 * kDeg, &c), SG_DOES_NOT_HOLD);
+  upper = place(1, {0.049, 0, 0.025});  // beside, a millimetre over its edge, at the same height
+  EXPECT_EQ(sut_->support_contact(upper, lower, 10 * kDeg, &c), SG_DOES_NOT_HOLD) << "not above it";
+  upper = place(1, {0.049, 0, 0.030});  // the same, 5 mm higher: above it, far into it
   ASSERT_EQ(sut_->support_contact(upper, lower, 10 * kDeg, &c), SG_HOLDS);
-  EXPECT_NEAR(c.gap, -0.05, 1e-9);
-  EXPECT_NEAR(c.overlap_fraction, 0.0, 1e-9);
+  EXPECT_NEAR(c.gap, -0.045, 1e-9);
+  EXPECT_NEAR(c.overlap_fraction, 0.02, 1e-9);
   upper = place(1, {0, 0, 0.075}, rpy_deg(45, 0, 0));
   EXPECT_EQ(sut_->support_contact(upper, lower, 10 * kDeg, &c), SG_DOES_NOT_HOLD) << "no bottom face";
 }
 
 TEST_F(World, TheBroadphasePairsOnlyObjectsWithinReach) {
   place(0, {0, 0, 0.025});
-  place(1, {0.05 + 0.02, 0, 0.025});   // 2 cm apart: within holding's 3 cm reach
+  place(1, {0.05 + 0.006, 0, 0.025});  // 6 mm apart: within the cell's 1 cm reach
   place(2, {0.05 + 0.2, 0, 0.025});    // 20 cm apart
   ObjectIndex near[8];
   const std::uint32_t n = sut_->near_objects(ObjectIndex(0), near, 8);

@@ -637,7 +637,7 @@ class HoldingPlugin : public ::testing::Test {
 TEST_F(HoldingPlugin, Descriptor) {
   EXPECT_EQ(sut.descriptor().kind, SG_KIND_PREDICATE);
   expect_relations(sut.descriptor(), {"holding"});
-  expect_params(sut.descriptor(), {{"distance_m", SG_PARAM_UPPER, 0.015, 0.03, 0, 1}});
+  expect_params(sut.descriptor(), {{"surface_distance_m", SG_PARAM_UPPER, 0.0, 0.01, -1, 1}});
 }
 
 TEST_F(HoldingPlugin, ClosedGripperAtTheCentreHolds) {
@@ -652,26 +652,62 @@ TEST_F(HoldingPlugin, OpenGripperAtTheCentreDoesNotHold) {
   EXPECT_EQ(holds(false, {0, 0, 0}, kDestroy), SG_DOES_NOT_HOLD);
 }
 
-TEST_F(HoldingPlugin, DistanceBetweenCreateAndDestroyKeepsButDoesNotCreate) {
-  EXPECT_EQ(holds(true, {0.02, 0, 0}, kCreate), SG_DOES_NOT_HOLD);
-  EXPECT_EQ(holds(true, {0.02, 0, 0}, kDestroy), SG_HOLDS);
-  EXPECT_EQ(holds(true, {0, 0, -0.025}, kCreate), SG_DOES_NOT_HOLD);
-  EXPECT_EQ(holds(true, {0, 0, -0.025}, kDestroy), SG_HOLDS);
+TEST_F(HoldingPlugin, AToolPointAnywhereInsideHolds) {
+  // Near a corner of the 5 cm cube, 1 mm inside every face: the old rule
+  // (3 cm from the centre) would have let it go.
+  EXPECT_EQ(holds(true, {0.024, 0.024, 0.024}, kCreate), SG_HOLDS);
+  EXPECT_EQ(holds(true, {-0.024, 0.024, -0.024}, kCreate), SG_HOLDS);
 }
 
-TEST_F(HoldingPlugin, HoldsExactlyAtEitherThreshold) {
-  EXPECT_EQ(holds(true, {0.015, 0, 0}, kCreate), SG_HOLDS);
-  EXPECT_EQ(holds(true, {0.0151, 0, 0}, kCreate), SG_DOES_NOT_HOLD);
-  EXPECT_EQ(holds(true, {0, 0.03, 0}, kDestroy), SG_HOLDS);
-  EXPECT_EQ(holds(true, {0, 0.0301, 0}, kDestroy), SG_DOES_NOT_HOLD);
+TEST_F(HoldingPlugin, JustOutsideKeepsButDoesNotCreate) {
+  // The tool point 5 mm outside a face: between create (0) and destroy (1 cm).
+  EXPECT_EQ(holds(true, {0.03, 0, 0}, kCreate), SG_DOES_NOT_HOLD);
+  EXPECT_EQ(holds(true, {0.03, 0, 0}, kDestroy), SG_HOLDS);
+  EXPECT_EQ(holds(true, {0, 0, -0.03}, kCreate), SG_DOES_NOT_HOLD);
+  EXPECT_EQ(holds(true, {0, 0, -0.03}, kDestroy), SG_HOLDS);
 }
 
-TEST_F(HoldingPlugin, DistanceIsEuclidean) {
-  // |(0.01, 0.01, 0.01)| = 0.0173: beyond create though every axis is within it.
-  EXPECT_EQ(holds(true, {0.01, 0.01, 0.01}, kCreate), SG_DOES_NOT_HOLD);
-  EXPECT_EQ(holds(true, {0.01, 0.01, 0.01}, kDestroy), SG_HOLDS);
-  // |(0.02, 0.02, 0.02)| = 0.0346: beyond destroy.
-  EXPECT_EQ(holds(true, {0.02, 0.02, 0.02}, kDestroy), SG_DOES_NOT_HOLD);
+TEST_F(HoldingPlugin, HoldsUpToEitherThreshold) {
+  EXPECT_EQ(holds(true, {0.025, 0, 0}, kCreate), SG_HOLDS) << "on the surface";
+  EXPECT_EQ(holds(true, {0.0251, 0, 0}, kCreate), SG_DOES_NOT_HOLD);
+  EXPECT_EQ(holds(true, {0, 0.0349, 0}, kDestroy), SG_HOLDS);
+  EXPECT_EQ(holds(true, {0, 0.0351, 0}, kDestroy), SG_DOES_NOT_HOLD);
+}
+
+TEST_F(HoldingPlugin, OutsideACornerTheDistanceIsEuclidean) {
+  // 7 mm beyond three faces at once: each axis within 1 cm, the distance
+  // to the corner 12 mm, beyond destroy.
+  EXPECT_EQ(holds(true, {0.032, 0.032, 0.032}, kDestroy), SG_DOES_NOT_HOLD);
+  // 5 mm beyond three faces: 8.7 mm from the corner.
+  EXPECT_EQ(holds(true, {0.03, 0.03, 0.03}, kDestroy), SG_HOLDS);
+}
+
+// Every shape, grasped away from its centre (the tool point at the origin).
+TEST_F(HoldingPlugin, EveryShapeIsHeldWhereverItIsGrasped) {
+  const sg_object_view gripper = make_gripper(0, true);
+  auto shaped = [](sg_shape shape, std::array<double, 3> dims, const Position& centre, const Rotation& r) {
+    sg_object_view v = make_cube(1, centre, r);
+    v.shape = shape;
+    for (int k = 0; k < 3; ++k) v.dims[k] = dims[k];
+    return v;
+  };
+  auto verdict = [&](const sg_object_view& x) { return sut.evaluate("holding", kCreate, gripper, &x); };
+  // A 40 cm plank grasped 1 cm from its end.
+  EXPECT_EQ(verdict(shaped(SG_SHAPE_BOX, {0.4, 0.05, 0.02}, {0.19, 0, 0}, identity())), SG_HOLDS);
+  EXPECT_EQ(verdict(shaped(SG_SHAPE_BOX, {0.4, 0.05, 0.02}, {0.21, 0, 0}, identity())), SG_DOES_NOT_HOLD);
+  // A can (r 3 cm, 12 cm long) lying along x, grasped 5 cm off its centre
+  // and 2 cm off its axis; and beside its curved surface.
+  const Rotation lying = rot_y(90);
+  EXPECT_EQ(verdict(shaped(SG_SHAPE_CYLINDER, {0.03, 0.12, 0}, {0.05, 0.02, 0}, lying)), SG_HOLDS);
+  EXPECT_EQ(verdict(shaped(SG_SHAPE_CYLINDER, {0.03, 0.12, 0}, {0.05, 0.0301, 0}, lying)), SG_DOES_NOT_HOLD);
+  // A cone (r 2.5 cm, h 5 cm, apex up): near its base rim it is inside,
+  // beside its slant half-way up it is not (radius there 1.25 cm).
+  EXPECT_EQ(verdict(shaped(SG_SHAPE_CONE, {0.025, 0.05, 0}, {0.02, 0, 0.024}, identity())), SG_HOLDS);
+  EXPECT_EQ(verdict(shaped(SG_SHAPE_CONE, {0.025, 0.05, 0}, {0.015, 0, 0}, identity())), SG_DOES_NOT_HOLD);
+  EXPECT_EQ(verdict(shaped(SG_SHAPE_CONE, {0.025, 0.05, 0}, {0.01, 0, 0}, identity())), SG_HOLDS);
+  // A ball grasped off its centre.
+  EXPECT_EQ(verdict(shaped(SG_SHAPE_SPHERE, {0.03, 0, 0}, {0.02, 0.02, 0}, identity())), SG_HOLDS);
+  EXPECT_EQ(verdict(shaped(SG_SHAPE_SPHERE, {0.03, 0, 0}, {0.03, 0.03, 0}, identity())), SG_DOES_NOT_HOLD);
 }
 
 TEST_F(HoldingPlugin, OnlyAGripperHoldsAndNeverAnotherGripper) {
@@ -684,16 +720,20 @@ TEST_F(HoldingPlugin, OnlyAGripperHoldsAndNeverAnotherGripper) {
   EXPECT_EQ(sut.evaluate("holding", kDestroy, gripper, &other_gripper), SG_DOES_NOT_HOLD);
 }
 
-TEST_F(HoldingPlugin, ReachIsTheDestroyDistance) {
-  EXPECT_EQ(sut.reach("holding"), 0.03);
+TEST_F(HoldingPlugin, ReachIsTheDestroyDistanceOutsideTheSurface) {
+  EXPECT_EQ(sut.reach("holding"), 0.01);
+  ASSERT_EQ(sut.create({{-0.01, -0.005}}), SG_OK) << sut.error();
+  EXPECT_EQ(sut.reach("holding"), 0.0) << "the tool point must be inside: nothing beyond the surface";
 }
 
 TEST_F(HoldingPlugin, CustomDistance) {
-  ASSERT_EQ(sut.create({{0.01, 0.05}}), SG_OK) << sut.error();
-  EXPECT_EQ(holds(true, {0.012, 0, 0}, kCreate), SG_DOES_NOT_HOLD);
+  // Held only 5 mm deep inside; let go 2 cm outside.
+  ASSERT_EQ(sut.create({{-0.005, 0.02}}), SG_OK) << sut.error();
+  EXPECT_EQ(holds(true, {0.021, 0, 0}, kCreate), SG_DOES_NOT_HOLD) << "4 mm inside";
+  EXPECT_EQ(holds(true, {0.019, 0, 0}, kCreate), SG_HOLDS) << "6 mm inside";
   EXPECT_EQ(holds(true, {0.04, 0, 0}, kDestroy), SG_HOLDS);
-  EXPECT_EQ(holds(true, {0.06, 0, 0}, kDestroy), SG_DOES_NOT_HOLD);
-  EXPECT_EQ(sut.reach("holding"), 0.05);
+  EXPECT_EQ(holds(true, {0.046, 0, 0}, kDestroy), SG_DOES_NOT_HOLD);
+  EXPECT_EQ(sut.reach("holding"), 0.02);
 }
 
 // ---------------------------------------------------------------------------
@@ -760,7 +800,7 @@ TEST_F(OnTopOfPlugin, OverlapFraction) {
   EXPECT_EQ(on_top(0.02, 1.0, kDestroy), SG_DOES_NOT_HOLD);  // overlap alone is not enough
 }
 
-TEST_F(OnTopOfPlugin, NoSupportFaceDoesNotHold) {
+TEST_F(OnTopOfPlugin, NoSupportSurfacesFacingEachOtherDoesNotHold) {
   fake.support_status = SG_DOES_NOT_HOLD;
   EXPECT_EQ(on_top(0.0, 1.0, kCreate), SG_DOES_NOT_HOLD);
   EXPECT_EQ(on_top(0.0, 1.0, kDestroy), SG_DOES_NOT_HOLD);
@@ -781,9 +821,13 @@ TEST_F(OnTopOfPlugin, GrippersAreNeverOnTopOfOrUnderAnything) {
   EXPECT_EQ(fake.support_calls, 0);
 }
 
-TEST_F(OnTopOfPlugin, LowerObjectIsNeverOnTopOfTheUpperOne) {
-  // The reversed pair of a touching stack, with a host that finds faces and
-  // no gap: the subject's centre is below the object's, so it cannot rest on it.
+TEST_F(OnTopOfPlugin, WhichOfThePairIsOnTopIsTheHostsAnswer) {
+  // The host tells the reversed pair of a stack by the objects' extents
+  // along the vertical (World.SupportContact...), not the plugin by the
+  // centres: a plank resting on a block's edge has its centre below the
+  // block's. With a host that finds contact, the plugin follows it.
+  EXPECT_EQ(sut.evaluate("on_top_of", kDestroy, lower, &upper, fake.host()), SG_HOLDS);
+  fake.support_status = SG_DOES_NOT_HOLD;
   EXPECT_EQ(sut.evaluate("on_top_of", kDestroy, lower, &upper, fake.host()), SG_DOES_NOT_HOLD);
 }
 

@@ -120,17 +120,25 @@ typedef struct sg_object_view {
   int32_t closed;        /* gripper flag (0 for non-grippers)                   */
 } sg_object_view;
 
-/* Result of the host's support-contact query (see sg_host.support_contact). */
+/* Result of the host's support-contact query (see sg_host.support_contact).
+ * The support surfaces are the upper's surface that faces down and the
+ * lower's that faces up: a flat face, or a curved surface (a sphere, a
+ * cylinder lying on its side, a cone fallen on its slant) at its lowest /
+ * highest region. docs/SEMANTICS.md "on_top_of" has the rules. */
 typedef struct sg_support_contact {
-  double gap;              /* metres, how far upper's bottom face is from resting
-                              on lower's top face: when the bottom face is above
-                              the top face (centroid heights), the FCL surface
-                              distance (0 when touching); otherwise the negative
-                              height difference (interpenetration, or an upper
-                              object that is beside or under the lower one)     */
-  double overlap_fraction; /* area(proj(bottom) ∩ proj(top)) / min(area)        */
-  double bottom_tilt;      /* radians between upper's bottom normal and -z      */
-  double top_tilt;         /* radians between lower's top normal and +z         */
+  double gap;              /* metres, vertical: how far the upper would fall
+                              straight down before its support surface touches
+                              the lower's, where the two face each other; 0
+                              when touching; negative: how far it reaches into
+                              the lower one (pose noise, or not resting)      */
+  double overlap_fraction; /* two faces: area(proj(bottom) ∩ proj(top)) /
+                              the smaller area; a line (lying cylinder or
+                              cone) on a face: its length over the face / the
+                              smaller of its length and the face's width
+                              along it; a point (a sphere), or two curved
+                              surfaces: 1                                    */
+  double bottom_tilt;      /* radians between upper's support normal and -z */
+  double top_tilt;         /* radians between lower's support normal and +z */
 } sg_support_contact;
 
 /* Roles for derived queries. */
@@ -143,10 +151,13 @@ typedef struct sg_host {
   /* Distance in metres between the surfaces of objects a and b (0 when they
    * touch or overlap). Returns SG_OK or a negative status. */
   int32_t (*surface_distance)(void* ctx, uint32_t a, uint32_t b, double* out);
-  /* Support contact of `upper` resting on `lower`: finds upper's bottom face and
-   * lower's top face (faces whose outward normal is within max_tilt_rad of -z
-   * and +z); returns SG_HOLDS with *out filled, SG_DOES_NOT_HOLD if either face
-   * is missing, or a negative status. */
+  /* Support contact of `upper` resting on `lower`: finds upper's bottom and
+   * lower's top support surface (outward normal within max_tilt_rad of -z and
+   * +z; for two curved surfaces, the normal where they meet too). Returns
+   * SG_HOLDS with *out filled; SG_DOES_NOT_HOLD if either surface is
+   * missing, they do not face each other (no overlap in vertical
+   * projection), or lower is the one on top (along the vertical through the
+   * contact, upper's middle is not above lower's); or a negative status. */
   int32_t (*support_contact)(void* ctx, uint32_t upper, uint32_t lower, double max_tilt_rad,
                              sg_support_contact* out);
   /* Derived plugins: the number of relational triplets with relation `relation`

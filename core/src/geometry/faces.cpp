@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace sg::geometry {
@@ -10,26 +11,12 @@ namespace {
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 
-struct Polygon2 {
-  std::array<Vector2d, std::size_t{kMaxPolygon} * 2> v;
-  int n = 0;
-};
-
 double cross(const Vector2d& a, const Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-double signed_area(const Polygon2& p) noexcept {
+double signed_area(const Outline& p) noexcept {
   double a = 0;
   for (int i = 0; i < p.n; ++i) a += cross(p.v[i], p.v[(i + 1) % p.n]);
   return 0.5 * a;
-}
-
-// xy projection, counter-clockwise.
-Polygon2 project_ccw(const Polygon& p) noexcept {
-  Polygon2 out;
-  out.n = p.n;
-  for (int i = 0; i < p.n; ++i) out.v[i] = p.v[i].head<2>();
-  if (signed_area(out) < 0) std::reverse(out.v.begin(), out.v.begin() + out.n);
-  return out;
 }
 
 // Body-frame face k: its outward normal and its vertices, in cyclic order.
@@ -87,7 +74,7 @@ int body_faces(const sg_object_view& o, std::array<BodyFace, 6>& faces) noexcept
 
 }  // namespace
 
-bool support_face(const sg_object_view& o, FaceSide side, double max_tilt, Face& out) noexcept {
+double nearest_face(const sg_object_view& o, FaceSide side, Face& out) noexcept {
   std::array<BodyFace, 6> faces;
   const int n = body_faces(o, faces);
   const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(o.rotation);
@@ -102,12 +89,10 @@ bool support_face(const sg_object_view& o, FaceSide side, double max_tilt, Face&
       best = k;
     }
   }
-  if (best < 0) return false;
-  const double tilt = std::acos(std::clamp(best_cos, -1.0, 1.0));
-  if (tilt > max_tilt) return false;
+  if (best < 0) return std::numeric_limits<double>::infinity();
   const BodyFace& f = faces[best];
   out.normal = R * f.normal;
-  out.tilt = tilt;
+  out.tilt = std::acos(std::clamp(best_cos, -1.0, 1.0));
   out.polygon.n = f.polygon.n;
   out.centroid = Vector3d::Zero();
   for (int i = 0; i < f.polygon.n; ++i) {
@@ -115,20 +100,31 @@ bool support_face(const sg_object_view& o, FaceSide side, double max_tilt, Face&
     out.centroid += out.polygon.v[i];
   }
   out.centroid /= f.polygon.n;
-  return true;
+  return out.tilt;
 }
 
-double projected_area(const Polygon& p) noexcept { return std::abs(signed_area(project_ccw(p))); }
+bool support_face(const sg_object_view& o, FaceSide side, double max_tilt, Face& out) noexcept {
+  return nearest_face(o, side, out) <= max_tilt;
+}
 
-double projected_overlap(const Polygon& a, const Polygon& b) noexcept {
+Outline project(const Polygon& p) noexcept {
+  Outline out;
+  out.n = p.n;
+  for (int i = 0; i < p.n; ++i) out.v[i] = p.v[i].head<2>();
+  if (signed_area(out) < 0) std::reverse(out.v.begin(), out.v.begin() + out.n);
+  return out;
+}
+
+double area(const Outline& o) noexcept { return o.n < 3 ? 0.0 : std::abs(signed_area(o)); }
+
+Outline intersect(const Outline& a, const Outline& b) noexcept {
   // Sutherland-Hodgman: clip a by each edge of b (both convex, CCW).
-  Polygon2 subject = project_ccw(a);
-  const Polygon2 clip = project_ccw(b);
-  if (subject.n < 3 || clip.n < 3) return 0;
-  Polygon2 next;
-  for (int e = 0; e < clip.n && subject.n > 0; ++e) {
-    const Vector2d& c0 = clip.v[e];
-    const Vector2d& c1 = clip.v[(e + 1) % clip.n];
+  Outline subject = a;
+  if (subject.n < 3 || b.n < 3) return Outline{};
+  Outline next;
+  for (int e = 0; e < b.n && subject.n > 0; ++e) {
+    const Vector2d& c0 = b.v[e];
+    const Vector2d& c1 = b.v[(e + 1) % b.n];
     const Vector2d edge = c1 - c0;
     auto inside = [&](const Vector2d& q) { return cross(edge, q - c0) >= 0; };
     next.n = 0;
@@ -148,7 +144,56 @@ double projected_overlap(const Polygon& a, const Polygon& b) noexcept {
     }
     subject = next;
   }
-  return subject.n < 3 ? 0 : std::abs(signed_area(subject));
+  if (subject.n < 3) subject.n = 0;
+  return subject;
 }
+
+bool contains(const Outline& o, const Vector2d& q) noexcept {
+  if (o.n < 3) return false;
+  for (int e = 0; e < o.n; ++e) {
+    if (cross(o.v[(e + 1) % o.n] - o.v[e], q - o.v[e]) < 0) return false;
+  }
+  return true;
+}
+
+bool clip_segment(const Outline& o, const Vector2d& a, const Vector2d& b, double& s0, double& s1) noexcept {
+  // Cyrus-Beck: each edge's half-plane bounds the parameter range.
+  if (o.n < 3) return false;
+  s0 = 0;
+  s1 = 1;
+  const Vector2d d = b - a;
+  for (int e = 0; e < o.n; ++e) {
+    const Vector2d edge = o.v[(e + 1) % o.n] - o.v[e];
+    const double at_a = cross(edge, a - o.v[e]);  // >= 0 inside
+    const double rate = cross(edge, d);
+    if (rate == 0) {
+      if (at_a < 0) return false;  // parallel and outside
+      continue;
+    }
+    const double s = -at_a / rate;
+    if (rate > 0) {
+      s0 = std::max(s0, s);  // entering
+    } else {
+      s1 = std::min(s1, s);  // leaving
+    }
+    if (s0 > s1) return false;
+  }
+  return true;
+}
+
+double width_along(const Outline& o, const Vector2d& dir) noexcept {
+  if (o.n == 0) return 0;
+  double lo = o.v[0].dot(dir), hi = lo;
+  for (int i = 1; i < o.n; ++i) {
+    const double x = o.v[i].dot(dir);
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  return hi - lo;
+}
+
+double projected_area(const Polygon& p) noexcept { return area(project(p)); }
+
+double projected_overlap(const Polygon& a, const Polygon& b) noexcept { return area(intersect(project(a), project(b))); }
 
 }  // namespace sg::geometry

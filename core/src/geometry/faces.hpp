@@ -1,6 +1,6 @@
-// Planar faces of the cell's shapes in world coordinates, and the overlap of
-// their vertical projections (SPEC §2 on_top_of). Pure functions, fixed-size
-// arrays: REAL-TIME safe.
+// Planar faces of the cell's shapes in world coordinates, and the plane
+// geometry of their vertical projections (docs/SEMANTICS.md "on_top_of").
+// Pure functions, fixed-size arrays: REAL-TIME safe.
 #pragma once
 
 #include <Eigen/Core>
@@ -33,6 +33,30 @@ enum class FaceSide { kTop, kBottom };
 // faces, cylinders two, cones one (the base: the apex is no top face),
 // spheres and points none.
 bool support_face(const sg_object_view& object, FaceSide side, double max_tilt, Face& out) noexcept;
+// The same face whatever its tilt; returns the tilt (infinity, and `out`
+// untouched, for shapes without faces).
+double nearest_face(const sg_object_view& object, FaceSide side, Face& out) noexcept;
+
+// A convex polygon in the world xy plane, counter-clockwise: the vertical
+// projection of a face, or the overlap of two.
+struct Outline {
+  std::array<Eigen::Vector2d, std::size_t{kMaxPolygon} * 2> v;
+  int n = 0;
+};
+
+// The xy projection of a planar convex polygon, counter-clockwise.
+Outline project(const Polygon& p) noexcept;
+double area(const Outline& o) noexcept;
+// The intersection of two convex outlines (empty: n < 3).
+Outline intersect(const Outline& a, const Outline& b) noexcept;
+// Whether q lies in the outline (its boundary included).
+bool contains(const Outline& o, const Eigen::Vector2d& q) noexcept;
+// The part of segment a-b inside the outline, as parameters 0 <= s0 <= s1 <= 1
+// along it; false when no part is inside.
+bool clip_segment(const Outline& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b, double& s0,
+                  double& s1) noexcept;
+// The outline's width along a unit direction: max - min of v·dir.
+double width_along(const Outline& o, const Eigen::Vector2d& dir) noexcept;
 
 // Area of the projection onto the world xy plane.
 double projected_area(const Polygon& p) noexcept;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "geometry/faces.hpp"
+#include "geometry/support.hpp"
 
 namespace sg {
 namespace {
@@ -176,36 +177,94 @@ namespace {
 // fcl::distance() allocates on every call in FCL 0.7 (its libccd path builds
 // each shape with new); FCL's own GJK solver works on the stack. So distances
 // go straight to GJKSolver_indep, with the shapes' static types.
+struct Nearest {
+  bool separated = false;  // false: touching or overlapping (no points)
+  double distance = 0;
+  Eigen::Vector3d on_a{0, 0, 0}, on_b{0, 0, 0};  // world
+};
+
 template <typename A, typename B>
-double gjk_distance(const A& a, const fcl::Transform3d& ta, const B& b, const fcl::Transform3d& tb) noexcept {
+Nearest gjk_nearest(const A& a, const fcl::Transform3d& ta, const B& b, const fcl::Transform3d& tb) noexcept {
   const fcl::detail::GJKSolver_indep<double> solver;
+  Nearest n;
   double d = 0;
-  if (!solver.shapeDistance(a, ta, b, tb, &d, nullptr, nullptr)) return 0;  // overlapping
-  return std::isfinite(d) ? std::max(0.0, d) : 0.0;
+  if (!solver.shapeDistance(a, ta, b, tb, &d, &n.on_a, &n.on_b) || !std::isfinite(d) || d <= 0) return n;
+  n.separated = true;
+  n.distance = d;
+  return n;
 }
 
 template <typename A>
-double gjk_distance(const A& a, const fcl::Transform3d& ta, const fcl::CollisionGeometryd& b,
+Nearest gjk_nearest(const A& a, const fcl::Transform3d& ta, const fcl::CollisionGeometryd& b,
                     const fcl::Transform3d& tb) noexcept {
   switch (b.getNodeType()) {
-    case fcl::GEOM_BOX: return gjk_distance(a, ta, static_cast<const fcl::Boxd&>(b), tb);
-    case fcl::GEOM_CYLINDER: return gjk_distance(a, ta, static_cast<const fcl::Cylinderd&>(b), tb);
-    case fcl::GEOM_CONE: return gjk_distance(a, ta, static_cast<const fcl::Coned&>(b), tb);
-    default: return gjk_distance(a, ta, static_cast<const fcl::Sphered&>(b), tb);
+    case fcl::GEOM_BOX: return gjk_nearest(a, ta, static_cast<const fcl::Boxd&>(b), tb);
+    case fcl::GEOM_CYLINDER: return gjk_nearest(a, ta, static_cast<const fcl::Cylinderd&>(b), tb);
+    case fcl::GEOM_CONE: return gjk_nearest(a, ta, static_cast<const fcl::Coned&>(b), tb);
+    default: return gjk_nearest(a, ta, static_cast<const fcl::Sphered&>(b), tb);
+  }
+}
+
+Nearest gjk_nearest(const fcl::CollisionGeometryd& ga, const fcl::Transform3d& ta, const fcl::CollisionGeometryd& gb,
+                    const fcl::Transform3d& tb) noexcept {
+  switch (ga.getNodeType()) {
+    case fcl::GEOM_BOX: return gjk_nearest(static_cast<const fcl::Boxd&>(ga), ta, gb, tb);
+    case fcl::GEOM_CYLINDER: return gjk_nearest(static_cast<const fcl::Cylinderd&>(ga), ta, gb, tb);
+    case fcl::GEOM_CONE: return gjk_nearest(static_cast<const fcl::Coned&>(ga), ta, gb, tb);
+    default: return gjk_nearest(static_cast<const fcl::Sphered&>(ga), ta, gb, tb);
   }
 }
 
 double gjk_distance(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) noexcept {
-  const fcl::CollisionGeometryd& ga = *a.collisionGeometry();
-  const fcl::CollisionGeometryd& gb = *b.collisionGeometry();
-  const fcl::Transform3d& ta = a.getTransform();
-  const fcl::Transform3d& tb = b.getTransform();
-  switch (ga.getNodeType()) {
-    case fcl::GEOM_BOX: return gjk_distance(static_cast<const fcl::Boxd&>(ga), ta, gb, tb);
-    case fcl::GEOM_CYLINDER: return gjk_distance(static_cast<const fcl::Cylinderd&>(ga), ta, gb, tb);
-    case fcl::GEOM_CONE: return gjk_distance(static_cast<const fcl::Coned&>(ga), ta, gb, tb);
-    default: return gjk_distance(static_cast<const fcl::Sphered&>(ga), ta, gb, tb);
+  const Nearest n = gjk_nearest(*a.collisionGeometry(), a.getTransform(), *b.collisionGeometry(), b.getTransform());
+  return n.separated ? n.distance : 0.0;
+}
+
+// Two curved surfaces (a ball on a lying can, crossed rods...): the vertical
+// drop distance of `upper` onto `lower` by Newton's method on their FCL
+// distance as upper is lowered by t. That distance is convex in t, so from
+// above the touch each step lands at or above it, never inside; from an
+// overlap, upper is first lifted clear. False when lowering does not bring
+// them together, or the touch is deeper than the lift or farther than it.
+constexpr double kCurvedLift = 0.2;       // metres: beyond any contact range (at most 0.1)
+constexpr double kCurvedTouch = 1e-7;     // metres: touching
+constexpr int kCurvedSteps = 40;
+
+bool curved_on_curved(const fcl::CollisionObjectd& upper, const fcl::CollisionObjectd& lower, double max_tilt,
+                      geometry::SurfaceContact& out) noexcept {
+  const fcl::CollisionGeometryd& ga = *upper.collisionGeometry();
+  const fcl::CollisionGeometryd& gb = *lower.collisionGeometry();
+  fcl::Transform3d ta = upper.getTransform();
+  const fcl::Transform3d& tb = lower.getTransform();
+  const Eigen::Vector3d origin = ta.translation();
+  auto lowered = [&](double t) {
+    ta.translation() = origin - t * Eigen::Vector3d::UnitZ();
+    return gjk_nearest(ga, ta, gb, tb);
+  };
+  double t = 0;
+  Nearest n = lowered(t);
+  if (!n.separated) {
+    t = -kCurvedLift;
+    n = lowered(t);
+    if (!n.separated) return false;
   }
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d touch = n.on_b;
+  for (int step = 0; step < kCurvedSteps && n.separated && n.distance > kCurvedTouch; ++step) {
+    normal = (n.on_a - n.on_b) / n.distance;
+    touch = n.on_b;
+    if (normal.z() < 1e-3) return false;  // lowering does not close the distance
+    t += n.distance / normal.z();
+    if (t > kCurvedLift) return false;
+    n = lowered(t);
+  }
+  if (n.separated) touch = n.on_b;
+  // Where they meet, both surfaces face the vertical within the tilt.
+  if (std::acos(std::clamp(normal.z(), -1.0, 1.0)) > max_tilt) return false;
+  out.gap = t;
+  out.overlap_fraction = 1;
+  out.at = touch.head<2>();
+  return true;
 }
 
 }  // namespace
@@ -219,24 +278,34 @@ std::int32_t GeometryWorld::surface_distance(ObjectIndex a, ObjectIndex b, doubl
 
 std::int32_t GeometryWorld::support_contact(const sg_object_view& upper, const sg_object_view& lower,
                                             double max_tilt, sg_support_contact* out) const noexcept {
-  geometry::Face bottom, top;
-  if (!geometry::support_face(upper, geometry::FaceSide::kBottom, max_tilt, bottom) ||
-      !geometry::support_face(lower, geometry::FaceSide::kTop, max_tilt, top)) {
-    return SG_DOES_NOT_HOLD;
+  using geometry::SurfaceKind;
+  const Impl& w = *impl_;
+  if (!w.placed[upper.index] || !w.placed[lower.index]) return SG_ERR_STATE;
+  const geometry::SupportSurface bottom = geometry::support_surface(upper, geometry::FaceSide::kBottom, max_tilt);
+  const geometry::SupportSurface top = geometry::support_surface(lower, geometry::FaceSide::kTop, max_tilt);
+  if (bottom.kind == SurfaceKind::kNone || top.kind == SurfaceKind::kNone) return SG_DOES_NOT_HOLD;
+  geometry::SurfaceContact contact;
+  bool facing = false;
+  if (bottom.kind == SurfaceKind::kFace && top.kind == SurfaceKind::kFace) {
+    facing = geometry::face_on_face(bottom.face, top.face, contact);
+  } else if (top.kind == SurfaceKind::kFace) {
+    facing = geometry::curved_on_face(upper, top.face, contact);
+  } else if (bottom.kind == SurfaceKind::kFace) {
+    facing = geometry::face_on_curved(bottom.face, lower, contact);
+  } else {
+    facing = curved_on_curved(*w.proxies[upper.index], *w.proxies[lower.index], max_tilt, contact);
   }
-  double distance = 0;
-  if (const std::int32_t s = surface_distance(ObjectIndex(upper.index), ObjectIndex(lower.index), &distance);
-      s < 0) {
-    return s;
-  }
-  // The faces' height difference tells above from beside or below: a positive
-  // one means the upper face is above, and the FCL distance is the clearance;
-  // otherwise the faces interpenetrate (or the object is beside or under),
-  // and the gap is that negative height difference.
-  const double face_height = bottom.centroid.z() - top.centroid.z();
-  out->gap = face_height > 0 ? distance : face_height;
-  const double smaller = std::min(geometry::projected_area(bottom.polygon), geometry::projected_area(top.polygon));
-  out->overlap_fraction = smaller > 0 ? geometry::projected_overlap(bottom.polygon, top.polygon) / smaller : 0;
+  if (!facing) return SG_DOES_NOT_HOLD;
+  // Upper rests on lower, not lower on upper: along the vertical through the
+  // contact, upper's middle is above lower's. (A gap alone cannot tell two
+  // thin plates apart, nor the object centres a plank on a block's edge.)
+  double a_low = 0, a_high = 0, b_low = 0, b_high = 0;
+  const bool through_a = geometry::vertical_extent(upper, contact.at.x(), contact.at.y(), a_low, a_high);
+  const bool through_b = geometry::vertical_extent(lower, contact.at.x(), contact.at.y(), b_low, b_high);
+  const bool above = through_a && through_b ? a_low + a_high > b_low + b_high : upper.position[2] > lower.position[2];
+  if (!above) return SG_DOES_NOT_HOLD;
+  out->gap = contact.gap;
+  out->overlap_fraction = contact.overlap_fraction;
   out->bottom_tilt = bottom.tilt;
   out->top_tilt = top.tilt;
   return SG_HOLDS;
