@@ -5,6 +5,7 @@ set(SG_TEST_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/lib/sg/test_plugins)
 
 set(SG_FAKE_PLUGINS
   fake_good
+  fake_bands   # the engine's own rules: exclusive attributes, net changes
   fake_wrong_abi
   fake_small_struct
   fake_no_entry

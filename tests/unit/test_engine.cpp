@@ -320,5 +320,50 @@ TEST(Engine, RandomRestackingAgreesWithAFreshEvaluation) {
   }
 }
 
+// The engine's own rules, with a plugin that does what the built-in ones
+// never do (tests/plugins/fake_bands.cpp), so that the rule alone decides.
+class EngineRules : public ::testing::Test {
+ protected:
+  static Cell cell(const std::string& attributes) {
+    return Cell(std::string("[types.cube]\nshape = \"cube\"\nedge_m = 0.05\n\n[plugins]\nsearch_path = [\"") +
+                    SG_TEST_PLUGIN_DIR + "\"]\n\n[[plugin]]\nname = \"fake_bands\"\n\n[tables.attributes]\ncube = " +
+                    attributes + "\n\n[tables]\nexclusive = [[\"high\", \"low\"]]\n",
+                true);
+  }
+};
+
+// high holds from z >= 0.2 (create) to z >= 0.1 (destroy); low from
+// z <= 0.1 to z <= 0.3. At z = 0.25 low still passes its destroy test, so
+// pruning keeps it; high passes its create test and must displace it.
+TEST_F(EngineRules, AnExclusiveAttributeThatIsCreatedDisplacesTheOthers) {
+  Cell sut = cell("[\"high\", \"low\"]");
+  sut.step({cube("cube_1", 0, 0, 0.05)});
+  ASSERT_EQ(sut.graph(), (Graph{"cube_1 low"}));
+  const StepResult r = sut.step({cube("cube_1", 0, 0, 0.25)});
+  EXPECT_EQ(sut.graph(), (Graph{"cube_1 high"}));
+  EXPECT_EQ(sut.names(r.added), (Graph{"cube_1 high"}));
+  EXPECT_EQ(sut.names(r.removed), (Graph{"cube_1 low"}));
+  // And back: at z = 0.05 high fails its destroy test, low is created.
+  sut.step({cube("cube_1", 0, 0, 0.05)});
+  EXPECT_EQ(sut.graph(), (Graph{"cube_1 low"}));
+}
+
+// flip passes its create test and fails its destroy test: a moving object
+// loses it in pruning and gains it back in creation, every cycle. The
+// graph did not change, so the cycle reports no change (nothing for sgd to
+// publish, nothing for sg eval to print).
+TEST_F(EngineRules, ATripletRemovedAndAddedBackInOneCycleIsNoChange) {
+  Cell sut = cell("[\"flip\"]");
+  const StepResult first = sut.step({cube("cube_1", 0, 0, 0.05)});
+  EXPECT_TRUE(first.changed);
+  for (int k = 1; k <= 5; ++k) {
+    const StepResult r = sut.step({cube("cube_1", 0.01 * k, 0, 0.05)});
+    EXPECT_GT(r.stats.changed_objects, 0u) << "the cube moved";
+    EXPECT_FALSE(r.changed) << "cycle " << k;
+    EXPECT_TRUE(r.added.empty() && r.removed.empty()) << "cycle " << k;
+    EXPECT_EQ(sut.graph(), (Graph{"cube_1 flip"}));
+  }
+}
+
 }  // namespace
 }  // namespace sg::test
