@@ -5,6 +5,7 @@ add_library(sg_io STATIC
   common/cli.cpp
   common/pose_log.cpp
   common/graph_format.cpp
+  common/time_text.cpp
 )
 target_include_directories(sg_io PUBLIC common)
 target_link_libraries(sg_io PUBLIC sg::core PRIVATE sg_warnings nlohmann_json::nlohmann_json)

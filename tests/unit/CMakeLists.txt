@@ -5,6 +5,7 @@ add_executable(sg_unit_tests
   test_geometry.cpp
   test_engine.cpp
   test_pose_log.cpp
+  test_time_text.cpp
   test_cli.cpp
   test_cell_config.cpp
   test_plugins.cpp

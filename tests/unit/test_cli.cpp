@@ -50,5 +50,19 @@ TEST(Cli, NumbersMustBeWholeAndFinite) {
   EXPECT_FALSE(parse_number_list(""));
 }
 
+// --at: each time from its text, to the nanosecond, epoch times too (as a
+// double, 1700000000.123456789 would be 1700000000.1234567).
+TEST(Cli, TimesAreExactNanosecondsFromTheirText) {
+  const auto list = parse_time_list("1,1700000000.123456789,-0.5,1.7e9");
+  ASSERT_TRUE(list);
+  EXPECT_EQ(*list, (std::vector<std::int64_t>{1'000'000'000, 1'700'000'000'123'456'789, -500'000'000,
+                                              1'700'000'000'000'000'000}));
+  EXPECT_EQ(parse_time("10", io::kMillisecondsDigits), 10'000'000);
+  EXPECT_EQ(parse_time("0.0000000005"), 1) << "finer than 1 ns: rounded";
+  for (const char* bad : {"", "1,,2", "1,nan", "1e300", "abc", "1, 2"}) {
+    EXPECT_FALSE(parse_time_list(bad)) << bad;
+  }
+}
+
 }  // namespace
 }  // namespace sg::cli

@@ -48,17 +48,37 @@ std::optional<double> parse_number(std::string_view text) {
   return v;
 }
 
-std::optional<std::vector<double>> parse_number_list(std::string_view text) {
-  std::vector<double> out;
+namespace {
+
+// "a,b,c": every entry through parse_one, or nullopt if one fails.
+template <typename T, typename Parse>
+std::optional<std::vector<T>> parse_list(std::string_view text, Parse parse_one) {
+  std::vector<T> out;
   while (true) {
     const auto comma = text.find(',');
-    const auto v = parse_number(text.substr(0, comma));
+    const std::optional<T> v = parse_one(text.substr(0, comma));
     if (!v) return std::nullopt;
     out.push_back(*v);
     if (comma == std::string_view::npos) break;
     text.remove_prefix(comma + 1);
   }
   return out;
+}
+
+}  // namespace
+
+std::optional<std::vector<double>> parse_number_list(std::string_view text) {
+  return parse_list<double>(text, [](std::string_view entry) { return parse_number(entry); });
+}
+
+std::optional<std::int64_t> parse_time(std::string_view text, int unit_digits) {
+  const io::ParsedTime t = io::parse_time_ns(text, unit_digits);
+  if (!t.ok()) return std::nullopt;
+  return t.ns;
+}
+
+std::optional<std::vector<std::int64_t>> parse_time_list(std::string_view text, int unit_digits) {
+  return parse_list<std::int64_t>(text, [unit_digits](std::string_view entry) { return parse_time(entry, unit_digits); });
 }
 
 }  // namespace sg::cli

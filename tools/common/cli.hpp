@@ -1,11 +1,14 @@
 // Small helpers shared by the command-line tools. Not real-time code.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "time_text.hpp"
 
 namespace sg::cli {
 
@@ -36,5 +39,16 @@ std::optional<std::vector<double>> parse_number_list(std::string_view text);
 
 // A finite number, or nullopt.
 std::optional<double> parse_number(std::string_view text);
+
+// Parses "a,b,c" into times, integer nanoseconds, each from its text exactly
+// as the pose log's "t" is read (time_text.hpp: exponents too; more than 9
+// decimals of a second rounded to the nanosecond), in seconds by default
+// (unit_digits as parse_time_ns() takes it); nullopt on any malformed or
+// out-of-range entry. For --at: an epoch time given to the nanosecond names
+// exactly that nanosecond.
+std::optional<std::vector<std::int64_t>> parse_time_list(std::string_view text, int unit_digits = io::kSecondsDigits);
+
+// One such time, or nullopt.
+std::optional<std::int64_t> parse_time(std::string_view text, int unit_digits = io::kSecondsDigits);
 
 }  // namespace sg::cli
