@@ -84,15 +84,18 @@ static int run_tool(int argc, char** argv) {
   int lost = 0;
   for (int k = 0; k < rounds + 20; ++k) {  // the first 20 warm up
     sg::io::LogFrame& f = k % 2 == 0 ? tilted : upright;
-    f.t = k;
-    msg.fill(cell, static_cast<std::uint64_t>(k) + 1, f);
+    f.t_ns = std::int64_t{k} * sg::io::kNsPerSecond;
+    if (const sg::Expected<sg::Ok> filled = msg.fill(cell, static_cast<std::uint64_t>(k) + 1, f); !filled) {
+      std::cerr << "sg-latency: " << filled.error().message << '\n';
+      return 1;
+    }
     const auto written = std::chrono::steady_clock::now();
     dds_write(*writer, &msg.sample());
     bool got = false;
     while (!got && std::chrono::steady_clock::now() - written < std::chrono::seconds(2)) {
       waiter.wait(std::chrono::milliseconds(100));
       sg::dds::take_each<sg_msgs_msg_dds__SceneGraphEvent_>(*events, [&](const sg_msgs_msg_dds__SceneGraphEvent_& e) {
-        if (cell == e.cell && e.stamp == f.t) got = true;
+        if (cell == e.cell && sg::dds::graph_stamp_ns(e.stamp) == f.t_ns) got = true;
       });
     }
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - written).count();

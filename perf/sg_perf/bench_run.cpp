@@ -116,12 +116,12 @@ struct CycleJob {
   // The cycle thread. Warm-up (free-running), then the real-time set-up on
   // this thread, then the measured cycles.
   void run() noexcept {
-    const double period_s = options.period_us * 1e-6;
-    std::uint64_t k = 0;  // scene cycles so far (the frame's time is k * period)
+    const std::int64_t period_ns = std::int64_t{options.period_us} * 1000;
+    std::int64_t k = 0;  // scene cycles so far (the frame's time is k * period, in ns)
 
     const std::int64_t warm_begin = now_ns();
     for (std::uint32_t i = 0; i < options.warmup; ++i, ++k) {
-      const PoseFrame frame = scene.next_frame(static_cast<double>(k) * period_s);
+      const PoseFrame frame = scene.next_frame(k * period_ns);
       const std::int64_t t0 = now_ns();
       step(model, state, frame);
       if (i == 0) result.first_cycle_us = static_cast<double>(now_ns() - t0) * 1e-3;
@@ -139,11 +139,10 @@ struct CycleJob {
     }
 
     // ---- REAL-TIME from here to disarm(): no allocation, no I/O. ----------
-    const std::int64_t period_ns = std::int64_t{options.period_us} * 1000;
     const std::uint32_t cycles = options.cycles;
     std::int64_t* const compute = result.compute_ns.data();
     std::int64_t* const wakeup = result.wakeup_ns.data();
-    PoseFrame frame = scene.next_frame(static_cast<double>(k++) * period_s);
+    PoseFrame frame = scene.next_frame(k++ * period_ns);
     const std::uint64_t faults_before = probe::minor_faults();
     probe::arm();
     const std::uint64_t allocations_before = probe::allocations();
@@ -165,7 +164,7 @@ struct CycleJob {
       compute[i] = to_ns(end) - to_ns(begin);
       accumulate(r);
       // The next frame, before the next deadline (outside compute time).
-      if (i + 1 < cycles) frame = scene.next_frame(static_cast<double>(k++) * period_s);
+      if (i + 1 < cycles) frame = scene.next_frame(k++ * period_ns);
       next += period_ns;
       const std::int64_t late = now_ns() - next;
       if (late > 0) {  // missed periods are counted and skipped, never caught up

@@ -337,7 +337,7 @@ void SyntheticCell::publish() noexcept {
   frame_size_ = k;
 }
 
-PoseFrame SyntheticCell::next_frame(double t) noexcept {
+PoseFrame SyntheticCell::next_frame(std::int64_t t_ns) noexcept {
   ++cycle_;
   moved_last_ = carried_last_ = 0;
   if (cycle_ > 1) {
@@ -361,7 +361,7 @@ PoseFrame SyntheticCell::next_frame(double t) noexcept {
     budget_ -= moved_last_ - before;
   }
   publish();
-  return PoseFrame{t, std::span<const PoseSample>(samples_.data(), frame_size_)};
+  return PoseFrame{t_ns, std::span<const PoseSample>(samples_.data(), frame_size_)};
 }
 
 }  // namespace sg::perf

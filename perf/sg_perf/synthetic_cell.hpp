@@ -40,7 +40,7 @@ class SyntheticCell {
   // REAL-TIME (no allocation, no system call): moves the scene on by one
   // cycle and returns its frame, valid until the next call. The first call
   // gives every object.
-  PoseFrame next_frame(double t) noexcept;
+  PoseFrame next_frame(std::int64_t t_ns) noexcept;
 
   [[nodiscard]] std::uint32_t object_count() const noexcept { return static_cast<std::uint32_t>(bodies_.size()); }
   [[nodiscard]] std::uint32_t gripper_count() const noexcept { return static_cast<std::uint32_t>(grippers_.size()); }

@@ -21,6 +21,7 @@
 #include <utility>
 
 #include "number_text.hpp"
+#include "time_text.hpp"
 
 namespace sg::sim {
 
@@ -616,7 +617,7 @@ bool MujocoPlayer::next_frame(io::LogFrame& out) {
   const std::vector<PlanEvent>& events = s.plan.events();
   while (s.next_event < events.size() && events[s.next_event].t <= t + kTimeEpsilon) s.apply(events[s.next_event++]);
 
-  out.t = t;
+  out.t_ns = io::round_to_ns(t);
   out.line = 0;
   std::size_t n = 0;
   for (const bool p : s.present) n += p ? 1 : 0;

@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "shape_footprint.hpp"
+#include "time_text.hpp"
 
 namespace sg::sim {
 
@@ -259,14 +260,14 @@ const std::vector<StepTime>& Player::timeline() const noexcept { return impl_->p
 
 bool Player::next_frame(io::LogFrame& out) {
   Impl& s = *impl_;
-  const double t = s.plan.frame_time(s.next_frame);
-  ++s.next_frame;
+  const std::uint64_t frame = s.next_frame++;
+  const double t = s.plan.frame_time(frame);
   const std::vector<PlanEvent>& events = s.plan.events();
   while (s.next_event < events.size() && events[s.next_event].t <= t + kTimeEpsilon) {
     s.apply(events[s.next_event++]);
   }
 
-  out.t = t;
+  out.t_ns = io::round_to_ns(t);
   out.line = 0;
   std::size_t n = 0;
   for (std::size_t b = 0; b < s.bodies.size(); ++b) {

@@ -168,7 +168,7 @@ class PoseWriter {
   PoseWriter& operator=(const PoseWriter&) = delete;
   bool wait_for_sgd() { return dds::wait_for_reader(writer_, 15s); }
   void send(const io::LogFrame& frame) {
-    msg_.fill(cell_, ++sequence_, frame);
+    ASSERT_TRUE(msg_.fill(cell_, ++sequence_, frame));
     dds_write(writer_, &msg_.sample());
   }
   std::uint64_t sent() const { return sequence_; }
@@ -363,7 +363,7 @@ TEST(Overload, PosesTenTimesFasterThanTheCycle) {
   constexpr int kFrames = 3000;  // 3 s at 1 kHz
   auto next = Clock::now();
   for (int k = 0; k < kFrames; ++k) {
-    source.send(io::LogFrame{k * 1e-3, k % 2 == 1 ? on_table : on_tower, 0});
+    source.send(io::LogFrame{k * std::int64_t{1'000'000}, k % 2 == 1 ? on_table : on_tower, 0});
     next += 1ms;
     std::this_thread::sleep_until(next);
   }
@@ -418,7 +418,7 @@ TEST(Overload, MoreObjectsThanCapacityAreRefusedAndTheRestStayCorrect) {
   }
   // Ten objects a frame, at 100 Hz for a second.
   for (int k = 0; k < 100; ++k) {
-    source.send(io::LogFrame{k * 0.01, objects, 0});
+    source.send(io::LogFrame{k * std::int64_t{10'000'000}, objects, 0});
     std::this_thread::sleep_for(10ms);
   }
   ASSERT_TRUE(eventually([&] { return graph.current() == within; }, 5s)) << show(graph.current());
@@ -434,7 +434,7 @@ TEST(Overload, MoreObjectsThanCapacityAreRefusedAndTheRestStayCorrect) {
   // A ninth object in a frame of its own (room in the mailbox): refused too.
   const std::uint64_t errors = status.last.input_errors;
   for (int k = 0; k < 50; ++k) {
-    source.send(io::LogFrame{1 + k * 0.01, {cube("cube_9", 0.9, 0.025)}, 0});
+    source.send(io::LogFrame{std::int64_t{1'000'000'000} + k * std::int64_t{10'000'000}, {cube("cube_9", 0.9, 0.025)}, 0});
     std::this_thread::sleep_for(10ms);
   }
   ASSERT_TRUE(eventually(
@@ -503,7 +503,7 @@ TEST(Overload, AFullTripletPoolIsCountedAndWhatFitsIsTrue) {
   std::vector<io::LogObject> objects = tower();
   for (int k = 0; k < 200; ++k) {
     for (std::size_t i = 0; i < objects.size(); ++i) objects[i].p[0] = tower()[i].p[0] + ((k + i) % 2 ? 0.002 : 0.0);
-    source.send(io::LogFrame{k * 0.01, objects, 0});
+    source.send(io::LogFrame{k * std::int64_t{10'000'000}, objects, 0});
     std::this_thread::sleep_for(10ms);
   }
   ASSERT_TRUE(eventually(

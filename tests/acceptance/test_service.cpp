@@ -138,7 +138,7 @@ TEST(Service, InvalidSamplesAreCountedAndStaleObjectsReported) {
   ASSERT_TRUE(writer && status);
   ASSERT_TRUE(dds::wait_for_reader(*writer, std::chrono::seconds(15)));
   const double nan = std::nan("");
-  io::LogFrame frame{0.0,
+  io::LogFrame frame{0,
                      {{"cube_1", "cube", {0, 0, 0.025}, {0, 0, 0, 1}, -1},
                       {"cube_2", "cube", {nan, 0, 0.025}, {0, 0, 0, 1}, -1},
                       {"cube_3", "cube", {0.2, 0, 0.025}, {0, 0, 0, 0}, -1},
@@ -160,7 +160,7 @@ TEST(Service, InvalidSamplesAreCountedAndStaleObjectsReported) {
   std::uint64_t sequence = 0;
   ASSERT_TRUE(eventually(
       [&] {
-        msg.fill(cell, ++sequence, frame);
+        if (!msg.fill(cell, ++sequence, frame)) return false;
         dds_write(*writer, &msg.sample());
         read_status();
         return last.input_errors >= 4 && last.objects == 1;

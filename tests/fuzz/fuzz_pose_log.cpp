@@ -3,8 +3,8 @@
 //   - every object it returns passes the engine's own sample check (finite
 //     numbers, a unit quaternion, an id and a type within bounds);
 //   - a frame it returns, written back with format_frame_line and read
-//     again, gives the same objects (ids, types, flags; poses to the
-//     written precision).
+//     again, gives the same time to the nanosecond and the same objects
+//     (ids, types, flags; poses to the written precision).
 
 #include <cmath>
 #include <cstdint>
@@ -25,7 +25,6 @@ void check_frame(const sg::io::LogFrame& frame) {
   std::vector<sg::PoseSample> samples;
   sg::io::to_samples(frame, samples);
   for (const sg::PoseSample& s : samples) check(sg::validate_sample(s) == sg::SampleError::kOk);
-  check(std::isfinite(frame.t));
 }
 
 }  // namespace
@@ -45,6 +44,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       std::vector<sg::io::LogIssue> again_issues;
       const auto again = sg::io::parse_frame_line(again_text, 1, again_issues);
       check(again.has_value());
+      check(again->t_ns == frame->t_ns);
       check(again->objects.size() == frame->objects.size());
       for (std::size_t i = 0; i < frame->objects.size(); ++i) {
         const auto& a = frame->objects[i];

@@ -9,7 +9,8 @@
 // Properties beyond "no crash, no undefined behaviour": a sample the check
 // accepts passes the engine's own validate_sample; the engine never keeps
 // more objects than its capacity nor more triplets than its pool; every
-// triplet names objects the state holds.
+// triplet names objects the state holds; a stamp in normal form (nanosec
+// below 1e9) converts to nanoseconds and back to itself.
 
 #include <cstdint>
 #include <cstdlib>
@@ -68,13 +69,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const bool ok = cdr.read(bytes, (encoding & 1) != 0, (encoding & 2) ? 2u : 1u, msg);
     if (ok) {
       const sg::io::LogFrame frame = sg::dds::to_frame(msg);
+      if (msg.stamp.nanosec < 1'000'000'000) {
+        builtin_interfaces_msg_dds__Time_ back{};
+        check(sg::dds::to_stamp(frame.t_ns, back) && back.sec == msg.stamp.sec && back.nanosec == msg.stamp.nanosec);
+      }
       samples.clear();
       for (const sg::io::LogObject& o : frame.objects) {
         if (!input.refusal(o).empty()) continue;
         samples.push_back(sg::PoseSample{o.id, o.type, o.p, o.q, o.closed});
         check(sg::validate_sample(samples.back()) == sg::SampleError::kOk);
       }
-      const sg::StepResult r = sg::step(model, state, sg::PoseFrame{frame.t, samples});
+      const sg::StepResult r = sg::step(model, state, sg::PoseFrame{frame.t_ns, samples});
       check(state.object_count() <= state.object_capacity());
       check(state.triplets().size() <= state.triplets().capacity());
       for (const sg::Triplet& t : r.added) {

@@ -62,8 +62,12 @@ int main(int argc, char** argv) {
   std::vector<std::pair<std::string, std::vector<LogFrame>>> seeds = {
       {"table", {LogFrame{0, {gripper, cube_1, cube_2, cone_1}, 0}}},
       {"stack_and_hold",
-       {LogFrame{0, {gripper, cube_1, cube_2, cone_1}, 0}, LogFrame{0.01, {grasping, held}, 0},
-        LogFrame{0.02, {on_top}, 0}, LogFrame{0.03, {tilted}, 0}}},
+       {LogFrame{0, {gripper, cube_1, cube_2, cone_1}, 0}, LogFrame{10'000'000, {grasping, held}, 0},
+        LogFrame{20'000'000, {on_top}, 0}, LogFrame{30'000'000, {tilted}, 0}}},
+      // Unix epoch stamps, to the nanosecond, and one before 1970.
+      {"epoch_stamps",
+       {LogFrame{1'700'000'000'123'456'789, {gripper, cube_1, cube_2, cone_1}, 0},
+        LogFrame{1'700'000'000'133'456'789, {grasping, held}, 0}, LogFrame{-1'500'000'000, {on_top}, 0}}},
       {"bad_values", {LogFrame{0, {cube_1, bad_nan, bad_q, unknown}, 0}}},
   };
   LogFrame many{0, {}, 0};
@@ -83,7 +87,10 @@ int main(int argc, char** argv) {
       std::uint64_t sequence = 0;
       for (const LogFrame& f : frames) {
         sg::dds::PoseArrayMessage msg;
-        msg.fill("thesis_cell", ++sequence, f);
+        if (const sg::Expected<sg::Ok> filled = msg.fill("thesis_cell", ++sequence, f); !filled) {
+          std::cerr << name << ": " << filled.error().message << '\n';
+          return 1;
+        }
         const std::vector<std::uint8_t> payload = cdr.write(msg.sample(), version);
         if (payload.empty() || payload.size() > 0xffff) {
           std::cerr << name << ": frame of " << payload.size() << " bytes does not fit a seed; skipped\n";
@@ -93,7 +100,8 @@ int main(int argc, char** argv) {
         std::vector<std::uint8_t> again = payload;
         sg_msgs_msg_dds__PoseArray_ back{};
         const bool ok = cdr.read(again, false, version, back);
-        const bool same = ok && back.objects._length == f.objects.size() && std::string(back.cell) == "thesis_cell";
+        const bool same = ok && back.objects._length == f.objects.size() && std::string(back.cell) == "thesis_cell" &&
+                          sg::dds::from_stamp(back.stamp) == f.t_ns;
         sg::fuzz::PoseArrayCdr::free_sample(back);
         if (!same) {
           std::cerr << name << ": a frame does not read back as written (XCDR" << version << ")\n";

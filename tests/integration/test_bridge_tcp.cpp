@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "pose_log.hpp"
+#include "time_text.hpp"
 #include "process.hpp"
 #include "thesis_states.hpp"
 
@@ -144,9 +145,9 @@ std::vector<std::string> thesis_payloads(const std::string& scenario, const Temp
   std::vector<std::string> out;
   for (const io::LogFrame& f : frames.value()) {
     for (const io::LogObject& o : f.objects) last[o.id] = o;
-    std::string p = num(f.t);
+    std::string p = io::exact_seconds_text(f.t_ns);
     for (const char* id : order) {
-      EXPECT_TRUE(last.count(id)) << id << " missing at t=" << f.t;
+      EXPECT_TRUE(last.count(id)) << id << " missing at t=" << io::exact_seconds_text(f.t_ns);
       const io::LogObject& o = last[id];
       const auto a = coppeliasim_angles(o.q);
       for (double v : {o.p[0], o.p[1], o.p[2], a[0], a[1], a[2]}) p += "," + num(v);
@@ -226,7 +227,7 @@ std::vector<io::LogFrame> read_log(const std::filesystem::path& file) {
 void expect_good_small_frames(const std::vector<io::LogFrame>& frames, const std::vector<double>& times) {
   ASSERT_EQ(frames.size(), times.size());
   for (std::size_t i = 0; i < times.size(); ++i) {
-    EXPECT_NEAR(frames[i].t, times[i], 1e-9);
+    EXPECT_EQ(frames[i].t_ns, std::llround(times[i] * 1e9));
     ASSERT_EQ(frames[i].objects.size(), 2u);
     EXPECT_EQ(frames[i].objects[0].id, "gripper_1");
     EXPECT_NEAR(frames[i].objects[0].p[2], 0.3, 1e-9);

@@ -20,6 +20,7 @@
 #include "graph_format.hpp"
 #include "pose_log.hpp"
 #include "process.hpp"
+#include "time_text.hpp"
 
 namespace sg::test {
 namespace {
@@ -51,8 +52,8 @@ std::vector<LogFrame> read_log(const std::filesystem::path& file) {
   return frames ? std::move(frames.value()) : std::vector<LogFrame>{};
 }
 
-// The same frames, in the same order, with the same objects and poses to
-// 1e-6. Reports the first difference only.
+// The same frames, in the same order, at the same times to the nanosecond,
+// with the same objects and poses to 1e-6. Reports the first difference only.
 ::testing::AssertionResult same_frames(const std::vector<LogFrame>& actual, const std::vector<LogFrame>& expected) {
   const std::size_t n = std::min(actual.size(), expected.size());
   for (std::size_t i = 0; i < n; ++i) {
@@ -60,10 +61,11 @@ std::vector<LogFrame> read_log(const std::filesystem::path& file) {
     const LogFrame& e = expected[i];
     auto differ = [&](const std::string& what) {
       return ::testing::AssertionFailure()
-             << "frame " << i << " (t=" << e.t << "): " << what << "\n  got:      " << io::format_frame_line(a)
+             << "frame " << i << " (t=" << io::exact_seconds_text(e.t_ns) << "): " << what
+             << "\n  got:      " << io::format_frame_line(a)
              << "\n  expected: " << io::format_frame_line(e);
     };
-    if (std::abs(a.t - e.t) > 1e-6) return differ("t differs");
+    if (a.t_ns != e.t_ns) return differ("t differs");
     if (a.objects.size() != e.objects.size()) return differ("object count differs");
     for (std::size_t k = 0; k < e.objects.size(); ++k) {
       const LogObject& ao = a.objects[k];
@@ -160,22 +162,30 @@ TEST(DdsTools, TwoCellsInOneDomainNeverMix) {
   EXPECT_TRUE(same_frames(b, expected_b));
 }
 
-TEST(DdsTools, ReplayKeepsThePaceAndSkipsBadLines) {
+// A log recorded from a real cell: Unix epoch times, which a double holds
+// only to 2.4e-7 s. Replayed into sgd with a recorder beside it, every stamp
+// arrives exactly; a time the stamp cannot hold is reported with its line.
+TEST(DdsTools, ReplayKeepsThePaceAndEpochStampsAndSkipsBadLines) {
   TempDir dir;
   const std::string cell = unique_cell("replay_pace");
   const LogObject cube{"cube_1", "cube", {0.1, 0.2, 0.025}, {0, 0, 0, 1}, -1};
+  const std::int64_t t0_ns = 1'700'000'000'123'456'789;
   std::vector<LogFrame> frames;
   for (int k = 0; k < 3; ++k) {
-    LogFrame f{0.5 * k, {cube}, 0};
+    LogFrame f{t0_ns + k * std::int64_t{500'000'000}, {cube}, 0};
     f.objects[0].p[0] += 0.01 * k;
     frames.push_back(f);
   }
+  frames[1].t_ns += 100;  // between two doubles of that size
   {
     std::ofstream log(dir / "log.jsonl");
-    log << io::format_frame_line(frames[0]) << "\n{\"t\": 0.2, \"objects\": [truncated\n"
+    log << io::format_frame_line(frames[0]) << "\n{\"t\": 1700000000.2, \"objects\": [truncated\n"
         << io::format_frame_line(frames[1]) << "\n"
-        << io::format_frame_line(frames[2]) << "\n";
+        << io::format_frame_line(frames[2]) << "\n"
+        << "{\"t\": 2200000000, \"objects\": []}\n";  // after 2038: no stamp holds it
   }
+  Background sgd(bin("sgd") + dds_flags(cell));
+  ASSERT_TRUE(eventually([&] { return contains(sgd.err(), "listening on"); }, 15s)) << sgd.err();
   const auto recorder = start_recorder(dir / "rec.jsonl", " --timeout 3", cell);
   const auto start = std::chrono::steady_clock::now();
   const ProcessResult replayed =
@@ -183,11 +193,23 @@ TEST(DdsTools, ReplayKeepsThePaceAndSkipsBadLines) {
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_EQ(replayed.exit_code, 0) << replayed.err;
   EXPECT_TRUE(contains(replayed.err, "log.jsonl:2: ")) << replayed.err;
+  EXPECT_TRUE(contains(replayed.err, "log.jsonl:5: t = 2200000000.0 s does not fit the pose message's stamp"))
+      << replayed.err;
   EXPECT_TRUE(contains(replayed.err, "3 of 3 frames")) << replayed.err;
+  EXPECT_TRUE(contains(replayed.err, "(t 1700000000.123 to 1700000001.123)")) << replayed.err;
   // 1 s of log at twice the speed: the last frame goes out 0.5 s after the first.
   EXPECT_GE(elapsed, 0.5);
   ASSERT_EQ(recorder->wait_exit(20s), 0) << recorder->err();
   EXPECT_TRUE(same_frames(read_log(dir / "rec.jsonl"), frames));
+  const std::string recorded = slurp(dir / "rec.jsonl");
+  EXPECT_TRUE(contains(recorded, "{\"t\": 1700000000.123456789, ")) << recorded;
+  EXPECT_TRUE(contains(recorded, "{\"t\": 1700000000.623456889, ")) << recorded;
+  EXPECT_TRUE(contains(recorder->err(), "t 1700000000.123 to 1700000001.123 (1.000 s)")) << recorder->err();
+  // sgd took all three, every object.
+  sgd.signal(SIGTERM);
+  ASSERT_EQ(sgd.wait_exit(5s), 0) << sgd.err();
+  EXPECT_TRUE(contains(sgd.err(), " 3 frames, ")) << sgd.err();
+  EXPECT_TRUE(contains(sgd.err(), " 0 input errors")) << sgd.err();
 }
 
 // A SceneGraph_ sample as sgd writes it.

@@ -1,13 +1,21 @@
-// `sg eval` as a user runs it (SPEC §6): flags, output formats, cycle timing,
-// exit codes, and bad input reported with its line and skipped.
+// `sg eval` as a user runs it (SPEC §6): flags, output formats, cycle timing
+// (exact, from any origin of time), exit codes, and bad input reported with
+// its line and skipped.
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <algorithm>
+#include <array>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "pose_log.hpp"
 #include "process.hpp"
+#include "time_text.hpp"
 
 namespace sg::test {
 namespace {
@@ -16,6 +24,8 @@ using io::LogFrame;
 using io::LogObject;
 
 const std::string kConfig = std::string(SG_SOURCE_CONFIG_DIR) + "/thesis_cell.toml";
+
+constexpr std::int64_t kMs = 1'000'000;  // ns
 
 LogObject cube(const std::string& id, double x, double y, double z) { return {id, "cube", {x, y, z}, {0, 0, 0, 1}, -1}; }
 LogObject gripper(double x, double y, double z, bool closed) {
@@ -41,9 +51,8 @@ ProcessResult eval(const std::filesystem::path& log, const std::string& extra = 
 std::vector<LogFrame> stacking() {
   std::vector<LogFrame> frames;
   for (int k = 0; k <= 200; ++k) {
-    const double t = k * 0.01;
-    LogFrame f{t, {gripper(0.4, 0.4, 0.4, false), cube("cube_2", 0, 0, 0.025)}, 0};
-    f.objects.push_back(t < 1.0 ? cube("cube_1", 0.2, 0, 0.025) : cube("cube_1", 0, 0, 0.075));
+    LogFrame f{k * 10 * kMs, {gripper(0.4, 0.4, 0.4, false), cube("cube_2", 0, 0, 0.025)}, 0};
+    f.objects.push_back(k < 100 ? cube("cube_1", 0.2, 0, 0.025) : cube("cube_1", 0, 0, 0.075));
     frames.push_back(f);
   }
   return frames;
@@ -120,10 +129,10 @@ TEST(SgEval, EachCycleTakesTheNewestPoseOfEveryObject) {
   // cube_1 is on cube_2 only in the frame at t = 0.004; the frame at 0.006
   // moves it away again. With P = 10 ms the cycle at 0.01 sees only the newest.
   std::vector<LogFrame> frames = {
-      {0.0, {gripper(0.4, 0.4, 0.4, false), cube("cube_1", 0.2, 0, 0.025), cube("cube_2", 0, 0, 0.025)}, 0},
-      {0.004, {cube("cube_1", 0, 0, 0.075)}, 0},
-      {0.006, {cube("cube_1", 0.3, 0, 0.025)}, 0},
-      {0.02, {cube("cube_3", 0.6, 0, 0.025)}, 0},
+      {0, {gripper(0.4, 0.4, 0.4, false), cube("cube_1", 0.2, 0, 0.025), cube("cube_2", 0, 0, 0.025)}, 0},
+      {4 * kMs, {cube("cube_1", 0, 0, 0.075)}, 0},
+      {6 * kMs, {cube("cube_1", 0.3, 0, 0.025)}, 0},
+      {20 * kMs, {cube("cube_3", 0.6, 0, 0.025)}, 0},
   };
   write_log(dir / "log.jsonl", frames);
   const ProcessResult r = eval(dir / "log.jsonl");
@@ -206,6 +215,221 @@ TEST(SgEval, TheDefaultConfigIsTheThesisCell) {
   const ProcessResult r = run(bin("sg") + " eval --poses " + shell_quoted(dir / "log.jsonl"));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, eval(dir / "log.jsonl").out);
+}
+
+// ---------------------------------------------------------------- times
+// A log recorded from a real cell carries Unix epoch times (t ~ 1.7e9 s,
+// where doubles are 2.4e-7 s apart); sg eval must treat it exactly as the
+// same log starting at 0.
+
+// Offsets of the logs below: 0; an epoch time to the nanosecond; a negative
+// one; and one whose frames all fall between two doubles of their size.
+const char* const kOffsets[] = {"0", "1700000000.123456789", "-1699999999.9999999", "1700000000.0000001"};
+
+std::int64_t ns_of(const std::string& seconds) {
+  const io::ParsedTime t = io::parse_time_ns(seconds);
+  EXPECT_TRUE(t.ok()) << seconds;
+  return t.ns;
+}
+
+const std::array<double, 4> kUpright = {0, 0, 0, 1};
+const std::array<double, 4> kOnItsSide = {0.7071067811865476, 0, 0, 0.7071067811865476};
+
+LogObject cube_turned(bool on_its_side) { return {"cube_1", "cube", {0.2, 0, 0.025}, on_its_side ? kOnItsSide : kUpright, -1}; }
+
+// Frames every 10 ms from `offset_ns`: the gripper parked, cube_1 turned on
+// its side at the frames in `side` and upright at the others.
+std::vector<LogFrame> turning_cube(std::int64_t offset_ns, int frames, const std::function<bool(int)>& side) {
+  std::vector<LogFrame> out;
+  for (int k = 0; k < frames; ++k) {
+    out.push_back({offset_ns + k * 10 * kMs, {gripper(0.4, 0.4, 0.4, false), cube_turned(side(k))}, 0});
+  }
+  return out;
+}
+
+// A change record of --format json, with "t" as its text.
+struct ChangeRecord {
+  std::string t;
+  std::uint64_t cycle = 0;
+  nlohmann::json added, removed;
+};
+
+std::vector<ChangeRecord> change_records(const ProcessResult& r) {
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::vector<ChangeRecord> out;
+  std::istringstream lines(r.out);
+  std::string line;
+  while (std::getline(lines, line)) {
+    const auto j = nlohmann::json::parse(line);
+    const std::string key = "{\"t\": ";
+    EXPECT_EQ(line.compare(0, key.size(), key), 0) << line;
+    out.push_back({line.substr(key.size(), line.find(',') - key.size()), j["cycle"], j["added"], j["removed"]});
+  }
+  return out;
+}
+
+bool has(const nlohmann::json& list, const std::string& s, const std::string& r, const std::string& o) {
+  return std::find(list.begin(), list.end(), nlohmann::json::array({s, r, o})) != list.end();
+}
+
+TEST(SgEvalTimes, EpochStampedLogsGiveTheSameChangesAtTheSameCyclesAsAtZero) {
+  TempDir dir;
+  // The stacking scene as sg-sim writes it, and a cube turning every 50 ms
+  // (a change in every fifth frame, at every phase of the frame grid).
+  const ProcessResult sim = run(bin("sg-sim") + " --scenario " +
+                                shell_quoted(std::string(SG_SOURCE_CONFIG_DIR) + "/scenarios/thesis_test1_stacking.toml") +
+                                " --out " + shell_quoted(dir / "stacking.jsonl"));
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  std::vector<io::LogIssue> issues;
+  const Expected<std::vector<LogFrame>> stacking_frames = io::read_pose_log(dir / "stacking.jsonl", issues);
+  ASSERT_TRUE(stacking_frames && issues.empty());
+  const std::vector<LogFrame> turning = turning_cube(0, 201, [](int k) { return (k / 5) % 2 == 1; });
+
+  for (const auto& [name, log] : {std::pair{std::string("stacking"), stacking_frames.value()},
+                                  std::pair{std::string("turning"), turning}}) {
+    for (const std::int64_t period_ms : {1, 10, 25}) {
+      const std::string period = " --period-ms " + std::to_string(period_ms) + " --format json";
+      std::vector<ChangeRecord> at_zero;
+      for (const char* offset : kOffsets) {
+        const std::int64_t offset_ns = ns_of(offset);
+        std::vector<LogFrame> shifted = log;
+        for (LogFrame& f : shifted) f.t_ns += offset_ns;
+        const std::string file = name + "_" + std::to_string(period_ms) + "_" + offset + ".jsonl";
+        write_log(dir / file, shifted);
+        const std::vector<ChangeRecord> records = change_records(eval(dir / file, period));
+        const std::string what = name + " at offset " + offset + ", period " + std::to_string(period_ms) + " ms";
+        if (std::string_view(offset) == "0") {
+          at_zero = records;
+          ASSERT_GE(at_zero.size(), name == "turning" ? 40u : 7u) << what;
+          continue;
+        }
+        ASSERT_EQ(records.size(), at_zero.size()) << what;
+        for (std::size_t i = 0; i < records.size(); ++i) {
+          EXPECT_EQ(records[i].cycle, at_zero[i].cycle) << what << ", record " << i;
+          EXPECT_EQ(records[i].added, at_zero[i].added) << what << ", record " << i;
+          EXPECT_EQ(records[i].removed, at_zero[i].removed) << what << ", record " << i;
+          // t = offset + cycle * P, exactly, as text.
+          EXPECT_EQ(records[i].t, io::exact_seconds_text(offset_ns + static_cast<std::int64_t>(records[i].cycle) *
+                                                                         period_ms * kMs))
+              << what << ", record " << i;
+        }
+      }
+    }
+  }
+  // What that text is, spelled out: the stacking scene's first grasp at 5 s.
+  std::vector<LogFrame> shifted = stacking_frames.value();
+  for (LogFrame& f : shifted) f.t_ns += ns_of("1700000000.123456789");
+  write_log(dir / "epoch.jsonl", shifted);
+  const std::vector<ChangeRecord> records = change_records(eval(dir / "epoch.jsonl", "--format json"));
+  ASSERT_GE(records.size(), 2u);
+  EXPECT_EQ(records[1].t, "1700000005.123456789");
+  EXPECT_EQ(records[1].cycle, 500u);
+  const ProcessResult text = eval(dir / "epoch.jsonl");
+  EXPECT_NE(text.out.find("t=1700000005.123 + (gripper_1, closed, gripper_1)\n"), std::string::npos) << text.out;
+}
+
+TEST(SgEvalTimes, AFrameExactlyAtACycleTimeIsConsumedInThatCycle) {
+  TempDir dir;
+  for (const char* offset : kOffsets) {
+    // A turn at every third frame: each is due at its own cycle, k * 10 ms.
+    write_log(dir / "log.jsonl", turning_cube(ns_of(offset), 61, [](int k) { return (k / 3) % 2 == 1; }));
+    for (const int period_ms : {1, 10}) {
+      const std::vector<ChangeRecord> records =
+          change_records(eval(dir / "log.jsonl", "--format json --period-ms " + std::to_string(period_ms)));
+      ASSERT_EQ(records.size(), 21u) << offset;  // the first cycle, and 20 turns
+      for (std::size_t i = 1; i < records.size(); ++i) {
+        EXPECT_EQ(records[i].cycle, i * 3 * 10 / static_cast<std::size_t>(period_ms))
+            << "offset " << offset << ", period " << period_ms << " ms, turn " << i;
+      }
+    }
+  }
+}
+
+TEST(SgEvalTimes, TwoChangesOneCycleApartAreNotMerged) {
+  TempDir dir;
+  for (const char* offset : kOffsets) {
+    // On its side for one frame only, at every tenth frame: a cycle of 10 ms
+    // sees it, the next one sees it gone.
+    write_log(dir / "log.jsonl", turning_cube(ns_of(offset), 101, [](int k) { return k % 10 == 5; }));
+    const std::vector<ChangeRecord> records = change_records(eval(dir / "log.jsonl", "--format json --period-ms 10"));
+    ASSERT_EQ(records.size(), 21u) << offset;
+    for (std::size_t i = 1; i < records.size(); i += 2) {
+      const std::uint64_t turned = 10 * (i / 2) + 5;
+      EXPECT_EQ(records[i].cycle, turned) << offset;
+      EXPECT_TRUE(has(records[i].removed, "cube_1", "upright", "cube_1")) << offset << " cycle " << turned;
+      EXPECT_EQ(records[i + 1].cycle, turned + 1) << offset;
+      EXPECT_TRUE(has(records[i + 1].added, "cube_1", "upright", "cube_1")) << offset << " cycle " << turned + 1;
+    }
+  }
+}
+
+TEST(SgEvalTimes, TheLastFrameIsNeverDropped) {
+  TempDir dir;
+  for (const char* offset : kOffsets) {
+    const std::int64_t offset_ns = ns_of(offset);
+    // On the grid: the last frame, at 1 s, turns the cube.
+    write_log(dir / "log.jsonl", turning_cube(offset_ns, 101, [](int k) { return k == 100; }));
+    std::vector<ChangeRecord> records = change_records(eval(dir / "log.jsonl", "--format json --period-ms 10"));
+    ASSERT_EQ(records.size(), 2u) << offset;
+    EXPECT_EQ(records[1].cycle, 100u) << offset;
+    EXPECT_EQ(records[1].t, io::exact_seconds_text(offset_ns + 1000 * kMs)) << offset;
+    // Off the grid: the last frame 15 ms after the one before it is taken
+    // by the cycle after it, at 20 ms.
+    std::vector<LogFrame> frames = turning_cube(offset_ns, 2, [](int k) { return k == 1; });
+    frames[1].t_ns = offset_ns + 15 * kMs;
+    write_log(dir / "off_grid.jsonl", frames);
+    const ProcessResult r = eval(dir / "off_grid.jsonl", "--format json --period-ms 10");
+    records = change_records(r);
+    ASSERT_EQ(records.size(), 2u) << offset << "\n" << r.out;
+    EXPECT_EQ(records[1].cycle, 2u) << offset;
+    EXPECT_TRUE(has(records[1].removed, "cube_1", "upright", "cube_1")) << offset;
+    EXPECT_NE(r.err.find("3 cycles of 10 ms"), std::string::npos) << r.err;
+  }
+}
+
+TEST(SgEvalTimes, AtExactlyAFramesTimeShowsTheGraphAfterThatFrame) {
+  TempDir dir;
+  for (const char* offset : kOffsets) {
+    const std::int64_t offset_ns = ns_of(offset);
+    // The cube lies on its side in the frames 10..19, 30..39, ...
+    write_log(dir / "log.jsonl", turning_cube(offset_ns, 101, [](int k) { return (k / 10) % 2 == 1; }));
+    std::string at;
+    std::vector<bool> on_its_side;
+    for (int k = 10; k <= 100; k += 10) {
+      at += (at.empty() ? "" : ",") + io::exact_seconds_text(offset_ns + k * 10 * kMs);
+      on_its_side.push_back((k / 10) % 2 == 1);
+    }
+    const ProcessResult r = eval(dir / "log.jsonl", "--format json --at " + at);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::istringstream lines(r.out);
+    std::string line;
+    std::size_t i = 0;
+    for (; std::getline(lines, line); ++i) {
+      ASSERT_LT(i, on_its_side.size()) << r.out;
+      const auto j = nlohmann::json::parse(line);
+      const std::int64_t t_ns = offset_ns + static_cast<std::int64_t>(i + 1) * 100 * kMs;
+      EXPECT_EQ(line.substr(0, line.find(',')), "{\"t\": " + io::exact_seconds_text(t_ns)) << line;
+      EXPECT_EQ(has(j["triplets"], "cube_1", "upright", "cube_1"), !on_its_side[i])
+          << "offset " << offset << ", --at " << io::exact_seconds_text(t_ns) << ": the graph before that frame";
+    }
+    EXPECT_EQ(i, on_its_side.size()) << r.out;
+  }
+}
+
+TEST(SgEvalTimes, ThePeriodAndTheTimesOfTheCommandLineAreExact) {
+  TempDir dir;
+  write_log(dir / "log.jsonl", turning_cube(ns_of("1700000000.0000001"), 11, [](int k) { return k >= 7; }));
+  // 0.7 ms is no double; 100 cycles of it are exactly 70 ms.
+  for (const char* period : {"0.7", "7e-1", "0.0007e3"}) {
+    const std::vector<ChangeRecord> records =
+        change_records(eval(dir / "log.jsonl", std::string("--format json --period-ms ") + period));
+    ASSERT_EQ(records.size(), 2u) << period;
+    EXPECT_EQ(records[1].cycle, 100u) << period;
+    EXPECT_EQ(records[1].t, "1700000000.0700001") << period;
+  }
+  EXPECT_EQ(eval(dir / "log.jsonl", "--period-ms 0.0000001").exit_code, 2) << "below a nanosecond";
+  EXPECT_EQ(eval(dir / "log.jsonl", "--at 1e300").exit_code, 2);
+  EXPECT_NE(run(bin("sg") + " eval --help").out.find("rounded to the nanosecond"), std::string::npos);
 }
 
 }  // namespace

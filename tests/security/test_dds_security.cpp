@@ -122,10 +122,10 @@ class Intruder {
   void write_for(dds_entity_t writer, std::chrono::milliseconds how_long) {
     const auto end = std::chrono::steady_clock::now() + how_long;
     while (std::chrono::steady_clock::now() < end) {
-      const io::LogFrame frame{0.01 * static_cast<double>(sequence_),
+      const io::LogFrame frame{static_cast<std::int64_t>(sequence_) * 10'000'000,
                                {{"intruder_1", "cube", {0.3, 0.3, 0.025}, {0, 0, 0, 1}, -1}},
                                0};
-      msg_.fill(cell_, ++sequence_, frame);
+      ASSERT_TRUE(msg_.fill(cell_, ++sequence_, frame));
       EXPECT_EQ(dds_write(writer, &msg_.sample()), DDS_RETCODE_OK);
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }

@@ -77,10 +77,10 @@ class Cell {
     state_ = std::make_unique<SceneState>(*model_);
   }
 
-  StepResult step(const std::vector<Obj>& objects, double t = 0) {
+  StepResult step(const std::vector<Obj>& objects, std::int64_t t_ns = 0) {
     samples_.clear();
     for (const Obj& o : objects) samples_.push_back(PoseSample{o.id, o.type, o.p, o.q, o.closed});
-    last_ = sg::step(*model_, *state_, PoseFrame{t, samples_});
+    last_ = sg::step(*model_, *state_, PoseFrame{t_ns, samples_});
     return last_;
   }
 

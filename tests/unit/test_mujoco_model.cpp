@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "pose_log.hpp"
+#include "time_text.hpp"
 #include "sg/sim/mujoco_backend.hpp"
 #include "sg/sim/plan.hpp"
 #include "sg/sim/scenario.hpp"
@@ -106,7 +107,7 @@ const LogObject& get(const LogFrame& f, std::string_view id) {
   for (const LogObject& o : f.objects) {
     if (o.id == id) return o;
   }
-  ADD_FAILURE() << "no " << id << " at t=" << f.t;
+  ADD_FAILURE() << "no " << id << " at t=" << sg::io::exact_seconds_text(f.t_ns);
   static const LogObject none{};
   return none;
 }

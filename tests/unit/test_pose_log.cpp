@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include "pose_log.hpp"
 
@@ -30,7 +31,7 @@ TEST(PoseLog, ReadsTheSpecExample) {
       R"({"t": 1.25, "objects": [{"id": "gripper_1", "type": "gripper", "p": [0.1, 0.0, 0.3], "q": [0, 0, 0, 1], "closed": false}, {"id": "cube_1", "type": "cube", "p": [0.1, 0.0, 0.025], "q": [0, 0, 0, 1]}]})");
   ASSERT_TRUE(f);
   EXPECT_TRUE(issues.empty());
-  EXPECT_DOUBLE_EQ(f->t, 1.25);
+  EXPECT_EQ(f->t_ns, 1'250'000'000);
   ASSERT_EQ(f->objects.size(), 2u);
   EXPECT_EQ(f->objects[0].id, "gripper_1");
   EXPECT_EQ(f->objects[0].closed, 0);
@@ -41,7 +42,7 @@ TEST(PoseLog, ReadsTheSpecExample) {
 
 TEST(PoseLog, WriterAndReaderRoundTrip) {
   LogFrame frame;
-  frame.t = 3.5;
+  frame.t_ns = 3'500'000'000;
   frame.objects.push_back({"gripper_1", "gripper", {0.1, -0.2, 0.3}, {0, 0, 0, 1}, 1});
   frame.objects.push_back({"cube \"odd\" id", "cube", {0.123456, 0, 0.025}, {0, 0, 0.7071067812, 0.7071067812}, -1});
   const auto back = parse(format_frame_line(frame));
@@ -54,11 +55,84 @@ TEST(PoseLog, WriterAndReaderRoundTrip) {
   EXPECT_NEAR(back->objects[1].q[3], 0.7071067812, 1e-8);
 }
 
+// A real cell's log carries Unix epoch times (t ~ 1.7e9 s), where doubles
+// are 2.4e-7 s apart: "t" is taken from the number's text, exactly.
+TEST(PoseLog, TIsReadFromItsTextToTheNanosecond) {
+  struct Case {
+    const char* t;
+    std::int64_t t_ns;
+  } cases[] = {
+      {"1700000000.123456789", 1'700'000'000'123'456'789},
+      {"1700000000.000000001", 1'700'000'000'000'000'001},
+      {"1.7e9", 1'700'000'000'000'000'000},
+      {"17e-1", 1'700'000'000},
+      {"-1699999999.9999999", -1'699'999'999'999'999'900},
+      {"1700000000", 1'700'000'000'000'000'000},
+      {"-0", 0},
+      {"1700000000.1234567891", 1'700'000'000'123'456'789},  // 10 decimals: the nearest ns
+  };
+  for (const Case& c : cases) {
+    const auto f = parse(std::string(R"({"t": )") + c.t + R"(, "objects": []})");
+    ASSERT_TRUE(f) << c.t << ": " << (issues.empty() ? "" : issues[0].message);
+    EXPECT_EQ(f->t_ns, c.t_ns) << c.t;
+  }
+  // Only the frame's own "t" counts, and a repeated key keeps the last value
+  // (as for every other key).
+  auto f = parse(R"({"objects": [{"id": "c", "type": "cube", "p": [0, 0, 0], "q": [0, 0, 0, 1], "t": 5}], "t": 1.5})");
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->t_ns, 1'500'000'000);
+  f = parse(R"({"t": 1, "objects": [], "t": 1700000000.5})");
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->t_ns, 1'700'000'000'500'000'000);
+  EXPECT_FALSE(parse(R"({"t": {"s": 1}, "objects": []})"));
+  EXPECT_TRUE(issue_says("\"t\""));
+  EXPECT_FALSE(parse(R"({"t": "1.5", "objects": []})"));
+  EXPECT_TRUE(issue_says("\"t\""));
+}
+
+TEST(PoseLog, ATimeBeyondInt64NanosecondsIsRefusedWithTheReason) {
+  for (const char* t : {"1e300", "9223372036.854775808", "-9.3e9", "18446744073709551615"}) {
+    EXPECT_FALSE(parse(std::string(R"({"t": )") + t + R"(, "objects": []})", 4)) << t;
+    ASSERT_EQ(issues.size(), 1u) << t;
+    EXPECT_EQ(issues[0].line, 4u);
+    EXPECT_TRUE(issue_says(std::string("\"t\": ") + t + " is out of range")) << issues[0].message;
+    EXPECT_TRUE(issue_says("frame skipped")) << issues[0].message;
+  }
+}
+
+TEST(PoseLog, WriterAndReaderKeepTheNanosecondExactly) {
+  const std::int64_t times[] = {0,
+                                1,
+                                -1,
+                                10'000'000,
+                                1'700'000'000'123'456'789,
+                                1'700'000'000'000'000'100,  // between two doubles of that size
+                                -1'699'999'999'999'999'900,
+                                std::numeric_limits<std::int64_t>::min(),
+                                std::numeric_limits<std::int64_t>::max()};
+  for (const std::int64_t t_ns : times) {
+    LogFrame frame;
+    frame.t_ns = t_ns;
+    frame.objects.push_back({"cube_1", "cube", {0.1, 0.2, 0.025}, {0, 0, 0, 1}, -1});
+    const std::string line = format_frame_line(frame);
+    const auto back = parse(line);
+    ASSERT_TRUE(back) << line;
+    EXPECT_EQ(back->t_ns, t_ns) << line;
+  }
+  LogFrame frame;
+  frame.t_ns = 1'700'000'000'123'456'789;
+  EXPECT_EQ(format_frame_line(frame), R"({"t": 1700000000.123456789, "objects": []})");
+  frame.t_ns = 10'000'000;
+  EXPECT_EQ(format_frame_line(frame), R"({"t": 0.01, "objects": []})") << "the fewest decimals";
+  frame.t_ns = 2'000'000'000;
+  EXPECT_EQ(format_frame_line(frame), R"({"t": 2.0, "objects": []})");
+}
+
 // A recorder writes what it was sent, however large: no number may be cut
 // short and no line left unreadable (a fixed buffer once truncated these).
 TEST(PoseLog, WriterKeepsHugeNumbersWhole) {
   LogFrame frame;
-  frame.t = 1e15;
+  frame.t_ns = std::numeric_limits<std::int64_t>::max();
   frame.objects.push_back({"cube_1", "cube", {1e300, -1.7e308, 3.25}, {0, 0, 0.6, 0.8}, -1});
   frame.objects.push_back({"cube_2", "cube", {0.5, 0.25, 0.125}, {0, 0, 0, 1}, 0});
   const std::string line = format_frame_line(frame);
@@ -66,7 +140,7 @@ TEST(PoseLog, WriterKeepsHugeNumbersWhole) {
   ASSERT_TRUE(back) << line;
   EXPECT_TRUE(issues.empty()) << issues.front().message;
   ASSERT_EQ(back->objects.size(), 2u);
-  EXPECT_DOUBLE_EQ(back->t, 1e15);
+  EXPECT_EQ(back->t_ns, std::numeric_limits<std::int64_t>::max());
   EXPECT_DOUBLE_EQ(back->objects[0].p[0], 1e300);
   EXPECT_DOUBLE_EQ(back->objects[0].p[1], -1.7e308);
   EXPECT_DOUBLE_EQ(back->objects[0].q[3], 0.8);
@@ -78,7 +152,7 @@ TEST(PoseLog, WriterKeepsHugeNumbersWhole) {
 // the format expect them, so that reading back skips that object only.
 TEST(PoseLog, WriterWritesNonFiniteNumbersSoOnlyTheirObjectIsSkipped) {
   LogFrame frame;
-  frame.t = 2.0;
+  frame.t_ns = 2'000'000'000;
   frame.objects.push_back({"cube_1", "cube", {std::nan(""), 0, 0}, {0, 0, 0, 1}, -1});
   frame.objects.push_back({"cube_2", "cube", {0, -INFINITY, 0}, {0, 0, 0, 1}, -1});
   frame.objects.push_back({"cube_3", "cube", {0.1, 0.2, 0.3}, {0, 0, 0, 1}, -1});
@@ -181,7 +255,8 @@ TEST(PoseLog, AFileWithBadLinesKeepsItsGoodFrames) {
   ASSERT_EQ(found.size(), 3u);
   EXPECT_EQ(found[0].line, 3u);
   EXPECT_EQ(found[1].line, 5u);
-  EXPECT_NE(found[1].message.find("back in time"), std::string::npos);
+  EXPECT_NE(found[1].message.find("t = 0.5 goes back in time (previous frame t = 1.0)"), std::string::npos)
+      << found[1].message;
   EXPECT_EQ(found[2].line, 6u);
   std::filesystem::remove(file);
   EXPECT_FALSE(read_pose_log(file, found)) << "an unreadable file is an error, not an empty log";

@@ -25,9 +25,10 @@ TEST(PoseMailbox, NothingToTakeBeforeAPublish) {
 
 TEST(PoseMailbox, NewestPosePerObjectWinsAndNoObjectIsLost) {
   PoseMailbox sut(4);
-  sut.put(sample("a", 1), 0.1);
-  sut.put(sample("b", 2), 0.1);
-  sut.put(sample("a", 3), 0.2);  // a later frame that does not list b
+  sut.put(sample("a", 1), 100'000'000);
+  sut.put(sample("b", 2), 100'000'000);
+  // A later frame that does not list b; an epoch time, kept to the ns.
+  sut.put(sample("a", 3), 1'700'000'000'123'456'789);
   ASSERT_TRUE(sut.publish());
   PoseFrame f;
   ASSERT_TRUE(sut.take(f));
@@ -35,7 +36,7 @@ TEST(PoseMailbox, NewestPosePerObjectWinsAndNoObjectIsLost) {
   EXPECT_EQ(f.samples[0].id, "a");
   EXPECT_EQ(f.samples[0].position[0], 3);
   EXPECT_EQ(f.samples[1].id, "b");
-  EXPECT_DOUBLE_EQ(f.t, 0.2);
+  EXPECT_EQ(f.t_ns, 1'700'000'000'123'456'789);
   EXPECT_FALSE(sut.take(f)) << "taken once";
 }
 

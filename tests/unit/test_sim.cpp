@@ -6,11 +6,13 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "pose_log.hpp"
+#include "time_text.hpp"
 #include "sg/sim/player.hpp"
 #include "sg/sim/scenario.hpp"
 
@@ -50,6 +52,9 @@ std::vector<LogFrame> play(std::string_view toml) {
   return play(sut.value());
 }
 
+// A frame's time in seconds, for messages.
+std::string seconds(const LogFrame& f) { return sg::io::exact_seconds_text(f.t_ns); }
+
 const LogObject* find(const LogFrame& f, std::string_view id) {
   for (const LogObject& o : f.objects) {
     if (o.id == id) return &o;
@@ -60,17 +65,17 @@ const LogObject* find(const LogFrame& f, std::string_view id) {
 const LogObject& get(const LogFrame& f, std::string_view id) {
   const LogObject* o = find(f, id);
   if (o == nullptr) {
-    ADD_FAILURE() << "no " << id << " at t=" << f.t;
+    ADD_FAILURE() << "no " << id << " at t=" << seconds(f);
     static const LogObject none;
     return none;
   }
   return *o;
 }
 
-// The frame at time t (frames are at k / rate).
+// The frame at time t (frames are at k / rate, to the nanosecond).
 const LogFrame& at(const std::vector<LogFrame>& frames, double t) {
   for (const LogFrame& f : frames) {
-    if (std::abs(f.t - t) < 1e-9) return f;
+    if (f.t_ns == std::llround(t * 1e9)) return f;
   }
   ADD_FAILURE() << "no frame at t=" << t;
   return frames.front();
@@ -146,13 +151,13 @@ duration = 2.0
   const Eigen::Quaterniond rel_q = q_grasp.conjugate() * sg::sim::quaternion_from_rpy_deg(0, 0, 10);
   int carried_frames = 0;
   for (const LogFrame& f : frames) {
-    if (f.t < 1.0) continue;
+    if (f.t_ns < 1'000'000'000) continue;
     const LogObject& g = get(f, "gripper_1");
     const LogObject& c = get(f, "cube_1");
-    EXPECT_EQ(g.closed, 1) << "t=" << f.t;
+    EXPECT_EQ(g.closed, 1) << "t=" << seconds(f);
     const Eigen::Quaterniond qg = q_of(g);
-    EXPECT_LT((p_of(c) - (p_of(g) + qg * rel_p)).norm(), 1e-8) << "t=" << f.t;
-    EXPECT_LT(angle_between(q_of(c), qg * rel_q), 1e-8) << "t=" << f.t;
+    EXPECT_LT((p_of(c) - (p_of(g) + qg * rel_p)).norm(), 1e-8) << "t=" << seconds(f);
+    EXPECT_LT(angle_between(q_of(c), qg * rel_q), 1e-8) << "t=" << seconds(f);
     ++carried_frames;
   }
   EXPECT_EQ(carried_frames, 201);
@@ -535,9 +540,9 @@ action = "wait"
 duration = 1.3
 )");
   ASSERT_EQ(frames.size(), 101u);  // 2.5 s at 40 Hz: t = 0, 0.025, ..., 2.5
-  EXPECT_DOUBLE_EQ(frames.front().t, 0.0);
-  EXPECT_DOUBLE_EQ(frames[1].t, 0.025);
-  EXPECT_DOUBLE_EQ(frames.back().t, 2.5);
+  EXPECT_EQ(frames.front().t_ns, 0);
+  EXPECT_EQ(frames[1].t_ns, 25'000'000);
+  EXPECT_EQ(frames.back().t_ns, 2'500'000'000);
 }
 
 TEST(SimTime, DefaultRateIs100HzAndStaticSceneHasEveryObjectEveryFrame) {
@@ -587,7 +592,7 @@ duration = 0.5
 )");
   ASSERT_EQ(frames.size(), 251u);
   for (const LogFrame& f : frames) {
-    EXPECT_EQ(find(f, "cube_2") != nullptr, f.t >= 1.5 - 1e-12) << "t=" << f.t;
+    EXPECT_EQ(find(f, "cube_2") != nullptr, f.t_ns >= 1'500'000'000) << "t=" << seconds(f);
   }
   EXPECT_NEAR(get(frames.back(), "cube_2").p[2], 0.125, 1e-9);  // it was grasped after appearing
 }

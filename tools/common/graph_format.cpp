@@ -3,7 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 
-#include "number_text.hpp"
+#include "time_text.hpp"
 
 namespace sg::io {
 
@@ -19,13 +19,9 @@ std::vector<NamedTriplet> named(const CellModel& model, const SceneState& state,
   return out;
 }
 
-std::string format_time_text(double t) { return fixed_text(t, 3); }
+std::string format_time_text(std::int64_t t_ns) { return fixed_seconds_text(t_ns, 3); }
 
-std::string format_time_json(double t) {
-  std::string s = fixed_text(t, 6);
-  while (s.size() > 1 && s.back() == '0' && s[s.size() - 2] != '.') s.pop_back();
-  return s;
-}
+std::string format_time_json(std::int64_t t_ns) { return exact_seconds_text(t_ns); }
 
 std::string triplet_text(const NamedTriplet& t) { return "(" + t.subject + ", " + t.relation + ", " + t.object + ")"; }
 
@@ -43,25 +39,25 @@ std::string json_list(std::span<const NamedTriplet> list) {
 
 }  // namespace
 
-void write_changes(std::ostream& out, Format format, double t, std::uint64_t cycle,
+void write_changes(std::ostream& out, Format format, std::int64_t t_ns, std::uint64_t cycle,
                    std::span<const NamedTriplet> added, std::span<const NamedTriplet> removed) {
   if (format == Format::kText) {
-    const std::string when = "t=" + format_time_text(t);
+    const std::string when = "t=" + format_time_text(t_ns);
     for (const NamedTriplet& x : added) out << when << " + " << triplet_text(x) << '\n';
     for (const NamedTriplet& x : removed) out << when << " - " << triplet_text(x) << '\n';
   } else {
-    out << "{\"t\": " << format_time_json(t) << ", \"cycle\": " << cycle << ", \"added\": " << json_list(added)
+    out << "{\"t\": " << format_time_json(t_ns) << ", \"cycle\": " << cycle << ", \"added\": " << json_list(added)
         << ", \"removed\": " << json_list(removed) << "}\n";
   }
 }
 
-void write_graph(std::ostream& out, Format format, double t, std::span<const NamedTriplet> graph,
+void write_graph(std::ostream& out, Format format, std::int64_t t_ns, std::span<const NamedTriplet> graph,
                  std::optional<std::uint64_t> cycle) {
   if (format == Format::kText) {
-    out << "t=" << format_time_text(t) << '\n';
+    out << "t=" << format_time_text(t_ns) << '\n';
     for (const NamedTriplet& x : graph) out << triplet_text(x) << '\n';
   } else {
-    out << "{\"t\": " << format_time_json(t);
+    out << "{\"t\": " << format_time_json(t_ns);
     if (cycle) out << ", \"cycle\": " << *cycle;
     out << ", \"triplets\": " << json_list(graph) << "}\n";
   }

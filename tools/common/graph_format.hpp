@@ -27,10 +27,13 @@ struct NamedTriplet {
 NamedTriplet named(const CellModel& model, const SceneState& state, const Triplet& t);
 std::vector<NamedTriplet> named(const CellModel& model, const SceneState& state, std::span<const Triplet> list);
 
-// "1.010": times in text output, to the millisecond.
-std::string format_time_text(double t);
-// "1.01": times in JSON output, shortest form to the microsecond.
-std::string format_time_json(double t);
+// Times are integer nanoseconds (time_text.hpp), printed from the integer,
+// so that an epoch time prints as exactly as one near 0.
+// "1.010", "1700000000.010": times in text output, to the millisecond.
+std::string format_time_text(std::int64_t t_ns);
+// "1.01", "1700000000.123456789": times in JSON output, exact, the fewest
+// decimals (at least one).
+std::string format_time_json(std::int64_t t_ns);
 
 // "(cube_1, on_top_of, cube_2)" and ["cube_1","on_top_of","cube_2"]
 std::string triplet_text(const NamedTriplet& t);
@@ -38,12 +41,12 @@ std::string triplet_json(const NamedTriplet& t);
 
 // One cycle's changes. Text: "t=1.010 + (...)" / "t=1.010 - (...)" lines;
 // JSON: {"t": 1.01, "cycle": 101, "added": [...], "removed": [...]}.
-void write_changes(std::ostream& out, Format format, double t, std::uint64_t cycle,
+void write_changes(std::ostream& out, Format format, std::int64_t t_ns, std::uint64_t cycle,
                    std::span<const NamedTriplet> added, std::span<const NamedTriplet> removed);
 
 // A whole graph. Text: "t=1.000" then one "(s, r, o)" line per triplet;
 // JSON: {"t": 1.0, "triplets": [...]}, with "cycle" after "t" when given.
-void write_graph(std::ostream& out, Format format, double t, std::span<const NamedTriplet> graph,
+void write_graph(std::ostream& out, Format format, std::int64_t t_ns, std::span<const NamedTriplet> graph,
                  std::optional<std::uint64_t> cycle = std::nullopt);
 
 }  // namespace sg::io

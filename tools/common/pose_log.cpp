@@ -6,13 +6,94 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <unordered_set>
+#include <utility>
 
 #include "number_text.hpp"
+#include "time_text.hpp"
 
 namespace sg::io {
 namespace {
 
 using nlohmann::json;
+
+// Builds the value json::parse would build, and keeps the text of the
+// frame's "t" as the parser read it: a double cannot hold an epoch time
+// (t ~ 1.7e9 s) to the nanosecond, and json::parse keeps only the double.
+class FrameSax final : public nlohmann::json_sax<json> {
+ public:
+  // Builds into `root`, which the caller owns: a json member would give this
+  // class a destructor that clang-tidy cannot prove free of exceptions.
+  explicit FrameSax(json& root) : root_(root) {}
+
+  std::optional<std::string> t_text;  // the top-level "t", when it is a number
+
+  bool null() override { return add(nullptr); }
+  bool boolean(bool v) override { return add(v); }
+  bool number_integer(number_integer_t v) override {
+    number_text_ = std::to_string(v);
+    return add(v);
+  }
+  bool number_unsigned(number_unsigned_t v) override {
+    number_text_ = std::to_string(v);
+    return add(v);
+  }
+  bool number_float(number_float_t v, const string_t& text) override {
+    number_text_ = text;
+    return add(v);
+  }
+  bool string(string_t& v) override { return add(std::move(v)); }
+  bool binary(binary_t& v) override { return add(json::binary(std::move(v))); }  // not in JSON text
+  bool start_object(std::size_t /*elements*/) override { return open(json::object()); }
+  bool key(string_t& k) override {
+    key_ = std::move(k);
+    return true;
+  }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t /*elements*/) override { return open(json::array()); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t /*position*/, const std::string& /*last_token*/,
+                   const nlohmann::detail::exception& /*error*/) override {
+    return false;
+  }
+
+ private:
+  // Places v where the parser stands: the root, the next array element, or
+  // the value of the last key (a repeated key keeps the last value, as
+  // json::parse does). Returns where it went.
+  json* place(json v) {
+    if (stack_.empty()) {
+      root_ = std::move(v);
+      return &root_;
+    }
+    json& parent = *stack_.back();
+    if (parent.is_array()) {
+      parent.push_back(std::move(v));
+      return &parent.back();
+    }
+    if (stack_.size() == 1 && key_ == "t") t_text = std::exchange(number_text_, std::nullopt);
+    json& slot = parent[key_];
+    slot = std::move(v);
+    return &slot;
+  }
+  bool add(json v) {
+    place(std::move(v));
+    number_text_.reset();
+    return true;
+  }
+  bool open(json v) {
+    stack_.push_back(place(std::move(v)));
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return true;
+  }
+
+  json& root_;
+  std::vector<json*> stack_;  // the open objects and arrays, innermost last
+  std::string key_;
+  std::optional<std::string> number_text_;  // the text of the number being placed
+};
 
 // Many sources (Python's json module among them) write NaN, Infinity and
 // -Infinity, which JSON has not, and a number like 1e999 overflows the JSON
@@ -137,8 +218,9 @@ std::optional<LogObject> parse_object(const json& o, std::string& why) {
 
 std::optional<LogFrame> parse_frame_line(std::string_view line, std::uint32_t line_no,
                                          std::vector<LogIssue>& issues) {
-  json j = json::parse(neutralise_non_finite(line), nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) {
+  json j;
+  FrameSax sax(j);
+  if (!json::sax_parse(neutralise_non_finite(line), &sax)) {
     issues.push_back({line_no, "not valid JSON (a truncated or malformed line); frame skipped"});
     return std::nullopt;
   }
@@ -149,11 +231,17 @@ std::optional<LogFrame> parse_frame_line(std::string_view line, std::uint32_t li
   LogFrame frame;
   frame.line = line_no;
   const auto t = j.find("t");
-  if (t == j.end() || !t->is_number() || !std::isfinite(t->get<double>())) {
+  if (t == j.end() || !t->is_number() || !sax.t_text) {
     issues.push_back({line_no, "missing or non-finite \"t\" (seconds); frame skipped"});
     return std::nullopt;
   }
-  frame.t = t->get<double>();
+  const ParsedTime t_ns = parse_time_ns(*sax.t_text);
+  if (!t_ns.ok()) {
+    const std::string shown = sax.t_text->size() > 40 ? sax.t_text->substr(0, 40) + "..." : *sax.t_text;
+    issues.push_back({line_no, "\"t\": " + shown + " " + describe(t_ns.status) + "; frame skipped"});
+    return std::nullopt;
+  }
+  frame.t_ns = t_ns.ns;
   const auto objects = j.find("objects");
   if (objects == j.end() || !objects->is_array()) {
     issues.push_back({line_no, "missing \"objects\" array; frame skipped"});
@@ -193,9 +281,9 @@ Expected<std::vector<LogFrame>> read_pose_log(const std::filesystem::path& file,
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     std::optional<LogFrame> frame = parse_frame_line(line, line_no, issues);
     if (!frame) continue;
-    if (!frames.empty() && frame->t < frames.back().t) {
-      issues.push_back({line_no, "t = " + std::to_string(frame->t) + " goes back in time (previous frame t = " +
-                                     std::to_string(frames.back().t) + "); frame skipped"});
+    if (!frames.empty() && frame->t_ns < frames.back().t_ns) {
+      issues.push_back({line_no, "t = " + exact_seconds_text(frame->t_ns) + " goes back in time (previous frame t = " +
+                                     exact_seconds_text(frames.back().t_ns) + "); frame skipped"});
       continue;
     }
     frames.push_back(std::move(*frame));
@@ -206,7 +294,7 @@ Expected<std::vector<LogFrame>> read_pose_log(const std::filesystem::path& file,
 
 std::string format_frame_line(const LogFrame& frame) {
   std::string out = "{\"t\": ";
-  append_fixed(out, frame.t, 6);
+  append_exact_seconds(out, frame.t_ns);
   out += ", \"objects\": [";
   for (std::size_t i = 0; i < frame.objects.size(); ++i) {
     const LogObject& o = frame.objects[i];

@@ -28,7 +28,9 @@ struct LogObject {
 };
 
 struct LogFrame {
-  double t = 0;
+  // Integer nanoseconds, from any origin (Unix epoch times too): read from
+  // the text of "t" and written back exactly (time_text.hpp).
+  std::int64_t t_ns = 0;
   std::vector<LogObject> objects;
   std::uint32_t line = 0;  // 1-based line in the file it came from (0: not from a file)
 };
@@ -41,7 +43,9 @@ struct LogIssue {
 };
 
 // Parses one line. Returns the frame with its valid objects, or nothing if
-// the line as a whole is unusable (not JSON, no "t", not an object...).
+// the line as a whole is unusable (not JSON, no "t", not an object, a "t"
+// beyond int64 nanoseconds...). "t" is taken from the number's text, exactly;
+// more than 9 decimals are rounded to the nearest nanosecond.
 // Each bad object, and each bad line, adds an issue. Quaternions within
 // kQuaternionNormTolerance of unit norm are renormalised.
 std::optional<LogFrame> parse_frame_line(std::string_view line, std::uint32_t line_no,
@@ -53,8 +57,8 @@ std::optional<LogFrame> parse_frame_line(std::string_view line, std::uint32_t li
 Expected<std::vector<LogFrame>> read_pose_log(const std::filesystem::path& file,
                                               std::vector<LogIssue>& issues);
 
-// One line, without the trailing newline: positions to 1e-6 m, quaternions
-// to 1e-9.
+// One line, without the trailing newline: t exactly (the fewest decimals of
+// its nanoseconds, at least one), positions to 1e-6 m, quaternions to 1e-9.
 std::string format_frame_line(const LogFrame& frame);
 
 // The samples of a frame as the engine takes them (views into `frame`).

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cerrno>
 #include <csignal>
+#include <cmath>
 #include <iostream>
 
 namespace sg::tools {
@@ -26,6 +27,19 @@ constexpr auto kSettleQuiet = std::chrono::milliseconds(150);
 constexpr auto kSettleMax = std::chrono::milliseconds(1000);
 
 double seconds(std::chrono::milliseconds d) { return std::chrono::duration<double>(d).count(); }
+
+// Where a frame `delta_ns` after the first goes out, after the start, at
+// `speed`: the delta is exact (integers, whatever the times' origin), only
+// the division by the speed rounds, to the nanosecond. Capped at a century,
+// so that no time point overflows.
+std::chrono::steady_clock::duration pace(std::uint64_t delta_ns, double speed) {
+  constexpr std::uint64_t kLongestNs = 100ULL * 36525 * 864 * 1'000'000'000;  // 100 years of 365.25 days
+  const std::uint64_t capped = std::min(delta_ns, kLongestNs);
+  const std::chrono::nanoseconds wait(
+      speed == 1.0 ? static_cast<std::int64_t>(capped)
+                   : std::llround(std::min(static_cast<double>(capped) / speed, static_cast<double>(kLongestNs))));
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(wait);
+}
 
 std::uint32_t matched_count(dds_entity_t writer) {
   dds_publication_matched_status_t st;
@@ -87,7 +101,7 @@ struct PosePublisher::Impl {
   dds::PoseArrayMessage message;
   std::uint64_t sent = 0;
   bool started = false;
-  double t0 = 0;
+  std::int64_t t0_ns = 0;
   std::chrono::steady_clock::time_point start, last;
   double worst_lateness_s = 0;
   std::uint32_t readers = 0;
@@ -165,11 +179,14 @@ PosePublisher::Sent PosePublisher::publish(const io::LogFrame& frame) {
   Impl& m = *impl_;
   if (!m.started) {
     m.started = true;
-    m.t0 = frame.t;
+    m.t0_ns = frame.t_ns;
     m.start = std::chrono::steady_clock::now();
   }
-  const auto due = m.start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                 std::chrono::duration<double>((frame.t - m.t0) / m.options.speed));
+  // As uint64: any two int64 times, without overflow (frame times do not
+  // decrease: the precondition).
+  const std::uint64_t delta_ns =
+      frame.t_ns > m.t0_ns ? static_cast<std::uint64_t>(frame.t_ns) - static_cast<std::uint64_t>(m.t0_ns) : 0;
+  const auto due = m.start + pace(delta_ns, m.options.speed);
   if (!sleep_until(due)) return Sent::kStopped;
   const Sent sent = write(frame);
   if (sent == Sent::kSent) {
@@ -182,7 +199,7 @@ PosePublisher::Sent PosePublisher::publish_now(const io::LogFrame& frame) {
   Impl& m = *impl_;
   if (!m.started) {
     m.started = true;
-    m.t0 = frame.t;
+    m.t0_ns = frame.t_ns;
     m.start = std::chrono::steady_clock::now();
   }
   return write(frame);
@@ -190,11 +207,14 @@ PosePublisher::Sent PosePublisher::publish_now(const io::LogFrame& frame) {
 
 PosePublisher::Sent PosePublisher::write(const io::LogFrame& frame) {
   Impl& m = *impl_;
-  m.message.fill(m.options.cell, m.sent + 1, frame);
+  if (const Expected<Ok> filled = m.message.fill(m.options.cell, m.sent + 1, frame); !filled) {
+    m.error = "cannot publish a frame: " + filled.error().message;
+    return Sent::kFailed;
+  }
   const dds_return_t rc = dds_write(m.writer, &m.message.sample());
   m.last = std::chrono::steady_clock::now();
   if (rc != DDS_RETCODE_OK) {
-    m.error = std::string("writing frame t=") + std::to_string(frame.t) + " to " + dds::kPosesTopic +
+    m.error = "writing frame t=" + io::exact_seconds_text(frame.t_ns) + " to " + dds::kPosesTopic +
               " failed: " + dds_strretcode(rc);
     return Sent::kFailed;
   }

@@ -48,10 +48,11 @@ struct PosePublisherOptions {
 
 // One writer of rt/sg/poses (reliable, volatile) and the clock that paces it.
 //   - publish(): frame k goes out at start + (t_k - t_0) / speed on the
-//     steady clock, where start is the moment of the first publish(). Frames
-//     are never skipped and never bunched to catch up beyond what lateness
-//     forces; each sample has the next sequence number (1, 2, ...) and
-//     stamp = the frame's t.
+//     steady clock, where start is the moment of the first publish(); the
+//     difference is taken in integer nanoseconds, exact from any origin.
+//     Frames are never skipped and never bunched to catch up beyond what
+//     lateness forces; each sample has the next sequence number (1, 2, ...)
+//     and stamp = the frame's t_ns, exactly (dds::to_stamp).
 //   - The writer keeps kRetransmitDepth unacknowledged samples (the topic's
 //     own QoS keeps 1): a reader that matched a moment after the writer
 //     did — discovery is not symmetric — still gets the first frames
@@ -81,12 +82,14 @@ class PosePublisher {
   enum class Sent { kSent, kStopped, kFailed };
   // Waits for the frame's time, then writes it. kStopped: a stop was
   // requested while waiting (nothing written); kFailed: Cyclone refused the
-  // write (error() says why). Precondition: frame times do not decrease.
+  // write, or the frame's time does not fit the stamp (error() says why;
+  // dds::stamp_range_problem() checks a time beforehand). Precondition:
+  // frame times do not decrease.
   Sent publish(const io::LogFrame& frame);
 
   // Writes the frame at once, unpaced: for a live source (sg-bridge-tcp)
   // whose frames come at their own time. Same sequence numbers and stamp
-  // (= frame.t) as publish(); never kStopped. Mixing the two on one
+  // (= frame.t_ns) as publish(); never kStopped. Mixing the two on one
   // publisher is allowed but pointless. worst_lateness_s() stays 0 for
   // these frames; elapsed_s() counts from the first frame either way.
   Sent publish_now(const io::LogFrame& frame);

@@ -1,5 +1,7 @@
 #include "dds_edge.hpp"
 
+#include <cmath>
+#include <limits>
 #include <thread>
 
 namespace sg::dds {
@@ -161,7 +163,53 @@ bool wait_for_reader(dds_entity_t writer, std::chrono::milliseconds timeout) {
   return false;
 }
 
-void PoseArrayMessage::fill(std::string_view cell, std::uint64_t sequence_number, const io::LogFrame& frame) {
+std::string stamp_range_problem(std::int64_t t_ns) {
+  if (t_ns >= kStampMinNs && t_ns <= kStampMaxNs) return "";
+  return "t = " + io::exact_seconds_text(t_ns) +
+         " s does not fit the pose message's stamp (builtin_interfaces/Time: int32 seconds, " +
+         io::exact_seconds_text(kStampMinNs) + " to " + io::exact_seconds_text(kStampMaxNs) +
+         " s, in Unix time 1901-12-13 to 2038-01-19)";
+}
+
+bool to_stamp(std::int64_t t_ns, builtin_interfaces_msg_dds__Time_& out) noexcept {
+  if (t_ns < kStampMinNs || t_ns > kStampMaxNs) return false;
+  // Floor division: the nanoseconds stay in [0, 1e9) before the origin too.
+  std::int64_t sec = t_ns / io::kNsPerSecond;
+  std::int64_t nanosec = t_ns % io::kNsPerSecond;
+  if (nanosec < 0) {
+    nanosec += io::kNsPerSecond;
+    --sec;
+  }
+  out.sec = static_cast<std::int32_t>(sec);
+  out.nanosec = static_cast<std::uint32_t>(nanosec);
+  return true;
+}
+
+std::int64_t from_stamp(const builtin_interfaces_msg_dds__Time_& stamp) noexcept {
+  // |sec| <= 2^31 and nanosec < 2^32: at most about 2.1e18, inside int64.
+  return std::int64_t{stamp.sec} * io::kNsPerSecond + std::int64_t{stamp.nanosec};
+}
+
+double graph_stamp(std::int64_t t_ns) noexcept {
+  // Whole seconds and the rest apart (integers, exact), then one rounding:
+  // the sum.
+  const std::int64_t whole = t_ns / io::kNsPerSecond;
+  const std::int64_t rest = t_ns % io::kNsPerSecond;
+  return static_cast<double>(whole) + static_cast<double>(rest) / 1e9;
+}
+
+std::int64_t graph_stamp_ns(double stamp) noexcept {
+  constexpr double kLimit = 9.2e9;  // seconds, just inside int64 nanoseconds
+  if (std::isnan(stamp)) return 0;
+  if (!(std::abs(stamp) < kLimit)) {
+    return stamp < 0 ? std::numeric_limits<std::int64_t>::min() : std::numeric_limits<std::int64_t>::max();
+  }
+  return std::llround(stamp * 1e6) * 1000;
+}
+
+Expected<Ok> PoseArrayMessage::fill(std::string_view cell, std::uint64_t sequence_number, const io::LogFrame& frame) {
+  builtin_interfaces_msg_dds__Time_ stamp{};
+  if (!to_stamp(frame.t_ns, stamp)) return Error{stamp_range_problem(frame.t_ns)};
   objects_.resize(frame.objects.size());
   for (std::size_t i = 0; i < frame.objects.size(); ++i) {
     const io::LogObject& o = frame.objects[i];
@@ -174,16 +222,17 @@ void PoseArrayMessage::fill(std::string_view cell, std::uint64_t sequence_number
   }
   copy_string(sample_.cell, cell);
   sample_.sequence_number = sequence_number;
-  sample_.stamp = frame.t;
+  sample_.stamp = stamp;
   sample_.objects._maximum = static_cast<uint32_t>(objects_.size());
   sample_.objects._length = static_cast<uint32_t>(objects_.size());
   sample_.objects._buffer = objects_.data();
   sample_.objects._release = false;
+  return Ok{};
 }
 
 io::LogFrame to_frame(const sg_msgs_msg_dds__PoseArray_& msg) {
   io::LogFrame f;
-  f.t = msg.stamp;
+  f.t_ns = from_stamp(msg.stamp);
   f.objects.reserve(msg.objects._length);
   for (uint32_t i = 0; i < msg.objects._length; ++i) {
     const sg_msgs_msg_dds__ObjectPose_& m = msg.objects._buffer[i];

@@ -7,6 +7,7 @@
 #include <dds/dds.h>
 
 #include <chrono>
+#include <climits>
 #include <cstdint>
 #include <cstring>
 #include <span>
@@ -19,6 +20,7 @@
 
 #include "graph_format.hpp"
 #include "pose_log.hpp"
+#include "time_text.hpp"
 #include "sg/expected.hpp"
 #include "sg_msgs.h"
 
@@ -118,11 +120,36 @@ void copy_string(char (&out)[N], std::string_view s) {
   out[n] = '\0';
 }
 
+// The pose message's stamp: ROS 2's builtin_interfaces/Time, int32 seconds
+// and uint32 nanoseconds in [0, 1e9) (-0.5 s is {-1, 500000000}), converted
+// here and nowhere else. It holds -2147483648 to 2147483647.999999999 s:
+// Unix epoch times from 1901-12-13 to 2038-01-19.
+inline constexpr std::int64_t kStampMinNs = std::int64_t{INT32_MIN} * io::kNsPerSecond;
+inline constexpr std::int64_t kStampMaxNs = std::int64_t{INT32_MAX} * io::kNsPerSecond + (io::kNsPerSecond - 1);
+
+// "" when t_ns fits a stamp, else why not (a sentence naming the range).
+std::string stamp_range_problem(std::int64_t t_ns);
+// t_ns as a stamp; false (and `out` untouched) when it does not fit.
+bool to_stamp(std::int64_t t_ns, builtin_interfaces_msg_dds__Time_& out) noexcept;
+// A received stamp in nanoseconds. A nanosec of 1e9 or more (from a source
+// that does not normalise) is added as it is, as ROS 2's rclcpp::Time takes
+// it; any stamp fits an int64.
+std::int64_t from_stamp(const builtin_interfaces_msg_dds__Time_& stamp) noexcept;
+
+// The graph topics' stamps (SceneGraph_, SceneGraphEvent_) stay doubles of
+// seconds. An epoch time as a double is within 2.4e-7 s of itself, so the
+// way back rounds to the microsecond: a pose time given to the microsecond
+// comes back exact.
+double graph_stamp(std::int64_t t_ns) noexcept;
+std::int64_t graph_stamp_ns(double stamp) noexcept;
+
 // A PoseArray_ whose storage this object owns (no allocation per write
 // once sized).
 class PoseArrayMessage {
  public:
-  void fill(std::string_view cell, std::uint64_t sequence_number, const io::LogFrame& frame);
+  // Fails, leaving the sample as it was, when the frame's time does not
+  // fit the stamp (stamp_range_problem()).
+  [[nodiscard]] Expected<Ok> fill(std::string_view cell, std::uint64_t sequence_number, const io::LogFrame& frame);
   [[nodiscard]] const sg_msgs_msg_dds__PoseArray_& sample() const noexcept { return sample_; }
 
  private:
@@ -130,7 +157,7 @@ class PoseArrayMessage {
   sg_msgs_msg_dds__PoseArray_ sample_{};
 };
 
-// A received PoseArray_ as a frame (t = its stamp).
+// A received PoseArray_ as a frame (t_ns = its stamp, from_stamp()).
 io::LogFrame to_frame(const sg_msgs_msg_dds__PoseArray_& msg);
 
 // Triplets of a message, and into one (the vector owns the storage the

@@ -79,7 +79,7 @@ struct Options {
 
 struct Snapshot {
   std::uint64_t cycle = 0;
-  double stamp = 0;
+  std::int64_t stamp_ns = 0;  // dds::graph_stamp_ns()
   std::vector<io::NamedTriplet> triplets;
 };
 
@@ -139,7 +139,7 @@ std::string to_dot(const std::string& cell, const Snapshot& s) {
     if (t.subject == t.object) attributes[t.subject].push_back(t.relation);
   }
   std::ostringstream label;
-  label << cell << ": cycle " << s.cycle << ", t=" << io::format_time_text(s.stamp) << ", " << s.triplets.size()
+  label << cell << ": cycle " << s.cycle << ", t=" << io::format_time_text(s.stamp_ns) << ", " << s.triplets.size()
         << (s.triplets.size() == 1 ? " triplet" : " triplets");
 
   std::ostringstream d;
@@ -390,7 +390,7 @@ int dot_main(int argc, char** argv) {
         if (other_cells.size() < 8) other_cells.insert(m.cell);
         return;
       }
-      newest = Snapshot{m.cycle, m.stamp, dds::to_triplets(m.triplets)};
+      newest = Snapshot{m.cycle, dds::graph_stamp_ns(m.stamp), dds::to_triplets(m.triplets)};
     });
     if (!newest) continue;
     last_snapshot = Clock::now();

@@ -6,7 +6,7 @@
 
 #include <chrono>
 #include <iostream>
-#include <limits>
+#include <optional>
 #include <algorithm>
 #include <map>
 #include <set>
@@ -29,13 +29,15 @@ graph (text: a 't=...' line and one '(s, rel, o)' line per triplet; json:
 {"t": ..., "cycle": ..., "triplets": [...]}), then one record per change
 (text: 't=... + (s, rel, o)' / 't=... - (...)' lines; json: {"t": ...,
 "cycle": ..., "added": [...], "removed": [...]}), as sg eval prints them.
-Times are the pose source's.
+Times are the pose source's, as the graph topics carry them (seconds as
+doubles): to the microsecond.
 
   --cell NAME         the cell; default: thesis_cell
   --format text|json  default: text
   --at T1,T2,...      instead of the changes, print the whole graph as it stood
-                      at each of these times of the pose source (as sg eval
-                      --at does), each once the stream has passed it; exit
+                      at each of these times of the pose source (seconds, as
+                      sg eval --at takes them), each once the stream has
+                      passed it; exit
                       when all are printed (or at the timeout, with the last
                       graph for the times not reached)
   --timeout S         exit when nothing arrived for S seconds (default: run
@@ -46,7 +48,7 @@ Times are the pose source's.
 struct Event {
   std::uint64_t run_id = 0;
   std::uint64_t cycle = 0;
-  double stamp = 0;
+  std::int64_t stamp_ns = 0;  // dds::graph_stamp_ns()
   std::vector<io::NamedTriplet> added, removed;
 };
 
@@ -54,7 +56,7 @@ struct Snapshot {
   std::uint64_t run_id = 0;
   std::uint64_t cycle = 0;
   std::uint64_t event_number = 0;
-  double stamp = 0;
+  std::int64_t stamp_ns = 0;
   std::vector<io::NamedTriplet> triplets;
 };
 
@@ -104,7 +106,7 @@ int echo_main(int argc, char** argv) {
   io::Format format = io::Format::kText;
   std::optional<double> timeout;
   std::optional<std::filesystem::path> dds_config;
-  std::vector<double> at;
+  std::vector<std::int64_t> at;
   bool has_at = false;
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
@@ -127,7 +129,7 @@ int echo_main(int argc, char** argv) {
       if (const std::string why = check_dds_config(v); !why.empty()) return usage_error(why);
       dds_config = v;
     } else if (a == "--at") {
-      const auto list = cli::parse_number_list(v);
+      const auto list = cli::parse_time_list(v);
       if (!list) return usage_error("--at needs comma-separated times in seconds, e.g. --at 1,11.5");
       at = *list;
       std::sort(at.begin(), at.end());
@@ -163,8 +165,9 @@ int echo_main(int argc, char** argv) {
   LiveGraph graph;
   std::size_t next_at = 0;
   // With --at: the graph at every requested time the stream has now passed.
-  auto print_until = [&](double stamp) {
-    for (; next_at < at.size() && at[next_at] < stamp; ++next_at) {
+  // (nullopt: every time left)
+  auto print_until = [&](std::optional<std::int64_t> stamp_ns) {
+    for (; next_at < at.size() && (!stamp_ns || at[next_at] < *stamp_ns); ++next_at) {
       io::write_graph(std::cout, format, at[next_at], graph.sorted());
     }
     std::cout.flush();
@@ -172,10 +175,10 @@ int echo_main(int argc, char** argv) {
 
   auto print_snapshot = [&](const Snapshot& s) {
     if (has_at) {
-      if (started) print_until(s.stamp);
+      if (started) print_until(s.stamp_ns);
       graph.reset(s.triplets);
     } else {
-      io::write_graph(std::cout, format, s.stamp, s.triplets, s.cycle);
+      io::write_graph(std::cout, format, s.stamp_ns, s.triplets, s.cycle);
     }
     std::cout.flush();
     printed_up_to = s.event_number;
@@ -189,7 +192,7 @@ int echo_main(int argc, char** argv) {
     waiter.wait(std::chrono::milliseconds(50));
     dds::take_each<sg_msgs_msg_dds__SceneGraph_>(*graph_reader, [&](const sg_msgs_msg_dds__SceneGraph_& m) {
       if (cell != m.cell) return;
-      latest = Snapshot{m.run_id, m.cycle, m.event_number, m.stamp, dds::to_triplets(m.triplets)};
+      latest = Snapshot{m.run_id, m.cycle, m.event_number, dds::graph_stamp_ns(m.stamp), dds::to_triplets(m.triplets)};
       if (started && m.run_id != following) {
         // A restarted sgd (a new run) numbers its events from 1 again, and
         // its numbers may coincide with the old run's: start over from its
@@ -209,7 +212,7 @@ int echo_main(int argc, char** argv) {
         if (!latest || latest->run_id != m.run_id) return;
       }
       pending[m.event_number] =
-          Event{m.run_id, m.cycle, m.stamp, dds::to_triplets(m.added), dds::to_triplets(m.removed)};
+          Event{m.run_id, m.cycle, dds::graph_stamp_ns(m.stamp), dds::to_triplets(m.added), dds::to_triplets(m.removed)};
     });
 
     if (!started) {
@@ -220,10 +223,10 @@ int echo_main(int argc, char** argv) {
     while (!pending.empty() && pending.begin()->first == printed_up_to + 1) {
       const Event& e = pending.begin()->second;
       if (has_at) {
-        print_until(e.stamp);
+        print_until(e.stamp_ns);
         graph.apply(e.added, e.removed);
       } else {
-        io::write_changes(std::cout, format, e.stamp, e.cycle, e.added, e.removed);
+        io::write_changes(std::cout, format, e.stamp_ns, e.cycle, e.added, e.removed);
         std::cout.flush();
       }
       ++printed_up_to;
@@ -250,7 +253,7 @@ int echo_main(int argc, char** argv) {
       break;
     }
   }
-  if (has_at) print_until(std::numeric_limits<double>::infinity());
+  if (has_at) print_until(std::nullopt);
   return cli::kExitOk;
 }
 

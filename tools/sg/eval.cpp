@@ -1,11 +1,14 @@
 // sg eval: runs the engine over a pose log, offline and deterministic
 // (SPEC §6). Cycles at t0 + k·P; each consumes the newest pose of every
-// object among the frames with t <= its time.
+// object among the frames with t <= its time. Times are integer
+// nanoseconds throughout, so that a log stamped with Unix epoch times is
+// evaluated exactly as the same log starting at 0.
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <iostream>
+#include <limits>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -14,6 +17,7 @@
 #include "cli.hpp"
 #include "graph_format.hpp"
 #include "pose_log.hpp"
+#include "time_text.hpp"
 #include "sg/cell_model.hpp"
 #include "sg/scene_state.hpp"
 #include "sg/step.hpp"
@@ -27,17 +31,25 @@ constexpr const char* kUsage = R"(usage: sg eval [--config CELL.toml] --poses LO
 
 Runs the scene-graph engine over a pose log (JSON Lines, SPEC §5), offline and
 deterministic: cycles at t0 + k*P (t0 = the first frame's time), each taking
-the newest pose of every object with t <= the cycle's time.
+the newest pose of every object with t <= the cycle's time; the last cycle is
+the first at or after the last frame, so every frame is taken. Times are kept
+as integer nanoseconds from their text, exactly, from any origin: a log of
+Unix epoch times (t ~ 1.7e9) gives the same changes at the same cycles as the
+same log starting at 0 (more than 9 decimals are rounded to the nanosecond).
 
   --config CELL.toml  the cell (types, plugins, thresholds, tables);
                       default: the thesis cell, config/thesis_cell.toml
   --poses LOG.jsonl   the pose log to evaluate
-  --period-ms P       the cycle period; default: the cell's [cell].period_ms
+  --period-ms P       the cycle period in ms, rounded to the nanosecond;
+                      default: the cell's [cell].period_ms (rounded the same way)
   --at T1,T2,...      print the whole graph as it stood after the last cycle
-                      at or before each time, instead of the changes
-  --format text|json  text (default): 't=1.010 + (a, rel, b)' lines, or with
-                      --at a 't=1.000' line and one '(a, rel, b)' line per
-                      triplet; json: one JSON object per line
+                      at or before each time (seconds, exactly: a time equal
+                      to a frame's shows the graph after that frame's cycle),
+                      instead of the changes
+  --format text|json  text (default): 't=1.010 + (a, rel, b)' lines (times to
+                      the millisecond), or with --at a 't=1.000' line and one
+                      '(a, rel, b)' line per triplet; json: one JSON object
+                      per line, times exact ("t": 1700000000.123456789)
 
 Bad frames and objects in the log are reported on stderr with their line and
 skipped. Exit 0 on success, 2 on bad arguments, a bad config or an unreadable
@@ -47,8 +59,8 @@ file.
 struct Options {
   std::filesystem::path config;
   std::filesystem::path poses;
-  std::optional<double> period_ms;
-  std::vector<double> at;
+  std::optional<std::int64_t> period_ns;
+  std::vector<std::int64_t> at_ns;
   bool has_at = false;
   io::Format format = io::Format::kText;
 };
@@ -56,6 +68,16 @@ struct Options {
 int usage_error(const std::string& message) {
   std::cerr << "sg eval: " << message << "\n(run 'sg eval --help' for the options)\n";
   return cli::kExitBadInput;
+}
+
+// t0 + k·period, exactly; INT64_MAX when that lies beyond the times sg keeps
+// (only a last cycle after a frame within one period of that limit can).
+std::int64_t cycle_time(std::int64_t t0, std::uint64_t k, std::uint64_t period) {
+  // As uint64: the room above t0, and the sum, wrap as int64 arithmetic would.
+  const std::uint64_t room =
+      static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()) - static_cast<std::uint64_t>(t0);
+  if (k > room / period) return std::numeric_limits<std::int64_t>::max();
+  return static_cast<std::int64_t>(static_cast<std::uint64_t>(t0) + k * period);
 }
 
 }  // namespace
@@ -80,12 +102,15 @@ int eval_main(int argc, char** argv) {
     } else if (a == "--poses") {
       opt.poses = std::string(*v);
     } else if (a == "--period-ms") {
-      opt.period_ms = cli::parse_number(*v);
-      if (!opt.period_ms || *opt.period_ms <= 0) return usage_error("--period-ms needs a positive number");
+      opt.period_ns = cli::parse_time(*v, io::kMillisecondsDigits);
+      if (!opt.period_ns || *opt.period_ns <= 0) {
+        return usage_error("--period-ms needs a positive number of milliseconds (at least 1 ns), not '" +
+                           std::string(*v) + "'");
+      }
     } else if (a == "--at") {
-      const auto list = cli::parse_number_list(*v);
+      const auto list = cli::parse_time_list(*v);
       if (!list) return usage_error("--at needs comma-separated times in seconds, e.g. --at 1,11.5");
-      opt.at = *list;
+      opt.at_ns = *list;
       opt.has_at = true;
     } else if (a == "--format") {
       if (*v == "text") {
@@ -131,26 +156,29 @@ int eval_main(int argc, char** argv) {
   }
   if (frames->empty()) {
     std::cerr << "sg eval: " << opt.poses.string() << ": no valid frame\n";
-    std::sort(opt.at.begin(), opt.at.end());
     return cli::kExitOk;
   }
 
   SceneState state(*model);
-  const double period = opt.period_ms ? *opt.period_ms / 1000.0 : model->config().period_s;
-  const double t0 = frames->front().t;
-  const double t_end = frames->back().t;
-  // Cycle k runs at t0 + k·P; a frame is due when t <= that time (with a
-  // tolerance for the rounding of k·P, far below any period).
-  const double tolerance = period * 1e-6;
-  const auto cycles = static_cast<std::uint64_t>(std::floor((t_end - t0) / period + 1e-6)) + 1;
+  const std::int64_t period_ns = opt.period_ns ? *opt.period_ns : io::round_to_ns(model->config().period_s);
+  const std::int64_t t0 = frames->front().t_ns;
+  // Cycle k runs at t0 + k·P, in integers: no rounding, so a frame is due
+  // exactly when t <= that time. The last cycle is the first at or after
+  // the last frame, so that it is consumed even off the grid. The log is in
+  // time order (read_pose_log skips a frame going back), so the span is
+  // >= 0; as uint64 it holds any two int64 times.
+  const std::uint64_t span = static_cast<std::uint64_t>(frames->back().t_ns) - static_cast<std::uint64_t>(t0);
+  const auto period = static_cast<std::uint64_t>(period_ns);
+  const std::uint64_t cycles = span / period + (span % period != 0 ? 1 : 0) + 1;
 
-  std::vector<double> at = opt.at;
+  std::vector<std::int64_t> at = opt.at_ns;
   std::sort(at.begin(), at.end());
   std::size_t next_at = 0;
   std::vector<Triplet> graph;
-  auto print_graph_until = [&](double cycle_time) {
-    // Every requested time before this cycle sees the graph as it is now.
-    while (next_at < at.size() && at[next_at] + tolerance < cycle_time) {
+  // Every requested time before `cycle_ns` sees the graph as it stands now
+  // (all: the graph after the last cycle).
+  auto print_graph_until = [&](std::optional<std::int64_t> cycle_ns) {
+    while (next_at < at.size() && (!cycle_ns || at[next_at] < *cycle_ns)) {
       graph.clear();
       state.snapshot(graph);
       io::write_graph(std::cout, opt.format, at[next_at], io::named(*model, state, graph));
@@ -167,11 +195,11 @@ int eval_main(int argc, char** argv) {
   std::uint64_t changes = 0;
   StepStats totals;
   for (std::uint64_t k = 0; k < cycles; ++k) {
-    const double t = t0 + static_cast<double>(k) * period;
+    const std::int64_t t = cycle_time(t0, k, period);
     if (opt.has_at) print_graph_until(t);
     latest.clear();
     latest_slot.clear();
-    for (; next_frame < frames->size() && (*frames)[next_frame].t <= t + tolerance; ++next_frame) {
+    for (; next_frame < frames->size() && (*frames)[next_frame].t_ns <= t; ++next_frame) {
       for (const io::LogObject& o : (*frames)[next_frame].objects) {
         const auto [it, fresh] = latest_slot.emplace(o.id, latest.size());
         if (fresh) {
@@ -204,10 +232,11 @@ int eval_main(int argc, char** argv) {
       }
     }
   }
-  if (opt.has_at) print_graph_until(std::numeric_limits<double>::infinity());
+  if (opt.has_at) print_graph_until(std::nullopt);
 
   const double mean_us = std::chrono::duration<double, std::micro>(busy).count() / static_cast<double>(cycles);
-  std::cerr << "sg eval: " << cycles << " cycles of " << period * 1000 << " ms, " << changes << " with changes, "
+  std::cerr << "sg eval: " << cycles << " cycles of " << static_cast<double>(period_ns) / 1e6 << " ms, " << changes
+            << " with changes, "
             << issues.size() << " input issues; step() mean " << mean_us << " us, max "
             << std::chrono::duration<double, std::micro>(worst).count() << " us\n";
   if (totals.rejected_total() > 0 || totals.pool_full > 0 || totals.plugin_errors > 0) {

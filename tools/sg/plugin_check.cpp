@@ -272,12 +272,12 @@ void drive(const sg::CellModel& model, const Target& target, const std::vector<G
 
   r.canary_ok = sg::probe::canary() ? 1 : 0;
 
-  double t = 0;
+  std::int64_t t_ns = 0;
   auto step_to = [&](const std::vector<sg::PoseSample>& s, std::uint32_t scene, const char* kind) {
     r.current.scene = scene;
     (void)std::snprintf(r.current.scene_kind, sizeof r.current.scene_kind, "%s", kind);
     r.current.relation = -1;  // a crash now is in the engine's own step()
-    const sg::StepResult res = sg::step(model, state, sg::PoseFrame{t += 0.01, std::span(s)});
+    const sg::StepResult res = sg::step(model, state, sg::PoseFrame{t_ns += 10'000'000, std::span(s)});
     r.engine_plugin_errors += res.stats.plugin_errors;
   };
   // One pass over every (relation, mode, object or pair) of the current scene.

@@ -18,6 +18,7 @@
 #include "dds_edge.hpp"
 #include "pose_log.hpp"
 #include "pose_publisher.hpp"
+#include "time_text.hpp"
 #include "sg/suggest.hpp"
 
 namespace sg::tools {
@@ -26,8 +27,8 @@ namespace {
 constexpr const char* kUsage = R"(usage: sg record --out LOG.jsonl [--cell NAME] [--timeout S] [--dds-config FILE.xml]
 
 Subscribes to the pose stream rt/sg/poses and writes every frame of one cell
-as a pose log (JSON Lines, SPEC §5; t = the sample's stamp), one line per
-frame, flushed at once. Ends on SIGINT or SIGTERM, or with --timeout; prints
+as a pose log (JSON Lines, SPEC §5; t = the sample's stamp, written exactly
+to the nanosecond, epoch times too), one line per frame, flushed at once. Ends on SIGINT or SIGTERM, or with --timeout; prints
 a summary on stderr. Play the log back with 'sg replay', evaluate it with
 'sg eval'.
 
@@ -62,7 +63,7 @@ struct Options {
 struct Tally {
   std::uint64_t frames = 0;
   std::unordered_set<std::string> objects;
-  double first_t = 0, last_t = 0;
+  std::int64_t first_t_ns = 0, last_t_ns = 0;
   std::uint64_t backwards = 0;                                   // frames whose stamp is before the previous one
   std::uint64_t missed = 0;                                      // sequence-number gaps, summed over sources
   std::map<dds_instance_handle_t, std::uint64_t> last_sequence;  // per source (writer)
@@ -169,16 +170,17 @@ int record_main(int argc, char** argv) {
         }
         const io::LogFrame frame = dds::to_frame(msg);
         if (tally.frames == 0) {
-          tally.first_t = frame.t;
-        } else if (frame.t < tally.last_t) {
+          tally.first_t_ns = tally.last_t_ns = frame.t_ns;
+        } else if (frame.t_ns < tally.last_t_ns) {
           if (tally.backwards == 0) {
-            std::cerr << "sg record: warning: a frame's stamp t=" << frame.t << " is before the previous one ("
-                      << tally.last_t << "); written as received, but sg eval and sg replay skip such frames "
+            std::cerr << "sg record: warning: a frame's stamp t=" << io::exact_seconds_text(frame.t_ns)
+                      << " is before the previous one (" << io::exact_seconds_text(tally.last_t_ns)
+                      << "); written as received, but sg eval and sg replay skip such frames "
                       << "(two sources in one cell, or a source restarted?)\n";
           }
           ++tally.backwards;
         }
-        tally.last_t = std::max(tally.last_t, frame.t);
+        tally.last_t_ns = std::max(tally.last_t_ns, frame.t_ns);
         for (const io::LogObject& o : frame.objects) tally.objects.insert(o.id);
         out << io::format_frame_line(frame) << '\n' << std::flush;
         if (!out) {
@@ -218,7 +220,9 @@ int record_main(int argc, char** argv) {
   summary << std::fixed << std::setprecision(3) << "sg record: " << tally.frames << " frames, " << tally.objects.size()
           << " objects";
   if (tally.frames > 0) {
-    summary << ", t " << tally.first_t << " to " << tally.last_t << " (" << tally.last_t - tally.first_t << " s)";
+    summary << ", t " << io::fixed_seconds_text(tally.first_t_ns, 3) << " to "
+            << io::fixed_seconds_text(tally.last_t_ns, 3) << " ("
+            << io::fixed_seconds_text(tally.last_t_ns - tally.first_t_ns, 3) << " s)";
   }
   summary << " of cell " << opt.cell << " in " << wall << " s -> " << (to_stdout ? std::string("stdout") : opt.out);
   if (stop_requested()) summary << " (stopped by signal)";

@@ -11,6 +11,7 @@
 #include "dds_edge.hpp"
 #include "pose_log.hpp"
 #include "pose_publisher.hpp"
+#include "time_text.hpp"
 #include "sg/suggest.hpp"
 
 namespace sg::tools {
@@ -21,8 +22,9 @@ constexpr const char* kUsage = R"(usage: sg replay LOG.jsonl [--speed X] [--cell
 Publishes a pose log (JSON Lines, SPEC §5) on rt/sg/poses at its own pace:
 the frame at time t goes out (t - t0) / X seconds after the first, on a
 steady clock with absolute deadlines, one sample per frame with an
-increasing sequence number and stamp = t. Exits after the last frame, once
-the subscribers acknowledged it.
+increasing sequence number and stamp = t, exactly (integer nanoseconds from
+the log's text, epoch times too). Exits after the last frame, once the
+subscribers acknowledged it.
 
   LOG.jsonl           the pose log (as written by sg-sim or sg record)
   --speed X           play X times faster (X > 0); default: 1, real time
@@ -33,7 +35,9 @@ the subscribers acknowledged it.
 Before the first frame it waits up to 10 s for a subscriber (sgd, sg record)
 so that a subscriber started just before does not miss the start; without
 one it warns and plays anyway. Bad frames and objects in the log are
-reported on stderr with their line and skipped, as in sg eval. Exit 0 on
+reported on stderr with their line and skipped, as in sg eval; so is a frame
+whose t the stamp cannot hold (builtin_interfaces/Time: int32 seconds, Unix
+time 1901-12-13 to 2038-01-19). Exit 0 on
 success (also when stopped by SIGINT or SIGTERM), 1 when DDS fails, 2 on bad
 arguments or a log that cannot be read or holds no valid frame.
 )";
@@ -89,6 +93,14 @@ int replay_main(int argc, char** argv) {
     std::cerr << "sg replay: " << frames.error().message << '\n';
     return cli::kExitBadInput;
   }
+  // What the stamp cannot hold is found here, so that it is reported with
+  // its line instead of failing the run midway.
+  std::erase_if(*frames, [&](const io::LogFrame& f) {
+    std::string why = dds::stamp_range_problem(f.t_ns);
+    if (why.empty()) return false;
+    issues.push_back({f.line, std::move(why) + "; frame skipped"});
+    return true;
+  });
   std::sort(issues.begin(), issues.end(), [](const auto& a, const auto& b) { return a.line < b.line; });
   for (const io::LogIssue& issue : issues)
     std::cerr << log.string() << ":" << issue.line << ": " << issue.message << '\n';
@@ -118,7 +130,8 @@ int replay_main(int argc, char** argv) {
 
   std::ostringstream s;
   s << std::fixed << std::setprecision(3) << "sg replay: " << publisher->frames_sent() << " of " << frames->size()
-    << " frames of " << log.string() << " (t " << frames->front().t << " to " << frames->back().t << ") as cell "
+    << " frames of " << log.string() << " (t " << io::fixed_seconds_text(frames->front().t_ns, 3) << " to "
+    << io::fixed_seconds_text(frames->back().t_ns, 3) << ") as cell "
     << popt.cell << " at speed " << std::defaultfloat << popt.speed << std::fixed << " in " << publisher->elapsed_s()
     << " s (latest frame " << publisher->worst_lateness_s() * 1000 << " ms after its time), "
     << publisher->matched_readers() << " subscribers (first matched after " << publisher->discovery_s() * 1000

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <future>
 
+#include "time_text.hpp"
+
 namespace sg::service {
 namespace {
 
@@ -27,7 +29,7 @@ long diff_ns(const timespec& a, const timespec& b) noexcept {  // a - b
 CycleLoop::CycleLoop(const CellModel& model, SceneState& state, double period_s, std::size_t change_capacity)
     : model_(model),
       state_(state),
-      period_ns_(static_cast<long>(std::llround(period_s * 1e9))),
+      period_ns_(static_cast<long>(io::round_to_ns(period_s))),
       mailbox_(model.config().max_objects),
       changes_(change_capacity),
       compute_ns_(1 << 16) {}
@@ -54,19 +56,19 @@ void CycleLoop::stop() {
   if (thread_.joinable()) thread_.join();
 }
 
-void CycleLoop::emit(const StepResult& r, double stamp) noexcept {
+void CycleLoop::emit(const StepResult& r, std::int64_t stamp_ns) noexcept {
   const TripletPool& pool = state_.triplets();
   if (reset_due_) {
     // The whole graph, if it fits now; else try again next cycle.
     if (changes_.free_slots() < std::size_t{pool.size()} + 2) return;
-    changes_.push({ChangeRecord::kReset, r.cycle, stamp, {}});
+    changes_.push({ChangeRecord::kReset, r.cycle, stamp_ns, {}});
     for (std::uint32_t i = 0; i < state_.object_count(); ++i) {
       const ObjectIndex x(i);
       for (TripletSlot t = pool.first_as_subject(x); t.valid(); t = pool.next_as_subject(t)) {
-        changes_.push({ChangeRecord::kAdded, r.cycle, stamp, {pool.subject(t), pool.relation(t), pool.object(t)}});
+        changes_.push({ChangeRecord::kAdded, r.cycle, stamp_ns, {pool.subject(t), pool.relation(t), pool.object(t)}});
       }
     }
-    changes_.push({ChangeRecord::kEndOfCycle, r.cycle, stamp, {}});
+    changes_.push({ChangeRecord::kEndOfCycle, r.cycle, stamp_ns, {}});
     reset_due_ = false;
     return;
   }
@@ -76,9 +78,9 @@ void CycleLoop::emit(const StepResult& r, double stamp) noexcept {
     reset_due_ = true;
     return;
   }
-  for (const Triplet& t : r.added) changes_.push({ChangeRecord::kAdded, r.cycle, stamp, t});
-  for (const Triplet& t : r.removed) changes_.push({ChangeRecord::kRemoved, r.cycle, stamp, t});
-  changes_.push({ChangeRecord::kEndOfCycle, r.cycle, stamp, {}});
+  for (const Triplet& t : r.added) changes_.push({ChangeRecord::kAdded, r.cycle, stamp_ns, t});
+  for (const Triplet& t : r.removed) changes_.push({ChangeRecord::kRemoved, r.cycle, stamp_ns, t});
+  changes_.push({ChangeRecord::kEndOfCycle, r.cycle, stamp_ns, {}});
 }
 
 void CycleLoop::run() noexcept {
@@ -87,9 +89,9 @@ void CycleLoop::run() noexcept {
   while (!stop_.load(std::memory_order_relaxed)) {
     PoseFrame frame;
     if (mailbox_.take(frame)) {
-      last_stamp_ = frame.t;
+      last_stamp_ns_ = frame.t_ns;
     } else {
-      frame = PoseFrame{last_stamp_, {}};
+      frame = PoseFrame{last_stamp_ns_, {}};
     }
     timespec begin{}, end{};
     clock_gettime(CLOCK_MONOTONIC, &begin);
@@ -104,7 +106,7 @@ void CycleLoop::run() noexcept {
     if (r.stats.pool_full > 0) counters_.pool_full.fetch_add(r.stats.pool_full, std::memory_order_relaxed);
     counters_.objects.store(state_.object_count(), std::memory_order_relaxed);
     counters_.pool_used.store(state_.triplets().size(), std::memory_order_relaxed);
-    emit(r, last_stamp_);
+    emit(r, last_stamp_ns_);
 
     // Absolute deadlines; a missed period is counted and skipped, never
     // caught up in a burst.

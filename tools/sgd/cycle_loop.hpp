@@ -23,7 +23,7 @@ struct ChangeRecord {
   enum Kind : std::uint8_t { kAdded, kRemoved, kEndOfCycle, kReset };
   Kind kind = kEndOfCycle;
   std::uint64_t cycle = 0;
-  double stamp = 0;  // the newest pose's time in this cycle (the source's clock)
+  std::int64_t stamp_ns = 0;  // the newest pose's time in this cycle (the source's clock), exactly
   Triplet triplet{};
 };
 
@@ -57,7 +57,7 @@ class CycleLoop {
 
  private:
   void run() noexcept;  // REAL-TIME: the cycle thread's body
-  void emit(const StepResult& r, double stamp) noexcept;
+  void emit(const StepResult& r, std::int64_t stamp_ns) noexcept;
 
   const CellModel& model_;
   SceneState& state_;
@@ -68,7 +68,7 @@ class CycleLoop {
   CycleCounters counters_;
   std::atomic<bool> stop_{false};
   bool reset_due_ = false;
-  double last_stamp_ = 0;
+  std::int64_t last_stamp_ns_ = 0;
   std::thread thread_;
 };
 

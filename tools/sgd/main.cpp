@@ -164,7 +164,7 @@ static int run_tool(int argc, char** argv) {
                             static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
     return r == 0 ? 1 : r;
   }();
-  double last_stamp = 0;
+  std::int64_t last_stamp_ns = 0;  // the graph's pose time (the source's clock)
   bool snapshot_due = false;
   std::vector<sg_msgs_msg_dds__Triplet_> storage_a, storage_b;
   auto named = [&](const std::vector<sg::Triplet>& list) { return sg::io::named(*model, state, list); };
@@ -176,7 +176,7 @@ static int run_tool(int argc, char** argv) {
     msg.cycle = last_cycle;
     msg.event_number = event_number;
     msg.run_id = run_id;
-    msg.stamp = last_stamp;
+    msg.stamp = sg::dds::graph_stamp(last_stamp_ns);
     sg::dds::fill_triplets(named(all), storage_a, msg.triplets);
     dds_write(*graph_writer, &msg);
   };
@@ -248,7 +248,7 @@ static int run_tool(int argc, char** argv) {
           continue;
         }
         last_seen[o.id] = now;
-        if (!loop.mailbox().put(sg::PoseSample{o.id, o.type, o.p, o.q, o.closed}, frame.t)) {
+        if (!loop.mailbox().put(sg::PoseSample{o.id, o.type, o.p, o.q, o.closed}, frame.t_ns)) {
           bad_input.report("object '" + o.id + "': more objects in one cycle than capacity.objects; skipped");
         }
       }
@@ -275,7 +275,7 @@ static int run_tool(int argc, char** argv) {
           break;
         case ChangeRecord::kEndOfCycle: {
           last_cycle = rec.cycle;
-          last_stamp = rec.stamp;
+          last_stamp_ns = rec.stamp_ns;
           if (snapshot_due) {  // a reset: the snapshot tells all
             added.clear();
             removed.clear();
@@ -288,7 +288,7 @@ static int run_tool(int argc, char** argv) {
           ev.event_number = ++event_number;
           ev.run_id = run_id;
           ev.cycle = rec.cycle;
-          ev.stamp = rec.stamp;
+          ev.stamp = sg::dds::graph_stamp(rec.stamp_ns);
           sg::dds::fill_triplets(named(added), storage_a, ev.added);
           sg::dds::fill_triplets(named(removed), storage_b, ev.removed);
           dds_write(*event_writer, &ev);

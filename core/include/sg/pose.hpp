@@ -24,7 +24,10 @@ struct PoseSample {
 };
 
 struct PoseFrame {
-  double t = 0;  // seconds
+  // The frame's time, integer nanoseconds from the source's origin (any:
+  // Unix epoch times too, which a double cannot keep to the nanosecond).
+  // The engine does not read it; the tools keep it exactly.
+  std::int64_t t_ns = 0;
   std::span<const PoseSample> samples;
 };
 

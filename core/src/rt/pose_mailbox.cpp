@@ -8,7 +8,7 @@ namespace sg::rt {
 void PoseMailbox::Buffer::clear() noexcept {
   samples.clear();
   std::fill(index.begin(), index.end(), UINT32_MAX);
-  t = 0;
+  t_ns = 0;
 }
 
 PoseMailbox::PoseMailbox(std::uint32_t max_objects) : max_objects_(max_objects), buffers_(3) {
@@ -31,7 +31,7 @@ std::uint64_t PoseMailbox::bucket(std::string_view id, const Buffer& b) const no
   return h & (b.index.size() - 1);
 }
 
-bool PoseMailbox::put(const PoseSample& sample, double t) noexcept {
+bool PoseMailbox::put(const PoseSample& sample, std::int64_t t_ns) noexcept {
   Buffer& b = *pending_;
   if (sample.id.size() > kMaxIdLength || sample.type.size() > kMaxIdLength) {
     ++refused_;
@@ -51,7 +51,7 @@ bool PoseMailbox::put(const PoseSample& sample, double t) noexcept {
       old.position = sample.position;
       old.orientation = sample.orientation;
       old.closed = closed;
-      b.t = t;
+      b.t_ns = t_ns;
       return true;
     }
   }
@@ -70,7 +70,7 @@ bool PoseMailbox::put(const PoseSample& sample, double t) noexcept {
   stored.type = std::string_view(s.type.data(), sample.type.size());
   b.samples.push_back(stored);
   b.index[slot] = n;
-  b.t = t;
+  b.t_ns = t_ns;
   return true;
 }
 
@@ -92,7 +92,7 @@ bool PoseMailbox::take(PoseFrame& frame) noexcept {
   if (b == nullptr) return false;
   spare_.store(current_, std::memory_order_release);
   current_ = b;
-  frame.t = b->t;
+  frame.t_ns = b->t_ns;
   frame.samples = b->samples;
   return true;
 }

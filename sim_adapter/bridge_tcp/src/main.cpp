@@ -24,6 +24,7 @@
 #include "sg/cell_config.hpp"
 #include "sg/suggest.hpp"
 #include "tcp_client.hpp"
+#include "time_text.hpp"
 
 namespace {
 
@@ -176,10 +177,12 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
 }
 
 // Why frames were skipped, counted.
-enum Skip : std::size_t { kWrongCount, kNotANumber, kNonFinite, kBadGripper, kSyntax, kEmpty, kOversized, kTruncated, kSkipKinds };
+enum Skip : std::size_t {
+  kWrongCount, kNotANumber, kNonFinite, kBadGripper, kSyntax, kEmpty, kTimeRange, kOversized, kTruncated, kSkipKinds
+};
 constexpr std::array<const char*, kSkipKinds> kSkipNames = {"wrong count", "not a number", "non-finite",
-                                                            "bad gripper value", "syntax", "empty", "oversized",
-                                                            "truncated"};
+                                                            "bad gripper value", "syntax", "empty",
+                                                            "time out of range", "oversized", "truncated"};
 
 Skip skip_of(FrameErrorKind k) {
   switch (k) {
@@ -370,7 +373,18 @@ class Bridge {
           skip(skip_of(err.kind), sg::bridge::describe(err, map_, e.payload));
           continue;
         }
-        if (!publish()) return "DDS failure";
+        // Without a time field: the time since the bridge started (steady
+        // clock), in integer nanoseconds.
+        const std::int64_t t_ns =
+            frame_.has_time ? sg::io::round_to_ns(frame_.t)
+                            : std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - started_).count();
+        if (const std::string problem = sg::dds::stamp_range_problem(t_ns); !problem.empty()) {
+          skip(kTimeRange, (frame_.has_time ? "number 1 of " + std::to_string(map_.numbers) + " (time): "
+                                            : std::string("the time since the bridge started: ")) +
+                               problem);
+          continue;
+        }
+        if (!publish(t_ns)) return "DDS failure";
       }
     }
     return "stopped";
@@ -389,9 +403,8 @@ class Bridge {
     return reason;
   }
 
-  bool publish() {
-    const double t = frame_.has_time ? frame_.t : std::chrono::duration<double>(Clock::now() - started_).count();
-    log_frame_.t = t;
+  bool publish(std::int64_t t_ns) {
+    log_frame_.t_ns = t_ns;
     for (std::size_t i = 0; i < frame_.samples.size(); ++i) {
       const sg::PoseSample& s = frame_.samples[i];
       sg::io::LogObject& o = log_frame_.objects[i];

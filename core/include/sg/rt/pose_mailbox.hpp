@@ -29,7 +29,9 @@ class PoseMailbox {
   // Producer side (the I/O thread). Merges one sample into the pending
   // buffer; false (and counted) if it holds max_objects others already.
   // Ids and types longer than kMaxIdLength are refused the same way.
-  bool put(const PoseSample& sample, double t) noexcept;
+  // `t_ns`: the frame's time (the newest put() before a hand-over gives the
+  // hand-over's PoseFrame::t_ns).
+  bool put(const PoseSample& sample, std::int64_t t_ns) noexcept;
   // Hands the pending buffer over if the consumer took the last one. Call it
   // after each frame, and again now and then while frames pause.
   bool publish() noexcept;
@@ -45,7 +47,7 @@ class PoseMailbox {
     std::array<char, kMaxIdLength + 1> type{};
   };
   struct Buffer {
-    double t = 0;
+    std::int64_t t_ns = 0;
     std::vector<Stored> strings;      // capacity max_objects
     std::vector<PoseSample> samples;  // views into strings
     std::vector<std::uint32_t> index; // open addressing by id, power of two
