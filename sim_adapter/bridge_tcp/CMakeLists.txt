@@ -8,7 +8,8 @@ add_library(sg_bridge STATIC
   src/map.cpp
 )
 target_include_directories(sg_bridge PUBLIC include)
-target_link_libraries(sg_bridge PUBLIC sg::core PRIVATE sg_warnings tomlplusplus::tomlplusplus)
+# sg_io: the exact reading of the time field (tools/common/time_text.hpp).
+target_link_libraries(sg_bridge PUBLIC sg::core PRIVATE sg_io sg_warnings tomlplusplus::tomlplusplus)
 
 add_executable(sg-bridge-tcp src/main.cpp src/tcp_client.cpp)
 target_link_libraries(sg-bridge-tcp PRIVATE sg_bridge sg_dds sg_io sg::core sg_warnings)

@@ -6,7 +6,7 @@
 // Properties beyond "no crash, no undefined behaviour": no payload is longer
 // than the maximum; a frame parse_frame() accepts gives samples the engine's
 // own check accepts (finite, unit quaternions) and, with a time field, a
-// finite time.
+// time whose exact text reads back to the same nanosecond.
 
 #include <cmath>
 #include <cstdint>
@@ -17,6 +17,7 @@
 #include "sg/bridge/frame.hpp"
 #include "sg/bridge/map.hpp"
 #include "sg/pose.hpp"
+#include "time_text.hpp"
 
 namespace {
 
@@ -58,7 +59,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         check(!sg::bridge::describe(error, map, e.payload).empty());
         continue;
       }
-      if (frame.has_time) check(std::isfinite(frame.t));
+      if (frame.has_time) {
+        const sg::io::ParsedTime back = sg::io::parse_time_ns(sg::io::exact_seconds_text(frame.t_ns));
+        check(back.status == sg::io::TimeTextStatus::kExact && back.ns == frame.t_ns);
+      }
       for (const sg::PoseSample& s : frame.samples) check(sg::validate_sample(s) == sg::SampleError::kOk);
     }
   }

@@ -328,7 +328,7 @@ gripper_state = "open_flag"
   prepare_frame(map_, frame_);
   ASSERT_FALSE(parse("1500, 100,200,25, 0,0,90, 0.95, 0,0,0, 90,0,0, 0"));
   EXPECT_TRUE(frame_.has_time);
-  EXPECT_DOUBLE_EQ(frame_.t, 1.5);
+  EXPECT_EQ(frame_.t_ns, 1'500'000'000);
   EXPECT_DOUBLE_EQ(frame_.samples[0].position[1], 0.2);
   EXPECT_NEAR(frame_.samples[0].orientation[2], std::sqrt(0.5), 1e-12);
   EXPECT_EQ(frame_.samples[0].closed, 0);  // 0.95 is not below 0.9: open
@@ -385,6 +385,51 @@ TEST_F(BridgeParse, EachMalformedFrameSaysWhatAndWhere) {
   // A good frame after all of them still parses.
   EXPECT_FALSE(parse("0.1,0.2,0.3,0,0,0,0,0.5,0.6,0.025,0,0,0"));
   EXPECT_EQ(frame_.samples[0].closed, 0);
+}
+
+// A real cell stamps its frames with Unix epoch times, 1.7e9 s or 1.7e12 ms,
+// where a double is 2.4e-7 s coarse: the time field goes from its text to
+// integer nanoseconds without one.
+TEST_F(BridgeParse, AnEpochTimeInSecondsOrMillisecondsIsExactToTheNanosecond) {
+  const std::string one_cube = R"(
+[[object]]
+id = "cube_1"
+type = "cube"
+)";
+  struct Case {
+    const char* unit;
+    const char* time;
+    std::int64_t t_ns;
+  };
+  const Case cases[] = {
+      {"s", "1700000000.123456789", 1'700'000'000'123'456'789},
+      {"s", "+1700000000.000000001", 1'700'000'000'000'000'001},
+      {"s", "1.7e9", 1'700'000'000'000'000'000},
+      {"s", "-1699999999.9999999", -1'699'999'999'999'999'900},
+      {"s", "1700000000.0000000015", 1'700'000'000'000'000'002},  // 10 decimals: the nearest ns
+      {"ms", "1700000000123.456789", 1'700'000'000'123'456'789},
+      {"ms", "1.700000000123456789e12", 1'700'000'000'123'456'789},
+      {"ms", "1500", 1'500'000'000},
+  };
+  for (const Case& c : cases) {
+    map_ = must_parse(std::string("[stream]\ntime = \"") + c.unit + "\"\n" + one_cube);
+    prepare_frame(map_, frame_);
+    const std::string payload = std::string(c.time) + ", 0.1,0.2,0.025, 0,0,0";
+    const FrameError e = parse(payload);
+    ASSERT_FALSE(e) << payload << ": " << describe(e, map_, payload);
+    EXPECT_TRUE(frame_.has_time);
+    EXPECT_EQ(frame_.t_ns, c.t_ns) << c.time << " " << c.unit;
+  }
+  // Beyond int64 nanoseconds (about 292 years): said, and the frame skipped.
+  map_ = must_parse("[stream]\ntime = \"s\"\n" + one_cube);
+  prepare_frame(map_, frame_);
+  const std::string far = "1e300, 0.1,0.2,0.025, 0,0,0";
+  const FrameError e = parse(far);
+  EXPECT_EQ(e.kind, FrameErrorKind::kTimeOutOfRange);
+  EXPECT_EQ(e.field, 0u);
+  EXPECT_STREQ(reason_name(e.kind), "time out of range");
+  EXPECT_NE(describe(e, map_, far).find("number 1 of 7 (time): '1e300' is out of range"), std::string::npos)
+      << describe(e, map_, far);
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <system_error>
 
+#include "time_text.hpp"
+
 namespace sg::bridge {
 
 // ---------------------------------------------------------------- Deframer
@@ -150,6 +152,8 @@ const char* reason_name(FrameErrorKind kind) noexcept {
       return "bad gripper value";
     case FrameErrorKind::kSyntax:
       return "syntax";
+    case FrameErrorKind::kTimeOutOfRange:
+      return "time out of range";
     case FrameErrorKind::kCount:
       break;
   }
@@ -158,7 +162,7 @@ const char* reason_name(FrameErrorKind kind) noexcept {
 
 void prepare_frame(const Map& map, BridgeFrame& out) {
   out.has_time = map.time != TimeField::kNone;
-  out.t = 0;
+  out.t_ns = 0;
   out.samples.assign(map.objects.size(), PoseSample{});
   for (std::size_t i = 0; i < map.objects.size(); ++i) {
     out.samples[i].id = map.objects[i].id;
@@ -246,7 +250,19 @@ FrameError parse_frame(std::string_view payload, const Map& map, BridgeFrame& ou
     }
 
     if (has_time && index == 0) {
-      out.t = map.time == TimeField::kMilliseconds ? v / 1000.0 : v;
+      // From the text, not from v: an epoch time (1.7e9 s, 1.7e12 ms) is
+      // not a double to the nanosecond.
+      const io::ParsedTime t = io::parse_time_ns(
+          std::string_view(first, static_cast<std::size_t>(last - first)),
+          map.time == TimeField::kMilliseconds ? io::kMillisecondsDigits : io::kSecondsDigits);
+      if (!t.ok()) {
+        // from_chars took the text, so only the range can be wrong.
+        err.kind = t.status == io::TimeTextStatus::kOutOfRange ? FrameErrorKind::kTimeOutOfRange
+                                                                : FrameErrorKind::kNotANumber;
+        value_error = true;
+        continue;
+      }
+      out.t_ns = t.ns;
       continue;
     }
     const MapObject& o = map.objects[object];
@@ -353,6 +369,8 @@ std::string describe(const FrameError& error, const Map& map, std::string_view p
     }
     case FrameErrorKind::kSyntax:
       return "at byte " + std::to_string(error.token_offset + 1) + ": " + error.detail;
+    case FrameErrorKind::kTimeOutOfRange:
+      return number() + ": " + token() + " " + io::describe(io::TimeTextStatus::kOutOfRange);
     case FrameErrorKind::kCount:
       break;
   }

@@ -24,7 +24,6 @@
 #include "sg/cell_config.hpp"
 #include "sg/suggest.hpp"
 #include "tcp_client.hpp"
-#include "time_text.hpp"
 
 namespace {
 
@@ -40,9 +39,11 @@ constexpr std::string_view kUsage = R"(usage: sg-bridge-tcp --connect HOST:PORT 
 
 Connects as a TCP client to a server that streams frames of numbers (per
 object x y z, rotations about x y z, and for grippers a state; docs/BRIDGE.md)
-and publishes each good frame as poses on rt/sg/poses (DDS). Bad, oversized
-and truncated frames are reported and skipped; a lost connection is retried
-with exponential back-off. It connects only to the address given.
+and publishes each good frame as poses on rt/sg/poses (DDS), stamped with its
+time field read exactly to the nanosecond (Unix epoch times too), or without
+one with the time since the bridge started. Bad, oversized and truncated
+frames are reported and skipped; a lost connection is retried with
+exponential back-off. It connects only to the address given.
 
   --connect HOST:PORT   the server (IPv6: [ADDR]:PORT)
   --map MAP.toml        what the numbers are: objects in frame order, types,
@@ -197,6 +198,8 @@ Skip skip_of(FrameErrorKind k) {
       return kBadGripper;
     case FrameErrorKind::kEmpty:
       return kEmpty;
+    case FrameErrorKind::kTimeOutOfRange:
+      return kTimeRange;
     default:
       return kSyntax;
   }
@@ -376,7 +379,7 @@ class Bridge {
         // Without a time field: the time since the bridge started (steady
         // clock), in integer nanoseconds.
         const std::int64_t t_ns =
-            frame_.has_time ? sg::io::round_to_ns(frame_.t)
+            frame_.has_time ? frame_.t_ns
                             : std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - started_).count();
         if (const std::string problem = sg::dds::stamp_range_problem(t_ns); !problem.empty()) {
           skip(kTimeRange, (frame_.has_time ? "number 1 of " + std::to_string(map_.numbers) + " (time): "

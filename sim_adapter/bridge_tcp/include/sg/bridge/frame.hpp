@@ -85,6 +85,7 @@ enum class FrameErrorKind : std::uint8_t {
   kNonFinite,        // NaN, Inf, or out of the range of a double
   kBadGripperValue,  // not 0 or 1 for a flag, negative for an opening
   kSyntax,           // a stray character, an empty field (",,"), an unclosed '[': detail says which
+  kTimeOutOfRange,   // the time field beyond int64 nanoseconds (about 292 years either side of 0)
   kCount
 };
 
@@ -100,7 +101,7 @@ struct FrameError {
 };
 
 // A short name of the kind, for counters: "wrong count", "not a number",
-// "non-finite", "bad gripper value", "syntax", "empty".
+// "non-finite", "bad gripper value", "syntax", "empty", "time out of range".
 const char* reason_name(FrameErrorKind kind) noexcept;
 
 // A sentence a person can act on: "number 8 of 25 (cube_1 ry): not a number:
@@ -111,7 +112,9 @@ std::string describe(const FrameError& error, const Map& map, std::string_view p
 // ids and types: the map must outlive it).
 struct BridgeFrame {
   bool has_time = false;
-  double t = 0;  // seconds, when has_time
+  // When has_time: the time field, integer nanoseconds, exactly from its
+  // text (an epoch time in s or ms too; finer than 1 ns is rounded).
+  std::int64_t t_ns = 0;
   std::vector<PoseSample> samples;
 };
 
@@ -123,7 +126,8 @@ void prepare_frame(const Map& map, BridgeFrame& out);
 // commas and/or whitespace (optionally inside one pair of brackets, as
 // Python prints a list); each a decimal or exponent float as strtod reads
 // it, with an optional leading '+'. Converts units, Euler angles to a
-// quaternion, and the gripper state to a flag. On kOk `out` holds the frame;
+// quaternion, and the gripper state to a flag; the time field (s or ms) is
+// read from its text into nanoseconds without passing through a double. On kOk `out` holds the frame;
 // on an error its content is unspecified. No allocation, no exception:
 // REAL-TIME safe. Precondition: prepare_frame(map, out).
 FrameError parse_frame(std::string_view payload, const Map& map, BridgeFrame& out) noexcept;
