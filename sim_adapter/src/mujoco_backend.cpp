@@ -21,7 +21,6 @@
 #include <utility>
 
 #include "number_text.hpp"
-#include "time_text.hpp"
 
 namespace sg::sim {
 
@@ -617,7 +616,7 @@ bool MujocoPlayer::next_frame(io::LogFrame& out) {
   const std::vector<PlanEvent>& events = s.plan.events();
   while (s.next_event < events.size() && events[s.next_event].t <= t + kTimeEpsilon) s.apply(events[s.next_event++]);
 
-  out.t_ns = io::round_to_ns(t);
+  out.t_ns = s.plan.frame_time_ns(k);  // exact: written as it is
   out.line = 0;
   std::size_t n = 0;
   for (const bool p : s.present) n += p ? 1 : 0;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <utility>
 
@@ -22,7 +23,52 @@ std::string plain(double v) {
   return s.str();
 }
 
+// round(k · 1e9 / rate_hz) in integers, exactly: a double rate is m · 2^e
+// for integers m (odd) and e. k <= kMaxFrames, so k · 1e9 < 2^60.
+std::int64_t exact_frame_time_ns(std::uint64_t k, double rate_hz) noexcept {
+  constexpr std::uint64_t kNsPerSecond = 1'000'000'000;
+  constexpr std::uint64_t kLargest = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+  if (k == 0 || !(rate_hz > 0) || !std::isfinite(rate_hz)) return 0;
+  const std::uint64_t numerator = k * kNsPerSecond;
+  int exponent = 0;
+  const double fraction = std::frexp(rate_hz, &exponent);  // in [0.5, 1): 53 bits of mantissa
+  auto m = static_cast<std::uint64_t>(std::ldexp(fraction, 53));
+  int e = exponent - 53;
+  while ((m & 1) == 0) {
+    m >>= 1;
+    ++e;
+  }
+  std::uint64_t q = 0;
+  std::uint64_t r = 0;
+  std::uint64_t divisor = m;
+  if (e >= 0) {
+    // A rate of 2^63 Hz or more puts every frame within a nanosecond of 0.
+    if (e >= 63 || (m >> (63 - e)) != 0) return 0;
+    divisor = m << e;
+    q = numerator / divisor;
+    r = numerator % divisor;
+  } else {
+    // numerator · 2^-e / m by long division, one bit of 2^-e at a time
+    // (r < m < 2^53: no overflow).
+    q = numerator / m;
+    r = numerator % m;
+    for (int i = 0; i < -e; ++i) {
+      if (q > kLargest / 2) return std::numeric_limits<std::int64_t>::max();  // far beyond Plan's limits
+      q *= 2;
+      r *= 2;
+      if (r >= m) {
+        ++q;
+        r -= m;
+      }
+    }
+  }
+  if (r >= divisor - r) ++q;  // the nearest, a tie up
+  return q > kLargest ? std::numeric_limits<std::int64_t>::max() : static_cast<std::int64_t>(q);
+}
+
 }  // namespace
+
+std::int64_t Plan::frame_time_ns(std::uint64_t k) const noexcept { return exact_frame_time_ns(k, scenario_.rate_hz); }
 
 namespace {
 

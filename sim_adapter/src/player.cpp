@@ -17,7 +17,6 @@
 #include <utility>
 
 #include "shape_footprint.hpp"
-#include "time_text.hpp"
 
 namespace sg::sim {
 
@@ -267,7 +266,7 @@ bool Player::next_frame(io::LogFrame& out) {
     s.apply(events[s.next_event++]);
   }
 
-  out.t_ns = io::round_to_ns(t);
+  out.t_ns = s.plan.frame_time_ns(frame);  // exact: written as it is
   out.line = 0;
   std::size_t n = 0;
   for (std::size_t b = 0; b < s.bodies.size(); ++b) {

@@ -545,6 +545,52 @@ duration = 1.3
   EXPECT_EQ(frames.back().t_ns, 2'500'000'000);
 }
 
+// Frame k is written at k / rate to the nanosecond, from k alone: no
+// accumulation, no rounding to the microsecond (1/30 s was 0.033333).
+TEST(SimTime, FrameTimesAreExactNanosecondsFromZero) {
+  const std::vector<LogFrame> frames = play(R"([scenario]
+rate_hz = 30
+[[object]]
+id = "gripper_1"
+type = "gripper"
+p = [0.0, 0.0, 0.3]
+[[step]]
+action = "wait"
+duration = 100
+)");
+  ASSERT_EQ(frames.size(), 3001u);
+  EXPECT_EQ(frames[1].t_ns, 33'333'333);
+  EXPECT_EQ(frames[2].t_ns, 66'666'667);
+  EXPECT_EQ(frames[3000].t_ns, 100'000'000'000);
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    // The nearest nanosecond: |30 t - k 1e9| <= 15 ns.
+    const std::int64_t error = frames[k].t_ns * 30 - static_cast<std::int64_t>(k) * 1'000'000'000;
+    ASSERT_LE(std::abs(error), 15) << "frame " << k << " at " << seconds(frames[k]);
+  }
+  EXPECT_NE(sg::io::format_frame_line(frames[1]).find("{\"t\": 0.033333333, "), std::string::npos);
+  // Rates that are no integer, as their double is: 0.3 Hz is
+  // 0.299999999999999988898 Hz, so frame 1 is at 3.3333333334567... s.
+  for (const auto& [rate, times] :
+       {std::pair{"0.3", std::array<std::int64_t, 4>{3'333'333'333, 6'666'666'667, 10'000'000'000, 100'000'000'000}},
+        std::pair{"12.5", std::array<std::int64_t, 4>{80'000'000, 160'000'000, 240'000'000, 2'400'000'000}},
+        std::pair{"7.5", std::array<std::int64_t, 4>{133'333'333, 266'666'667, 400'000'000, 4'000'000'000}}}) {
+    sg::Expected<Player> sut = make_player(std::string("[scenario]\nrate_hz = ") + rate + R"(
+[[object]]
+id = "gripper_1"
+type = "gripper"
+p = [0.0, 0.0, 0.3]
+[[step]]
+action = "wait"
+duration = 100
+)");
+    ASSERT_TRUE(sut) << sut.error().message;
+    const std::uint64_t ks[] = {1, 2, 3, 30};
+    for (std::size_t i = 0; i < 4; ++i) {
+      EXPECT_EQ(sut->plan().frame_time_ns(ks[i]), times[i]) << rate << " Hz, frame " << ks[i];
+    }
+  }
+}
+
 TEST(SimTime, DefaultRateIs100HzAndStaticSceneHasEveryObjectEveryFrame) {
   const std::vector<LogFrame> frames = play(R"(
 [[object]]

@@ -86,8 +86,14 @@ class Plan {
   [[nodiscard]] double end_time() const noexcept { return end_time_; }
   // Frames at t = k / rate_hz for k = 0 .. frame_count() - 1.
   [[nodiscard]] std::uint64_t frame_count() const noexcept { return frame_count_; }
+  // Frame k's time as written: k · 1e9 / rate_hz nanoseconds, rounded to the
+  // nearest (a tie up), from k alone and in integers, so nothing accumulates
+  // and any log of the scenario carries the same times.
+  [[nodiscard]] std::int64_t frame_time_ns(std::uint64_t k) const noexcept;
+  // The same in seconds, for the motion (events and poses are planned in
+  // seconds from 0, where a double is exact to far below a nanosecond).
   [[nodiscard]] double frame_time(std::uint64_t k) const noexcept {
-    return static_cast<double>(k) / scenario_.rate_hz;
+    return static_cast<double>(frame_time_ns(k)) / 1e9;
   }
 
   // The tool point of gripper `object` at time t (its initial pose before its
