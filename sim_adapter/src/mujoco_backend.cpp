@@ -616,7 +616,7 @@ bool MujocoPlayer::next_frame(io::LogFrame& out) {
   const std::vector<PlanEvent>& events = s.plan.events();
   while (s.next_event < events.size() && events[s.next_event].t <= t + kTimeEpsilon) s.apply(events[s.next_event++]);
 
-  out.t = t;
+  out.t_ns = s.plan.frame_time_ns(k);  // exact: written as it is
   out.line = 0;
   std::size_t n = 0;
   for (const bool p : s.present) n += p ? 1 : 0;

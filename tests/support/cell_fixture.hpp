@@ -77,14 +77,14 @@ class Cell {
     state_ = std::make_unique<SceneState>(*model_);
   }
 
-  StepResult step(const std::vector<Obj>& objects, double t = 0) { return step(objects, {}, t); }
+  StepResult step(const std::vector<Obj>& objects, std::int64_t t_ns = 0) { return step(objects, {}, t_ns); }
 
   // A frame that also lists ids leaving the cell.
-  StepResult step(const std::vector<Obj>& objects, const std::vector<std::string>& leaving, double t = 0) {
+  StepResult step(const std::vector<Obj>& objects, const std::vector<std::string>& leaving, std::int64_t t_ns = 0) {
     samples_.clear();
     for (const Obj& o : objects) samples_.push_back(PoseSample{o.id, o.type, o.p, o.q, o.closed});
     leaving_.assign(leaving.begin(), leaving.end());
-    last_ = sg::step(*model_, *state_, PoseFrame{t, samples_, leaving_});
+    last_ = sg::step(*model_, *state_, PoseFrame{t_ns, samples_, leaving_});
     return last_;
   }
 

@@ -8,6 +8,7 @@ add_executable(sg_unit_tests
   test_engine.cpp
   test_objects_leave.cpp
   test_pose_log.cpp
+  test_time_text.cpp
   test_cli.cpp
   test_cell_config.cpp
   test_plugins.cpp

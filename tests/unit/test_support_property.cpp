@@ -313,7 +313,9 @@ TEST_F(SupportProperty, OnTopOfDecidesAsTheReferenceFreshAndAfterResting) {
     EXPECT_GT(holds, kPairs / 20) << "rest first: " << rest_first;
     EXPECT_GT(not_holds, kPairs / 20) << "rest first: " << rest_first;
     EXPECT_LT(skipped, kPairs / 5) << "rest first: " << rest_first;
-    if (rest_first) EXPECT_GT(by_destroy, kPairs / 2);
+    if (rest_first) {
+      EXPECT_GT(by_destroy, kPairs / 2);
+    }
   }
 }
 

@@ -28,7 +28,10 @@ struct PoseSample {
 // engine takes the removals first, then the samples: an id both removed and
 // sampled in one frame leaves and comes back as a new object (of any type).
 struct PoseFrame {
-  double t = 0;  // seconds
+  // The frame's time, integer nanoseconds from the source's origin (any:
+  // Unix epoch times too, which a double cannot keep to the nanosecond).
+  // The engine does not read it; the tools keep it exactly.
+  std::int64_t t_ns = 0;
   std::span<const PoseSample> samples;
   std::span<const std::string_view> removed{};
 };

@@ -39,9 +39,11 @@ constexpr std::string_view kUsage = R"(usage: sg-bridge-tcp --connect HOST:PORT 
 
 Connects as a TCP client to a server that streams frames of numbers (per
 object x y z, rotations about x y z, and for grippers a state; docs/BRIDGE.md)
-and publishes each good frame as poses on rt/sg/poses (DDS). Bad, oversized
-and truncated frames are reported and skipped; a lost connection is retried
-with exponential back-off. It connects only to the address given.
+and publishes each good frame as poses on rt/sg/poses (DDS), stamped with its
+time field read exactly to the nanosecond (Unix epoch times too), or without
+one with the time since the bridge started. Bad, oversized and truncated
+frames are reported and skipped; a lost connection is retried with
+exponential back-off. It connects only to the address given.
 
   --connect HOST:PORT   the server (IPv6: [ADDR]:PORT)
   --map MAP.toml        what the numbers are: objects in frame order, types,
@@ -176,10 +178,12 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
 }
 
 // Why frames were skipped, counted.
-enum Skip : std::size_t { kWrongCount, kNotANumber, kNonFinite, kBadGripper, kSyntax, kEmpty, kOversized, kTruncated, kSkipKinds };
+enum Skip : std::size_t {
+  kWrongCount, kNotANumber, kNonFinite, kBadGripper, kSyntax, kEmpty, kTimeRange, kOversized, kTruncated, kSkipKinds
+};
 constexpr std::array<const char*, kSkipKinds> kSkipNames = {"wrong count", "not a number", "non-finite",
-                                                            "bad gripper value", "syntax", "empty", "oversized",
-                                                            "truncated"};
+                                                            "bad gripper value", "syntax", "empty",
+                                                            "time out of range", "oversized", "truncated"};
 
 Skip skip_of(FrameErrorKind k) {
   switch (k) {
@@ -194,6 +198,8 @@ Skip skip_of(FrameErrorKind k) {
       return kBadGripper;
     case FrameErrorKind::kEmpty:
       return kEmpty;
+    case FrameErrorKind::kTimeOutOfRange:
+      return kTimeRange;
     default:
       return kSyntax;
   }
@@ -370,7 +376,18 @@ class Bridge {
           skip(skip_of(err.kind), sg::bridge::describe(err, map_, e.payload));
           continue;
         }
-        if (!publish()) return "DDS failure";
+        // Without a time field: the time since the bridge started (steady
+        // clock), in integer nanoseconds.
+        const std::int64_t t_ns =
+            frame_.has_time ? frame_.t_ns
+                            : std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - started_).count();
+        if (const std::string problem = sg::dds::stamp_range_problem(t_ns); !problem.empty()) {
+          skip(kTimeRange, (frame_.has_time ? "number 1 of " + std::to_string(map_.numbers) + " (time): "
+                                            : std::string("the time since the bridge started: ")) +
+                               problem);
+          continue;
+        }
+        if (!publish(t_ns)) return "DDS failure";
       }
     }
     return "stopped";
@@ -389,9 +406,8 @@ class Bridge {
     return reason;
   }
 
-  bool publish() {
-    const double t = frame_.has_time ? frame_.t : std::chrono::duration<double>(Clock::now() - started_).count();
-    log_frame_.t = t;
+  bool publish(std::int64_t t_ns) {
+    log_frame_.t_ns = t_ns;
     for (std::size_t i = 0; i < frame_.samples.size(); ++i) {
       const sg::PoseSample& s = frame_.samples[i];
       sg::io::LogObject& o = log_frame_.objects[i];
