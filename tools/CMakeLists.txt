@@ -3,6 +3,7 @@
 add_library(sg_io STATIC
   common/cell_input.cpp
   common/cli.cpp
+  common/cycle_input.cpp
   common/pose_log.cpp
   common/graph_format.cpp
   common/time_text.cpp

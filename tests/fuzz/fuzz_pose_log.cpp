@@ -1,14 +1,16 @@
-// libFuzzer target: the pose-log reader (SPEC §5), line by line, as sg eval
+// libFuzzer target: the pose-log reader (docs/SEMANTICS.md "Pose log"), line by line, as sg eval
 // reads a file. Properties beyond "no crash, no undefined behaviour":
 //   - every object it returns passes the engine's own sample check (finite
 //     numbers, a unit quaternion, an id and a type within bounds);
 //   - a frame it returns, written back with format_frame_line and read
 //     again, gives the same time to the nanosecond and the same objects
-//     (ids, types, flags; poses to the written precision).
+//     (ids, types, flags; poses to the written precision) and the same
+//     removals.
 
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -46,6 +48,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       check(again.has_value());
       check(again->t_ns == frame->t_ns);
       check(again->objects.size() == frame->objects.size());
+      check(again->removed == frame->removed);
+      for (const std::string& id : frame->removed) check(!id.empty());
       for (std::size_t i = 0; i < frame->objects.size(); ++i) {
         const auto& a = frame->objects[i];
         const auto& b = again->objects[i];

@@ -177,6 +177,7 @@ TEST(DdsTools, ReplayKeepsThePaceAndEpochStampsAndSkipsBadLines) {
     frames.push_back(f);
   }
   frames[1].t_ns += 100;  // between two doubles of that size
+  frames[2].removed = {"cube_7"};  // the pose topic cannot carry it: said, not dropped unseen
   {
     std::ofstream log(dir / "log.jsonl");
     log << io::format_frame_line(frames[0]) << "\n{\"t\": 1700000000.2, \"objects\": [truncated\n"
@@ -196,6 +197,7 @@ TEST(DdsTools, ReplayKeepsThePaceAndEpochStampsAndSkipsBadLines) {
   EXPECT_TRUE(contains(replayed.err, "log.jsonl:5: t = 2200000000.0 s does not fit the pose message's stamp"))
       << replayed.err;
   EXPECT_TRUE(contains(replayed.err, "3 of 3 frames")) << replayed.err;
+  EXPECT_TRUE(contains(replayed.err, "log.jsonl:4: 1 frame(s) list removals")) << replayed.err;
   EXPECT_TRUE(contains(replayed.err, "(t 1700000000.123 to 1700000001.123)")) << replayed.err;
   // 1 s of log at twice the speed: the last frame goes out 0.5 s after the first.
   EXPECT_GE(elapsed, 0.5);

@@ -1,4 +1,4 @@
-// `sg eval` as a user runs it (SPEC §6): flags, output formats, cycle timing
+// `sg eval` as a user runs it (docs/CLI.md): flags, output formats, cycle timing
 // (exact, from any origin of time), exit codes, and bad input reported with
 // its line and skipped.
 
@@ -430,6 +430,160 @@ TEST(SgEvalTimes, ThePeriodAndTheTimesOfTheCommandLineAreExact) {
   EXPECT_EQ(eval(dir / "log.jsonl", "--period-ms 0.0000001").exit_code, 2) << "below a nanosecond";
   EXPECT_EQ(eval(dir / "log.jsonl", "--at 1e300").exit_code, 2);
   EXPECT_NE(run(bin("sg") + " eval --help").out.find("rounded to the nanosecond"), std::string::npos);
+}
+
+// ---------------------------------------------------------------- objects that leave
+// A frame's "removed" ids leave the cell (docs/SEMANTICS.md "Objects that
+// leave"): their triplets go, their neighbours' derived attributes follow,
+// and the id may come back as a new object of any type. The graph after a
+// removal is the graph of a cell that never held the object.
+
+LogObject cone(const std::string& id, double x, double y, double z) { return {id, "cone", {x, y, z}, {0, 0, 0, 1}, -1}; }
+
+// The whole graph at time t, as a sorted list (the stable order follows
+// appearance, which differs between a log and its reference).
+std::vector<std::string> graph_at(const std::filesystem::path& log, const std::string& t) {
+  const ProcessResult r = eval(log, "--format json --at " + t);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::vector<std::string> out;
+  const nlohmann::json graph = nlohmann::json::parse(r.out);
+  for (const auto& triplet : graph["triplets"]) out.push_back(triplet.dump());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// A tower cube_1 on cube_2 on cube_3 and a parked gripper; each frame
+// restates every pose given (as a camera would), except those left out.
+LogFrame tower_frame(std::int64_t t_ns, bool with_cube_2) {
+  LogFrame f{t_ns, {gripper(0.4, 0.4, 0.4, false), cube("cube_3", 0, 0, 0.025)}, 0};
+  if (with_cube_2) f.objects.push_back(cube("cube_2", 0, 0, 0.075));
+  f.objects.push_back(cube("cube_1", 0, 0, 0.125));
+  return f;
+}
+
+TEST(SgEvalLeave, TheMiddleOfATowerLeavesAndTheGraphIsThatOfACellWithoutIt) {
+  TempDir dir;
+  std::vector<LogFrame> frames;
+  for (int k = 0; k <= 200; ++k) frames.push_back(tower_frame(k * 10 * kMs, k < 100));
+  frames[100].removed = {"cube_2"};
+  write_log(dir / "log.jsonl", frames);
+  const ProcessResult r = eval(dir / "log.jsonl");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("removed"), std::string::npos) << r.err;
+  for (const char* line : {"t=1.000 - (cube_2, on_top_of, cube_3)", "t=1.000 - (cube_1, on_top_of, cube_2)",
+                           "t=1.000 - (cube_2, upright, cube_2)", "t=1.000 - (cube_1, stacked, cube_1)"}) {
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
+  }
+  // Every change falls at the removal's cycle; after it the graph is that of
+  // the same cell without cube_2, derived attributes included (cube_3 is
+  // free on top now).
+  EXPECT_EQ(r.out.find("t=1.010"), std::string::npos) << r.out;
+  std::vector<LogFrame> without;
+  for (int k = 0; k <= 200; ++k) without.push_back(tower_frame(k * 10 * kMs, false));
+  write_log(dir / "without.jsonl", without);
+  EXPECT_EQ(graph_at(dir / "log.jsonl", "1.5"), graph_at(dir / "without.jsonl", "1.5"));
+  EXPECT_NE(graph_at(dir / "log.jsonl", "0.5"), graph_at(dir / "without.jsonl", "0.5")) << "the test can fail";
+}
+
+TEST(SgEvalLeave, TheHeldObjectLeavesAndTheGripperHoldsNothing) {
+  TempDir dir;
+  std::vector<LogFrame> frames;
+  for (int k = 0; k <= 100; ++k) {
+    LogFrame f{k * 10 * kMs, {gripper(0, 0, 0.2, true)}, 0};
+    if (k < 50) f.objects.push_back(cube("cube_1", 0, 0, 0.2));
+    f.objects.push_back(cube("cube_2", 0.3, 0, 0.025));
+    frames.push_back(f);
+  }
+  frames[50].removed = {"cube_1"};
+  frames[50].objects[0].closed = -1;  // the flag given before holds
+  write_log(dir / "log.jsonl", frames);
+  const ProcessResult r = eval(dir / "log.jsonl");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("t=0.000 + (gripper_1, holding, cube_1)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("t=0.500 - (gripper_1, holding, cube_1)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("t=0.500 - (cube_1, held, cube_1)"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("(gripper_1, closed, gripper_1)", r.out.find("t=0.500")), std::string::npos)
+      << "the gripper stays closed: a pose without \"closed\" keeps the flag\n" << r.out;
+  const std::vector<std::string> after = graph_at(dir / "log.jsonl", "0.8");
+  EXPECT_NE(std::find(after.begin(), after.end(), R"(["gripper_1","closed","gripper_1"])"), after.end());
+  for (const std::string& t : after) EXPECT_EQ(t.find("cube_1"), std::string::npos) << t;
+}
+
+// cube_1 leaves and its id comes back as a cone at 0.5 s, in four ways: in a
+// later cycle, in a later frame of the same cycle, in the same frame, and
+// with no pose of it before the removal in that cycle. Each ends with the
+// graph of a cell where cube_1 was a cone from the start.
+TEST(SgEvalLeave, AnIdComesBackAsAnotherTypeInALaterCycleOrTheSameOne) {
+  TempDir dir;
+  const auto base = [](std::int64_t t_ns) {
+    return LogFrame{t_ns, {gripper(0.4, 0.4, 0.4, false), cube("cube_2", 0.3, 0, 0.025)}, 0};
+  };
+  std::vector<LogFrame> reference;
+  for (int k = 0; k <= 100; ++k) {
+    reference.push_back(base(k * 10 * kMs));
+    reference.back().objects.push_back(cone("cube_1", 0, 0.3, 0.025));
+  }
+  write_log(dir / "reference.jsonl", reference);
+  const std::vector<std::string> expected = graph_at(dir / "reference.jsonl", "0.9");
+  ASSERT_NE(std::find(expected.begin(), expected.end(), R"(["cube_1","upright","cube_1"])"), expected.end());
+
+  struct Way {
+    const char* name;
+    std::int64_t removed_at, back_at;  // ns
+  };
+  for (const Way way : {Way{"a later cycle", 500 * kMs, 510 * kMs}, Way{"a later frame of the cycle", 503 * kMs, 506 * kMs},
+                        Way{"the same frame", 505 * kMs, 505 * kMs}}) {
+    std::vector<LogFrame> frames;
+    for (int k = 0; k < 50; ++k) {
+      frames.push_back(base(k * 10 * kMs));
+      frames.back().objects.push_back(cube("cube_1", 0, 0.3, 0.025));
+    }
+    LogFrame gone = base(way.removed_at);
+    gone.removed = {"cube_1"};
+    if (way.back_at == way.removed_at) gone.objects.push_back(cone("cube_1", 0, 0.3, 0.025));
+    frames.push_back(gone);
+    for (std::int64_t t = way.back_at; t <= 1000 * kMs; t += 10 * kMs) {
+      if (t == way.removed_at) continue;
+      frames.push_back(base(t));
+      frames.back().objects.push_back(cone("cube_1", 0, 0.3, 0.025));
+    }
+    write_log(dir / "log.jsonl", frames);
+    const ProcessResult r = eval(dir / "log.jsonl");
+    ASSERT_EQ(r.exit_code, 0) << way.name;
+    EXPECT_EQ(r.err.find("but it was"), std::string::npos) << way.name << ": the id is free again\n" << r.err;
+    EXPECT_EQ(r.err.find("removed"), std::string::npos) << way.name << "\n" << r.err;
+    EXPECT_EQ(graph_at(dir / "log.jsonl", "0.9"), expected) << way.name;
+    EXPECT_NE(r.out.find(" - (cube_1, graspable, cube_1)"), std::string::npos) << way.name << "\n" << r.out;
+  }
+  // Posed and removed within one cycle, having never been in the cell: it
+  // never enters, and nothing is reported.
+  std::vector<LogFrame> fleeting = {base(0), base(2 * kMs), base(20 * kMs)};
+  fleeting[1].objects.push_back(cube("cube_1", 0, 0.3, 0.025));
+  fleeting.insert(fleeting.begin() + 2, LogFrame{4 * kMs, {}, 0, {"cube_1"}});
+  write_log(dir / "fleeting.jsonl", fleeting);
+  const ProcessResult r = eval(dir / "fleeting.jsonl");
+  EXPECT_EQ(r.out.find("cube_1"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("removed"), std::string::npos) << r.err;
+}
+
+TEST(SgEvalLeave, ARemovalOfAnIdNotInTheCellIsReportedWithItsLine) {
+  TempDir dir;
+  std::vector<LogFrame> frames;
+  for (int k = 0; k <= 30; ++k) frames.push_back(tower_frame(k * 10 * kMs, true));
+  frames[10].removed = {"cube_9"};                 // never there
+  frames[20].removed = {"cube_2"};                 // there: fine
+  frames[20].objects.erase(frames[20].objects.begin() + 2);
+  for (int k = 21; k <= 30; ++k) frames[k].objects.erase(frames[k].objects.begin() + 2);
+  frames[25].removed = {"cube_2"};                 // a second time
+  write_log(dir / "log.jsonl", frames, {{5, R"({"t": 0.045, "objects": [], "removed": [3]})"}});
+  const ProcessResult r = eval(dir / "log.jsonl");
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.err.find("log.jsonl:6: \"removed\"[0] is not an id"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("log.jsonl:12: removed 'cube_9' is not in the cell; removal ignored"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("log.jsonl:27: removed 'cube_2' is not in the cell"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("log.jsonl:22:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("3 input issues"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("t=0.200 - (cube_1, on_top_of, cube_2)"), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
-// The pose-log format (SPEC §5): good lines, and every kind of bad line,
-// reported with its line number and skipped without losing the rest.
+// The pose-log format (docs/SEMANTICS.md "Pose log"): good lines, and every
+// kind of bad line, reported with its line number and skipped without losing
+// the rest; removals; the frames of one cycle merged as the service merges
+// them.
 
 #include <gtest/gtest.h>
 
@@ -7,6 +9,7 @@
 #include <fstream>
 #include <limits>
 
+#include "cycle_input.hpp"
 #include "pose_log.hpp"
 
 namespace sg::io {
@@ -260,6 +263,100 @@ TEST(PoseLog, AFileWithBadLinesKeepsItsGoodFrames) {
   EXPECT_EQ(found[2].line, 6u);
   std::filesystem::remove(file);
   EXPECT_FALSE(read_pose_log(file, found)) << "an unreadable file is an error, not an empty log";
+}
+
+TEST(PoseLog, RemovalsAreReadAndWrittenBack) {
+  const auto f = parse(
+      R"({"t": 2, "objects": [{"id": "cube_1", "type": "cube", "p": [0, 0, 0.025], "q": [0, 0, 0, 1]}], "removed": ["cube_2", "cone_1"]})");
+  ASSERT_TRUE(f);
+  EXPECT_TRUE(issues.empty());
+  EXPECT_EQ(f->removed, (std::vector<std::string>{"cube_2", "cone_1"}));
+  const std::string line = format_frame_line(*f);
+  EXPECT_NE(line.find(R"("removed": ["cube_2", "cone_1"])"), std::string::npos) << line;
+  const auto back = parse(line);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->removed, f->removed);
+  EXPECT_EQ(back->objects.size(), 1u);
+  // No removals: no field written.
+  EXPECT_EQ(format_frame_line(LogFrame{0, {}, 0}).find("removed"), std::string::npos);
+  // A frame of removals alone is a frame.
+  const auto only = parse(R"({"t": 3, "objects": [], "removed": ["cube_1"]})");
+  ASSERT_TRUE(only);
+  EXPECT_EQ(only->removed.size(), 1u);
+}
+
+TEST(PoseLog, BadRemovalsAreSkippedWithTheirLineAndThePosesKept) {
+  const std::string pose = R"({"id": "c", "type": "cube", "p": [0, 0, 0], "q": [0, 0, 0, 1]})";
+  auto f = parse(R"({"t": 1, "objects": [)" + pose + R"(], "removed": "c"})", 12);
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->objects.size(), 1u);
+  EXPECT_TRUE(f->removed.empty());
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].line, 12u);
+  EXPECT_TRUE(issue_says("\"removed\" must be an array of ids")) << issues[0].message;
+
+  f = parse(R"({"t": 1, "objects": [], "removed": ["a", 7, "", null, "a", "b"]})");
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->removed, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(issues.size(), 4u);
+  EXPECT_TRUE(issue_says("\"removed\"[1] is not an id"));
+  EXPECT_TRUE(issue_says("\"removed\"[2] is not an id"));
+  EXPECT_TRUE(issue_says("\"removed\"[3] is not an id"));
+  EXPECT_TRUE(issue_says("\"removed\"[4] ('a') appears twice"));
+}
+
+LogObject pose_of(const std::string& id, const std::string& type, double x, std::int8_t closed = -1) {
+  return {id, type, {x, 0, 0.025}, {0, 0, 0, 1}, closed};
+}
+
+std::vector<std::string> ids(const PoseFrame& f) {
+  std::vector<std::string> out;
+  for (const PoseSample& s : f.samples) out.emplace_back(s.id);
+  return out;
+}
+std::vector<std::string> gone(const PoseFrame& f) { return {f.removed.begin(), f.removed.end()}; }
+
+TEST(CycleInput, TheNewestPoseWinsAndAGripperFlagLeftOutIsKept) {
+  CycleInput in;
+  in.add(LogFrame{0, {pose_of("g", "gripper", 0.1, 1), pose_of("c", "cube", 0.1)}, 0});
+  in.add(LogFrame{1, {pose_of("g", "gripper", 0.2), pose_of("c", "cube", 0.3)}, 0});
+  const PoseFrame f = in.frame(5);
+  EXPECT_EQ(f.t_ns, 5);
+  ASSERT_EQ(ids(f), (std::vector<std::string>{"g", "c"}));
+  EXPECT_DOUBLE_EQ(f.samples[0].position[0], 0.2);
+  EXPECT_EQ(f.samples[0].closed, 1) << "a later pose without the flag keeps the earlier one's";
+  EXPECT_DOUBLE_EQ(f.samples[1].position[0], 0.3);
+  in.add(LogFrame{2, {pose_of("g", "gripper", 0.2, 0)}, 0});
+  EXPECT_EQ(in.frame(5).samples[0].closed, 0) << "a later flag wins";
+  in.clear();
+  EXPECT_TRUE(in.frame(6).samples.empty());
+}
+
+TEST(CycleInput, ARemovalDropsTheEarlierPoseAndALaterPoseComesBack) {
+  CycleInput in;
+  in.add(LogFrame{0, {pose_of("a", "cube", 0.1), pose_of("b", "cube", 0.2, 1)}, 0});
+  in.add(LogFrame{1, {}, 0, {"a"}});
+  EXPECT_FALSE(in.has_pose("a"));
+  EXPECT_TRUE(in.removed_now("a"));
+  PoseFrame f = in.frame(2);
+  EXPECT_EQ(ids(f), (std::vector<std::string>{"b"}));
+  EXPECT_EQ(gone(f), (std::vector<std::string>{"a"}));
+  // Back in a later frame of the cycle, as another type: removal and pose
+  // both go to the engine, which takes the removal first.
+  in.add(LogFrame{2, {pose_of("a", "cone", 0.5)}, 0});
+  EXPECT_TRUE(in.has_pose("a"));
+  EXPECT_FALSE(in.removed_now("a"));
+  f = in.frame(3);
+  EXPECT_EQ(ids(f), (std::vector<std::string>{"b", "a"}));
+  EXPECT_EQ(f.samples[1].type, "cone");
+  EXPECT_EQ(gone(f), (std::vector<std::string>{"a"}));
+  // Removed and posed in one frame: leaves and comes back; listed once.
+  in.add(LogFrame{3, {pose_of("b", "cube", 0.9)}, 0, {"b", "a"}});
+  f = in.frame(4);
+  EXPECT_EQ(ids(f), (std::vector<std::string>{"b"}));
+  EXPECT_DOUBLE_EQ(f.samples[0].position[0], 0.9);
+  EXPECT_EQ(f.samples[0].closed, -1) << "a flag from before the removal does not carry over";
+  EXPECT_EQ(gone(f), (std::vector<std::string>{"a", "b"}));
 }
 
 }  // namespace

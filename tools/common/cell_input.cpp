@@ -24,4 +24,6 @@ std::string CellInputCheck::refusal(const LogObject& o) {
   return {};
 }
 
+void CellInputCheck::left(const std::string& id) { type_of_.erase(id); }
+
 }  // namespace sg::io

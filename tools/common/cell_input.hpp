@@ -23,6 +23,12 @@ class CellInputCheck {
   // why not: a bad pose, an unknown type (with a suggestion), a type other
   // than the id had before, more objects than capacity.objects.
   std::string refusal(const LogObject& object);
+  // The object left the cell (a removal): its id may come back with any
+  // type, and it no longer counts against capacity.objects. (The engine
+  // frees its slot for the next cycle; this check does not see cycles, so
+  // an object refused for capacity in the very cycle another left is
+  // counted in the engine's statistics but not said here.)
+  void left(const std::string& id);
 
  private:
   const CellModel& model_;

@@ -267,6 +267,26 @@ std::optional<LogFrame> parse_frame_line(std::string_view line, std::uint32_t li
     }
     frame.objects.push_back(std::move(*obj));
   }
+  if (const auto gone = j.find("removed"); gone != j.end()) {
+    if (!gone->is_array()) {
+      issues.push_back({line_no, "\"removed\" must be an array of ids (strings); removals skipped"});
+      return frame;
+    }
+    std::unordered_set<std::string> listed;
+    for (std::size_t i = 0; i < gone->size(); ++i) {
+      const json& id = (*gone)[i];
+      if (!id.is_string() || id.get_ref<const std::string&>().empty()) {
+        issues.push_back({line_no, "\"removed\"[" + std::to_string(i) + "] is not an id (a non-empty string); skipped"});
+        continue;
+      }
+      if (!listed.insert(id.get<std::string>()).second) {
+        issues.push_back({line_no, "\"removed\"[" + std::to_string(i) + "] ('" + id.get<std::string>() +
+                                       "') appears twice in this frame; the second is skipped"});
+        continue;
+      }
+      frame.removed.push_back(id.get<std::string>());
+    }
+  }
   return frame;
 }
 
@@ -316,7 +336,16 @@ std::string format_frame_line(const LogFrame& frame) {
     if (o.closed >= 0) out += o.closed ? ", \"closed\": true" : ", \"closed\": false";
     out += "}";
   }
-  out += "]}";
+  out += "]";
+  if (!frame.removed.empty()) {
+    out += ", \"removed\": [";
+    for (std::size_t i = 0; i < frame.removed.size(); ++i) {
+      if (i != 0) out += ", ";
+      out += json(frame.removed[i]).dump();
+    }
+    out += "]";
+  }
+  out += "}";
   return out;
 }
 

@@ -1,6 +1,10 @@
-// The pose log (SPEC §5): JSON Lines, one frame a line, frames in time order.
+// The pose log (docs/SEMANTICS.md "Pose log"): JSON Lines, one frame a
+// line, frames in time order.
 //   {"t": 1.25, "objects": [{"id": "gripper_1", "type": "gripper",
-//     "p": [0.1, 0.0, 0.3], "q": [0, 0, 0, 1], "closed": false}, ...]}
+//     "p": [0.1, 0.0, 0.3], "q": [0, 0, 0, 1], "closed": false}, ...],
+//    "removed": ["cube_7"]}
+// "removed" is optional: the objects listed leave the cell, before the
+// frame's poses are taken (an id in both leaves and comes back as new).
 // The simulator and the recorder write it; the evaluator and the replayer
 // read it. Not real-time code.
 #pragma once
@@ -33,6 +37,7 @@ struct LogFrame {
   std::int64_t t_ns = 0;
   std::vector<LogObject> objects;
   std::uint32_t line = 0;  // 1-based line in the file it came from (0: not from a file)
+  std::vector<std::string> removed{};  // ids that leave the cell, taken before `objects`
 };
 
 // A problem found in a log: its line and a sentence. The frame or object at

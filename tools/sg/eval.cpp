@@ -1,5 +1,5 @@
 // sg eval: runs the engine over a pose log, offline and deterministic
-// (SPEC §6). Cycles at t0 + k·P; each consumes the newest pose of every
+// (docs/SEMANTICS.md "Pose log", "Time"). Cycles at t0 + k·P; each consumes the newest pose of every
 // object among the frames with t <= its time. Times are integer
 // nanoseconds throughout, so that a log stamped with Unix epoch times is
 // evaluated exactly as the same log starting at 0.
@@ -10,11 +10,11 @@
 #include <limits>
 #include <optional>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "cell_input.hpp"
 #include "cli.hpp"
+#include "cycle_input.hpp"
 #include "graph_format.hpp"
 #include "pose_log.hpp"
 #include "time_text.hpp"
@@ -29,10 +29,11 @@ namespace {
 constexpr const char* kUsage = R"(usage: sg eval [--config CELL.toml] --poses LOG.jsonl [--period-ms P]
                [--at T1,T2,...] [--format text|json]
 
-Runs the scene-graph engine over a pose log (JSON Lines, SPEC §5), offline and
-deterministic: cycles at t0 + k*P (t0 = the first frame's time), each taking
-the newest pose of every object with t <= the cycle's time; the last cycle is
-the first at or after the last frame, so every frame is taken. Times are kept
+Runs the scene-graph engine over a pose log (JSON Lines, docs/SEMANTICS.md),
+offline and deterministic: cycles at t0 + k*P (t0 = the first frame's time),
+each taking the newest pose of every object with t <= the cycle's time, and
+the removals ("removed": [ids]) among those frames; the last cycle is the
+first at or after the last frame, so every frame is taken. Times are kept
 as integer nanoseconds from their text, exactly, from any origin: a log of
 Unix epoch times (t ~ 1.7e9) gives the same changes at the same cycles as the
 same log starting at 0 (more than 9 decimals are rounded to the nanosecond).
@@ -143,6 +144,7 @@ int eval_main(int argc, char** argv) {
   // What the cell refuses, found here so that it is reported with its line.
   io::CellInputCheck cell_input(*model);
   for (io::LogFrame& f : *frames) {
+    for (const std::string& id : f.removed) cell_input.left(id);
     std::erase_if(f.objects, [&](const io::LogObject& o) {
       const std::string why = cell_input.refusal(o);
       if (why.empty()) return false;
@@ -186,35 +188,34 @@ int eval_main(int argc, char** argv) {
     }
   };
 
-  std::vector<io::LogObject> latest;  // newest pose per object, since the last cycle
-  std::unordered_map<std::string, std::size_t> latest_slot;
-  std::vector<PoseSample> samples;
+  io::CycleInput input;  // the frames due in the cycle, merged
   std::vector<Triplet> added, removed;
   std::size_t next_frame = 0;
   std::chrono::nanoseconds busy{0}, worst{0};
   std::uint64_t changes = 0;
+  std::size_t input_issues = issues.size();
   StepStats totals;
   for (std::uint64_t k = 0; k < cycles; ++k) {
     const std::int64_t t = cycle_time(t0, k, period);
     if (opt.has_at) print_graph_until(t);
-    latest.clear();
-    latest_slot.clear();
+    input.clear();
     for (; next_frame < frames->size() && (*frames)[next_frame].t_ns <= t; ++next_frame) {
-      for (const io::LogObject& o : (*frames)[next_frame].objects) {
-        const auto [it, fresh] = latest_slot.emplace(o.id, latest.size());
-        if (fresh) {
-          latest.push_back(o);
-        } else {
-          latest[it->second] = o;
+      const io::LogFrame& f = (*frames)[next_frame];
+      // A removal of an id that is neither in the cell nor posed earlier in
+      // this cycle is the log's mistake (a typo, a second removal): said
+      // with its line; the engine ignores it.
+      for (const std::string& id : f.removed) {
+        const bool in_cell = state.find_object(id).has_value() && !input.removed_now(id);
+        if (!in_cell && !input.has_pose(id)) {
+          std::cerr << opt.poses.string() << ":" << f.line << ": removed '" << id
+                    << "' is not in the cell; removal ignored\n";
+          ++input_issues;
         }
       }
-    }
-    samples.clear();
-    for (const io::LogObject& o : latest) {
-      samples.push_back(PoseSample{o.id, o.type, o.p, o.q, o.closed});
+      input.add(f);
     }
     const auto start = std::chrono::steady_clock::now();
-    const StepResult r = step(*model, state, PoseFrame{t, samples});
+    const StepResult r = step(*model, state, input.frame(t));
     const auto spent = std::chrono::steady_clock::now() - start;
     busy += spent;
     worst = std::max(worst, std::chrono::duration_cast<std::chrono::nanoseconds>(spent));
@@ -237,7 +238,7 @@ int eval_main(int argc, char** argv) {
   const double mean_us = std::chrono::duration<double, std::micro>(busy).count() / static_cast<double>(cycles);
   std::cerr << "sg eval: " << cycles << " cycles of " << static_cast<double>(period_ns) / 1e6 << " ms, " << changes
             << " with changes, "
-            << issues.size() << " input issues; step() mean " << mean_us << " us, max "
+            << input_issues << " input issues; step() mean " << mean_us << " us, max "
             << std::chrono::duration<double, std::micro>(worst).count() << " us\n";
   if (totals.rejected_total() > 0 || totals.pool_full > 0 || totals.plugin_errors > 0) {
     std::cerr << "sg eval: the engine refused " << totals.rejected_total() << " samples; " << totals.pool_full

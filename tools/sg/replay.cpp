@@ -104,6 +104,16 @@ int replay_main(int argc, char** argv) {
   std::sort(issues.begin(), issues.end(), [](const auto& a, const auto& b) { return a.line < b.line; });
   for (const io::LogIssue& issue : issues)
     std::cerr << log.string() << ":" << issue.line << ": " << issue.message << '\n';
+  // The pose topic has no field for removals yet: say so rather than drop
+  // them unseen.
+  const auto with_removals =
+      std::count_if(frames->begin(), frames->end(), [](const io::LogFrame& f) { return !f.removed.empty(); });
+  if (with_removals > 0) {
+    const auto first = std::find_if(frames->begin(), frames->end(), [](const io::LogFrame& f) { return !f.removed.empty(); });
+    std::cerr << "sg replay: " << log.string() << ":" << first->line << ": " << with_removals
+              << " frame(s) list removals (\"removed\"), which the pose topic does not carry: those objects stay "
+                 "in the cell; sg eval takes them\n";
+  }
   if (frames->empty()) {
     std::cerr << "sg replay: " << log.string() << ": no valid frame to publish\n";
     return cli::kExitBadInput;
