@@ -13,7 +13,7 @@ option(SG_WERROR "Treat warnings as errors" OFF)
 option(SG_BUILD_TESTS "Build the tests" ON)
 include(cmake/sanitizers.cmake)   # SG_SANITIZE, SG_FUZZ
 
-# SPEC §6: executables in build/bin, plugins in build/lib/sg/plugins.
+# docs/SEMANTICS.md "Commands": executables in build/bin, plugins in build/lib/sg/plugins.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)

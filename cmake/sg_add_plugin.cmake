@@ -13,7 +13,7 @@
 #   SG_PLUGIN_OUTPUT_DIR       where the .so is written (default: CMake's own,
 #                              CMAKE_LIBRARY_OUTPUT_DIRECTORY or the current
 #                              binary directory). The sg tree sets it to
-#                              build/lib/sg/plugins (SPEC §6).
+#                              build/lib/sg/plugins (docs/SEMANTICS.md "Commands").
 #   SG_PLUGIN_COMMON_LIBRARIES linked into every plugin (the sg tree sets it to
 #                              its warning flags; out of tree it is empty).
 function(sg_add_plugin name)

@@ -1,4 +1,4 @@
-# The plugins shipped with sg (SPEC §2's vocabulary). Each builds <name>.so into
+# The plugins shipped with sg (the vocabulary of docs/SEMANTICS.md). Each builds <name>.so into
 # ${SG_PLUGIN_OUTPUT_DIR} through sg_add_plugin.
 
 # Helpers every plugin compiles in (header-only, not part of the ABI).

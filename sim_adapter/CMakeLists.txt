@@ -1,4 +1,4 @@
-# The scenario player (SPEC §6): a library, so that the unit tests drive the
+# The scenario player (docs/SEMANTICS.md "Commands"): a library, so that the unit tests drive the
 # very code sg-sim runs, and the executable around it. Two backends on one
 # plan: the kinematic player and MuJoCo (--backend mujoco, a required
 # dependency: Debian's libmujoco-dev, whose CMake target needs libqhull-dev).

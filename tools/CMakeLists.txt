@@ -1,5 +1,5 @@
-# Shared by the tools: the pose-log format (SPEC §5), graph printing (SPEC §6)
-# and small command-line helpers.
+# Shared by the tools: the pose-log format (docs/SEMANTICS.md "Pose log"),
+# graph printing (docs/SEMANTICS.md "Commands") and small command-line helpers.
 add_library(sg_io STATIC
   common/cell_input.cpp
   common/cli.cpp

@@ -61,7 +61,7 @@ void spin(std::atomic<bool>& stop, int cpu) {
   }
 }
 
-// "subject relation object" lines in the stable order of SPEC §6.
+// "subject relation object" lines in the stable order of docs/SEMANTICS.md "Output order".
 std::vector<std::string> graph_lines(const CellModel& model, const SceneState& state) {
   std::vector<Triplet> all;
   state.snapshot(all);

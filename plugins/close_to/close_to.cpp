@@ -1,4 +1,4 @@
-// close_to — decides the predicate close_to(a, b) (SPEC §2): the distance
+// close_to — decides the predicate close_to(a, b) (docs/SEMANTICS.md "Vocabulary"): the distance
 // between the two objects' surfaces (the host's, with FCL) is at most
 // distance_m. The distance is symmetric, so both directions come out alike. A
 // create threshold of 0 disables the relation (the thesis's tests do): it then

@@ -1,5 +1,5 @@
 // derived — decides the derived attributes held, blocked, stacked and
-// graspable of one object from the relations present in the graph (SPEC §2,
+// graspable of one object from the relations present in the graph (docs/SEMANTICS.md "Vocabulary",
 // the thesis's "redundant descriptive triplets"):
 //   held       x is the object of a holding triplet
 //   blocked    x is the object of an on_top_of triplet

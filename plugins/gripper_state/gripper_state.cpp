@@ -1,5 +1,6 @@
 // gripper_state — decides the attributes open and closed of a gripper from its
-// flag (SPEC §2): open when the flag is clear, closed when it is set. Neither
+// flag (docs/SEMANTICS.md "Vocabulary"): open when the flag is clear, closed
+// when it is set. Neither
 // holds for an object that is not a gripper. No parameters: the flag is exact,
 // so both modes give the same answer.
 #include <sg/plugin.h>

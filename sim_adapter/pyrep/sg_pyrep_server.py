@@ -18,7 +18,7 @@ set as its README says). The scene must hold objects named as --objects lists
 (by default the thesis's gripper_1, cube_1, cube_2, cone_1) and, for the
 gripper state, a PyRep gripper model (a Franka Panda gripper by default). The
 positions sent are the objects' frames: for CoppeliaSim's primitive shapes
-that is the bounding-box centre sg expects (SPEC §1); for the gripper use a
+that is the bounding-box centre sg expects (docs/SEMANTICS.md "Model"); for the gripper use a
 dummy at the tool centre point between the fingers (Panda_tip in PyRep's
 Panda model: pass --objects Panda_tip=gripper_1,...).
 

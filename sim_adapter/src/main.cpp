@@ -1,4 +1,5 @@
-// sg-sim: plays a scripted scenario and writes a pose log (SPEC §5, §6), or
+// sg-sim: plays a scripted scenario and writes a pose log (docs/SEMANTICS.md
+// "Pose log", "Commands"), or
 // publishes it over DDS at real pace (--publish, rt/sg/poses).
 // Exit status: 0 success; 1 the output could not be written (or DDS failed);
 // 2 a bad command line, scenario, cell or DDS config (the message names the

@@ -1,4 +1,4 @@
-# SPEC §7 and own scenes, end to end: sg-sim -> pose log -> sg eval; and the
+# docs/SEMANTICS.md "Acceptance" and own scenes, end to end: sg-sim -> pose log -> sg eval; and the
 # service over DDS: sg-sim --publish -> sgd -> sg echo, in separate processes.
 add_executable(sg_acceptance_tests
   test_thesis.cpp

@@ -16,7 +16,7 @@ namespace sg::test {
 
 using Graph = std::set<std::string>;
 
-// "x attr" and "x pred y" shorthand, as SPEC §7 writes the states.
+// "x attr" and "x pred y" shorthand, as docs/SEMANTICS.md "Acceptance" writes the states.
 inline Graph state(std::initializer_list<const char*> facts) {
   Graph g;
   for (const char* f : facts) g.insert(f);

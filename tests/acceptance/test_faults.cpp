@@ -244,7 +244,7 @@ TEST(Faults, AKilledPoseSourceIsReportedStaleAndARestartedOneHeals) {
   EXPECT_TRUE(sgd.running()) << sgd.err();
 }
 
-// sgd dies mid-scenario, with the gripper holding cube_1 (SPEC §7 test 1,
+// sgd dies mid-scenario, with the gripper holding cube_1 (docs/SEMANTICS.md "Acceptance" test 1,
 // state 2), and is restarted at once while the source goes on: the restarted
 // sgd builds the graph from the poses and follows the rest of the scenario
 // (states 4 to 7); a subscriber that stayed through the restart heals (its
@@ -453,7 +453,7 @@ TEST(Overload, MoreObjectsThanCapacityAreRefusedAndTheRestStayCorrect) {
 
 bool has(const Graph& g, const std::string& f) { return g.count(f) > 0; }
 
-// The derived attributes (SPEC §2) that are present must follow from the
+// The derived attributes (docs/SEMANTICS.md "Vocabulary") that are present must follow from the
 // relations that are present.
 void expect_derived_consistent(const Graph& g, const std::vector<std::string>& objects) {
   for (const std::string& x : objects) {

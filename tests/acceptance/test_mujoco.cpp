@@ -1,5 +1,5 @@
 // Acceptance on the MuJoCo backend (sg-sim --backend mujoco): the thesis's
-// two tests pass SPEC §7's states in order under physics, with the very
+// two tests pass the states of docs/SEMANTICS.md "Acceptance" in order under physics, with the very
 // thresholds of config/thesis_cell.toml; and scenes where physics matters —
 // a cube dropped onto a stack, a tower pushed over. End to end: sg-sim,
 // sg eval.

@@ -1,4 +1,4 @@
-// Acceptance (SPEC §7): the thesis's two tests, end to end as a user runs
+// Acceptance (docs/SEMANTICS.md "Acceptance"): the thesis's two tests, end to end as a user runs
 // them — sg-sim plays the scenario into a pose log, sg eval evaluates it, and
 // the graph passes, in order, through each operation's state exactly.
 

@@ -1,4 +1,4 @@
-// SPEC §7: the states the thesis's two tests pass through, as sets of
+// docs/SEMANTICS.md "Acceptance": the states the thesis's two tests pass through, as sets of
 // "x attr" / "x pred y" facts.
 #pragma once
 

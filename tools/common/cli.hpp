@@ -12,7 +12,7 @@
 
 namespace sg::cli {
 
-// Exit codes of every sg command (SPEC §6).
+// Exit codes of every sg command (docs/SEMANTICS.md "Commands").
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;   // the run itself failed
 inline constexpr int kExitBadInput = 2;  // bad arguments, config or unreadable file

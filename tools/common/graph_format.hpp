@@ -1,4 +1,4 @@
-// Printing triplets and graphs in the formats of SPEC §6, shared by every tool
+// Printing triplets and graphs in the formats of docs/SEMANTICS.md "Commands", shared by every tool
 // that shows a graph (sg eval, sg echo). Not real-time code.
 #pragma once
 

@@ -31,7 +31,7 @@ const char* name(Topic t) {
   return "";
 }
 
-// ARCHITECTURE.md's table: poses reliable keep-last 1 (per cell: the cell is
+// docs/ARCHITECTURE.md's table: poses reliable keep-last 1 (per cell: the cell is
 // the key); the graph and status reliable, transient-local, keep-last 1 so a
 // late joiner gets them at once; events reliable, keep-last N.
 dds_qos_t* qos_of(Topic t) {

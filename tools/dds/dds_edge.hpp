@@ -1,5 +1,5 @@
 // The DDS edge of sg: Cyclone DDS participants, the four topics of
-// ARCHITECTURE.md with their QoS, waiting, and the conversions between sg's
+// docs/ARCHITECTURE.md with their QoS, waiting, and the conversions between sg's
 // types and the sg_msgs samples. Used by sgd's I/O thread and the tools;
 // never by a cycle thread (Cyclone may allocate and block).
 #pragma once

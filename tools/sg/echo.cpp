@@ -1,6 +1,6 @@
 // sg echo: prints the live scene graph of a cell — first the current graph
 // (from the transient-local snapshot, as an `--at` record with its cycle),
-// then one change record per event, in the formats of `sg eval` (SPEC §6).
+// then one change record per event, in the formats of `sg eval` (docs/SEMANTICS.md "Commands").
 // Events are numbered without gaps; on a gap it heals from the snapshot and
 // prints the whole graph again.
 

@@ -1,5 +1,5 @@
 // sg: the command-line front of the scene graph. Subcommands share the
-// engine and the output formats; see SPEC §6 and `sg --help`.
+// engine and the output formats; see docs/SEMANTICS.md "Commands" and `sg --help`.
 
 #include <cstring>
 #include <iostream>

@@ -1,5 +1,5 @@
 // sg record: writes the live pose stream of a cell (rt/sg/poses) as a pose
-// log (SPEC §5), one line per sample, flushed as it comes, so that the log is
+// log (docs/SEMANTICS.md "Pose log"), one line per sample, flushed as it comes, so that the log is
 // whole up to the last frame however the recorder ends.
 
 #include <cerrno>
@@ -27,7 +27,7 @@ namespace {
 constexpr const char* kUsage = R"(usage: sg record --out LOG.jsonl [--cell NAME] [--timeout S] [--dds-config FILE.xml]
 
 Subscribes to the pose stream rt/sg/poses and writes every frame of one cell
-as a pose log (JSON Lines, SPEC §5; t = the sample's stamp, written exactly
+as a pose log (JSON Lines, docs/SEMANTICS.md "Pose log"; t = the sample's stamp, written exactly
 to the nanosecond, epoch times too), one line per frame, flushed at once. Ends on SIGINT or SIGTERM, or with --timeout; prints
 a summary on stderr. Play the log back with 'sg replay', evaluate it with
 'sg eval'.

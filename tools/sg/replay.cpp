@@ -1,4 +1,4 @@
-// sg replay: publishes a pose log (SPEC §5) on rt/sg/poses at the log's own
+// sg replay: publishes a pose log (docs/SEMANTICS.md "Pose log") on rt/sg/poses at the log's own
 // pace, as a live source would, for sgd, sg record or any subscriber.
 
 #include <algorithm>
@@ -19,7 +19,7 @@ namespace {
 
 constexpr const char* kUsage = R"(usage: sg replay LOG.jsonl [--speed X] [--cell NAME] [--dds-config FILE.xml]
 
-Publishes a pose log (JSON Lines, SPEC §5) on rt/sg/poses at its own pace:
+Publishes a pose log (JSON Lines, docs/SEMANTICS.md "Pose log") on rt/sg/poses at its own pace:
 the frame at time t goes out (t - t0) / X seconds after the first, on a
 steady clock with absolute deadlines, one sample per frame with an
 increasing sequence number and stamp = t, exactly (integer nanoseconds from

@@ -35,7 +35,8 @@ struct ObjectSlot {
   bool live = false;                         // in the cell now (false: free, or left)
 };
 
-// How step() decides what to evaluate. kIncremental is the product (SPEC §4).
+// How step() decides what to evaluate. kIncremental is the product
+// (docs/SEMANTICS.md "Update cycle").
 // kNaive is the thesis's algorithm taken literally, for benchmarks: every
 // object counts as changed every cycle, and every admissible pair is
 // evaluated, with no broadphase.

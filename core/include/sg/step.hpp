@@ -1,4 +1,4 @@
-// The update cycle (thesis algorithms 2.1-2.6, SPEC §4). One free function
+// The update cycle (thesis algorithms 2.1-2.6, docs/SEMANTICS.md "Update cycle"). One free function
 // used by every tool: sg eval, sgd and sg-perf differ only in their clock and
 // their I/O.
 #pragma once

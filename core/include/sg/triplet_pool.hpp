@@ -1,4 +1,4 @@
-// A fixed-capacity pool of triplets (ARCHITECTURE.md "The triplet pool"):
+// A fixed-capacity pool of triplets (docs/ARCHITECTURE.md "The triplet pool"):
 // slots from a free list, an open-addressing hash index for O(1) presence,
 // and per-object intrusive lists so an object's triplets come without a scan.
 // Sized once at construction; full means "no", never growth.

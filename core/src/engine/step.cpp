@@ -1,4 +1,4 @@
-// The update cycle (thesis algorithms 2.1-2.6, SPEC §4). REAL-TIME: every
+// The update cycle (thesis algorithms 2.1-2.6, docs/SEMANTICS.md "Update cycle"). REAL-TIME: every
 // function in this file runs on the cycle thread, except none. No allocation
 // (all buffers are sized by SceneState's constructor), no lock, no system
 // call, no exception.

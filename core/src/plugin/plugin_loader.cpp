@@ -1,4 +1,4 @@
-// The strict plugin loader (ARCHITECTURE.md "Plugin ABI"): one distinct error
+// The strict plugin loader (docs/ARCHITECTURE.md "Plugin ABI"): one distinct error
 // for each way a plugin can fail to load. Start-up only.
 
 #include <dlfcn.h>

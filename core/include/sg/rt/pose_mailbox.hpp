@@ -1,5 +1,5 @@
 // PoseMailbox: the lock-free hand-over of poses from the I/O thread to the
-// cycle thread (ARCHITECTURE.md "Real time"). Single producer, single
+// cycle thread (docs/ARCHITECTURE.md "Real time"). Single producer, single
 // consumer, wait-free on both sides, three buffers carved once.
 //
 // The producer merges every frame it receives into its own buffer, newest pose

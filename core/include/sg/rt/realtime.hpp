@@ -1,4 +1,4 @@
-// Real-time set-up of a cycle thread (ARCHITECTURE.md "Real time"): memory
+// Real-time set-up of a cycle thread (docs/ARCHITECTURE.md "Real time"): memory
 // locked, SCHED_FIFO at a priority, pinned to a CPU. Each step reports success
 // or the exact reason; the policy says what a failure means: `off` does
 // nothing, `try` warns and goes on, `require` refuses to start.

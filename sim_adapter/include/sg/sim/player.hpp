@@ -1,4 +1,4 @@
-// The scenario player behind sg-sim (SPEC §6): a kinematic simulation of
+// The scenario player behind sg-sim (docs/SEMANTICS.md "Commands"): a kinematic simulation of
 // grippers moving, closing and opening, and of the objects they carry.
 //   - A gripper follows its steps: a move interpolates the tool point
 //     linearly and the orientation by slerp over the step's duration.

@@ -1,5 +1,5 @@
 // Euler angles as a TCP source sends them (one angle about each of x, y and
-// z), turned into the unit quaternion [x, y, z, w] of SPEC §1. Only
+// z), turned into the unit quaternion [x, y, z, w] of docs/SEMANTICS.md "Model". Only
 // Tait-Bryan conventions (three distinct axes): a proper-Euler convention
 // (z-x-z, ...) repeats an axis and cannot be written as "an angle about x,
 // about y, about z". docs/BRIDGE.md lists every name with its formula.
