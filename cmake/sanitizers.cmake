@@ -17,6 +17,10 @@ if(SG_SANITIZE)
   list(JOIN SG_SANITIZE "," sg_sanitizers)
   add_compile_options(-fsanitize=${sg_sanitizers} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${sg_sanitizers})
+  # Tests whose worth is in their count (the random property tests) run a
+  # sample of it under a sanitizer, which finds memory errors in the first
+  # hundred cases as well as in the thousandth, at ten times the cost.
+  add_compile_definitions(SG_SANITIZED=1)
   set(SG_ALLOC_PROBE OFF)
 endif()
 

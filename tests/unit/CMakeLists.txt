@@ -7,6 +7,8 @@ add_executable(sg_unit_tests
   test_support_scenes.cpp
   test_engine.cpp
   test_objects_leave.cpp
+  test_dwell.cpp
+  test_pose_filter.cpp
   test_pose_log.cpp
   test_time_text.cpp
   test_cli.cpp

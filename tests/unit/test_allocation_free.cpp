@@ -41,6 +41,7 @@ struct Measured {
   std::uint64_t allocations = 0;
   std::uint64_t minor_faults = 0;
   std::uint64_t changes = 0;
+  bool pending_seen = false;
   std::set<std::string> relations_seen;
 };
 
@@ -53,6 +54,8 @@ TEST_P(SteadyState, TenThousandCyclesAllocateNothing) {
   // close_to enabled (2 cm), so that every built-in plugin decides something.
   std::string text = read_text(source_config_dir() / "thesis_cell.toml");
   text.replace(text.find("distance_m = 0.0 "), 17, "distance_m = 0.02");
+  // Dwells on, so that the pending runs (made, ended, settled) are measured too.
+  if (text.find("[dwell]") == std::string::npos) text += "\n[dwell]\ndefault_ms = 30\nopen = 0\nclosed = 0\n";
   Cell cell(text, true);
   std::vector<io::LogFrame> frames = frames_of("thesis_test1_stacking.toml", 1);
   for (auto& f : frames_of("thesis_test2_unstack_tilt.toml", 2)) frames.push_back(std::move(f));
@@ -79,6 +82,7 @@ TEST_P(SteadyState, TenThousandCyclesAllocateNothing) {
         const StepResult r = cycle(s);
         ++run.cycles;
         run.changes += r.changed;
+        run.pending_seen = run.pending_seen || r.stats.pending > 0;
       }
     }
     probe::disarm();
@@ -95,6 +99,7 @@ TEST_P(SteadyState, TenThousandCyclesAllocateNothing) {
     EXPECT_EQ(run.minor_faults, 0u) << "minor page faults with memory locked";
   }
   EXPECT_GT(run.changes, 20u) << "the scenes must change the graph, or the test proves little";
+  EXPECT_TRUE(run.pending_seen) << "triplets waited out their dwell";
   // Every built-in plugin took part.
   std::set<std::string> relations;
   for (const auto& fact : cell.graph()) relations.insert(fact.substr(fact.find(' ') + 1, fact.find(' ', fact.find(' ') + 1) - fact.find(' ') - 1));

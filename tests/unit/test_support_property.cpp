@@ -25,7 +25,11 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180;
 constexpr int kTypes = 40;
+#ifdef SG_SANITIZED
+constexpr int kPairs = 300;  // a sample under the sanitizers (cmake/sanitizers.cmake)
+#else
 constexpr int kPairs = 3000;
+#endif
 
 // The thresholds the cell below declares (create, destroy).
 constexpr double kGap[2] = {0.005, 0.010};

@@ -163,6 +163,7 @@ int eval_main(int argc, char** argv) {
 
   SceneState state(*model);
   const std::int64_t period_ns = opt.period_ns ? *opt.period_ns : io::round_to_ns(model->config().period_s);
+  state.set_period_ns(period_ns);  // dwells count cycles of the period evaluated at
   const std::int64_t t0 = frames->front().t_ns;
   // Cycle k runs at t0 + k·P, in integers: no rounding, so a frame is due
   // exactly when t <= that time. The last cycle is the first at or after

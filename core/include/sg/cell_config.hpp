@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -24,11 +25,21 @@ struct SourcePos {
   [[nodiscard]] std::string str() const;
 };
 
+// The measurement noise a pose source is expected to have (docs/SEMANTICS.md
+// "Noise"): one standard deviation per axis. 0: not declared.
+struct NoiseConfig {
+  double position_m = 0;
+  double rotation_rad = 0;
+  SourcePos pos;  // where it was declared (line 0: not declared)
+  [[nodiscard]] bool declared() const noexcept { return position_m > 0 || rotation_rad > 0; }
+};
+
 struct TypeConfig {
   std::string name;
   sg_shape shape = SG_SHAPE_BOX;
   std::array<double, 3> dims{};  // as sg_object_view.dims
   bool is_gripper = false;
+  std::optional<NoiseConfig> noise;  // this type's own; else the cell's [noise]
   SourcePos pos;
 };
 
@@ -73,6 +84,33 @@ struct ExclusiveGroup {
   std::string field;
 };
 
+// [filter]: the per-object pose filter before change detection
+// (docs/SEMANTICS.md "Pose filter"): a One Euro low-pass filter whose cutoff
+// rises with speed, behind an outlier gate.
+struct FilterConfig {
+  bool enabled = true;             // takes effect only for types with declared noise
+  double min_cutoff_hz = 1.0;      // the cutoff at rest
+  double beta = 0.03;              // cutoff rise, Hz per (noise sigma per second) of speed
+  double speed_cutoff_hz = 0.5;    // the low-pass of the speed estimate
+  double outlier_gate_m = 0.03;    // a jump from the last accepted pose beyond this (or
+  double outlier_gate_rad = 0.3490658503988659;  // this angle, 20 deg) is held back one sample
+  SourcePos pos;
+};
+
+// [dwell]: time hysteresis (docs/SEMANTICS.md "Dwell"). A relation's test
+// must pass (create) or fail (destroy) for its dwell before the triplet
+// changes; 0 changes it in the cycle the test decides.
+struct DwellEntry {
+  std::string relation;
+  double seconds = 0;
+  SourcePos pos;
+};
+struct DwellConfig {
+  double default_s = 0;             // every relation not named
+  std::vector<DwellEntry> relations;
+  SourcePos pos;
+};
+
 // [realtime]: what sgd (and sg-perf) ask for their cycle thread.
 struct RealtimeConfig {
   std::string policy = "off";  // off | try | require
@@ -91,6 +129,9 @@ struct CellConfig {
   std::uint32_t max_objects = 256;
   std::uint32_t max_triplets = 4096;
   RealtimeConfig realtime;
+  NoiseConfig noise;
+  FilterConfig filter;
+  DwellConfig dwell;
   std::vector<TypeConfig> types;
   std::vector<std::filesystem::path> plugin_dirs;  // absolute, from [plugins].search_path
   std::vector<PluginConfig> plugins;

@@ -29,6 +29,11 @@ struct ObjectType {
   sg_shape shape = SG_SHAPE_BOX;
   std::array<double, 3> dims{};
   bool is_gripper = false;
+  // The declared measurement noise of its poses (its own, or the cell's
+  // [noise]), sigma per axis; 0: not declared, and its poses are not
+  // filtered on that count.
+  double noise_position_m = 0;
+  double noise_rotation_rad = 0;
 };
 
 struct Relation {
@@ -37,6 +42,7 @@ struct Relation {
   std::uint32_t plugin = 0;          // index into CellModel::plugins()
   std::uint32_t plugin_relation = 0; // index into that plugin's relations[]
   double reach = 0;                  // predicates: broadphase reach (m)
+  double dwell_s = 0;                // time hysteresis ([dwell]); derived: always 0
 };
 
 // A loaded plugin: the library, its descriptor and its instance. Move-only;
@@ -146,6 +152,12 @@ class CellModel {
   // Bit r set: relation r is exclusive with `a` (never on one object together).
   [[nodiscard]] std::uint64_t exclusive_with(RelationId a) const noexcept {
     return exclusive_[a.value()];
+  }
+  // Whether a type's poses go through the pose filter (docs/SEMANTICS.md
+  // "Pose filter"): [filter] enabled and noise declared for it.
+  [[nodiscard]] bool filtered(TypeId t) const noexcept {
+    const ObjectType& type = types_[t.value()];
+    return config_.filter.enabled && (type.noise_position_m > 0 || type.noise_rotation_rad > 0);
   }
   // Largest reach of any admissible predicate: the broadphase margin.
   [[nodiscard]] double max_reach() const noexcept { return max_reach_; }

@@ -21,7 +21,24 @@
 namespace sg {
 
 struct Triplet;
+struct Pending;
 class GeometryWorld;  // FCL behind this name, in core/src/geometry
+class PendingSet;     // core/src/engine/pending_set.hpp
+
+// The pose filter's memory of one object (docs/SEMANTICS.md "Pose filter").
+struct FilterState {
+  bool primed = false;                        // a first sample has come
+  bool holding_back = false;                  // the last sample jumped past the gate
+  std::uint64_t last_cycle = 0;               // the cycle of the last accepted sample
+  std::array<double, 3> position{};           // filtered
+  std::array<double, 4> orientation{0, 0, 0, 1};
+  std::array<double, 3> velocity{};           // low-passed, m/s
+  std::array<double, 3> spin{};               // low-passed angular velocity, rad/s
+  std::array<double, 3> last_position{};      // the last accepted raw sample
+  std::array<double, 4> last_orientation{0, 0, 0, 1};
+  std::array<double, 3> held_position{};      // the sample held back
+  std::array<double, 4> held_orientation{0, 0, 0, 1};
+};
 
 struct ObjectSlot {
   std::array<char, kMaxIdLength + 1> id{};
@@ -31,6 +48,7 @@ struct ObjectSlot {
   std::uint64_t seen_cycle = 0;              // last cycle a sample came (duplicates)
   std::uint64_t changed_cycle = 0;           // last cycle it counted as changed
   std::uint64_t dirty_cycle = 0;             // last cycle its derived attributes were due
+  FilterState filter;
   std::uint64_t appearance = 0;              // when it came (1, 2, ...): the stable print order
   bool live = false;                         // in the cell now (false: free, or left)
 };
@@ -75,6 +93,17 @@ class SceneState {
   // every evaluate, for tools that call a plugin themselves (sg plugin-check).
   [[nodiscard]] const sg_host& host() const noexcept { return host_; }
 
+  // The period the cell is stepped at (by default the config's
+  // [cell].period_ms): dwells count whole cycles of it, ceil(dwell / period).
+  // Start-up: call before the first step().
+  void set_period_ns(std::int64_t period_ns) noexcept;
+  [[nodiscard]] std::int64_t period_ns() const noexcept { return period_ns_; }
+  // The cycles a relation's test must hold (or fail) before its triplet
+  // changes: 0 changes it in the cycle the test decides.
+  [[nodiscard]] std::uint32_t dwell_cycles(RelationId r) const noexcept { return dwell_cycles_[r.value()]; }
+  // Triplets waiting out their dwell now.
+  [[nodiscard]] std::uint32_t pending_count() const noexcept;
+
   void set_mode(EvaluationMode mode) noexcept { mode_ = mode; }
   [[nodiscard]] EvaluationMode mode() const noexcept { return mode_; }
 
@@ -117,6 +146,9 @@ class SceneState {
   std::vector<std::uint32_t> id_index_;  // open addressing over the live objects' ids
   TripletPool pool_;
   std::unique_ptr<GeometryWorld> geometry_;
+  std::unique_ptr<PendingSet> pending_;  // triplets waiting out their dwell
+  std::int64_t period_ns_ = 0;
+  std::array<std::uint32_t, kMaxRelations> dwell_cycles_{};
   sg_host host_{};
 
   // Scratch for one cycle, sized at construction.
@@ -125,6 +157,7 @@ class SceneState {
   std::vector<Triplet> added_;
   std::vector<Triplet> removed_;
   std::vector<ObjectIndex> near_;  // broadphase candidates of one object
+  std::vector<Pending> due_;       // pending triplets whose dwell ends this cycle
 };
 
 }  // namespace sg

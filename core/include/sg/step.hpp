@@ -34,6 +34,9 @@ struct StepStats {
   std::uint32_t change_overflow = 0;    // changes that did not fit the change list
   std::uint32_t objects_removed = 0;    // objects that left with the frame
   std::uint32_t removals_unknown = 0;   // removed ids that were not in the cell
+  std::uint32_t pending = 0;            // triplets waiting out their dwell, after the cycle
+  std::uint32_t pending_full = 0;       // changes made at once: no room to wait (capacity.triplets)
+  std::uint32_t outliers_held = 0;      // samples the pose filter's gate held back
   std::array<std::uint32_t, static_cast<std::size_t>(SampleError::kCount)> rejected{};
   [[nodiscard]] std::uint32_t rejected_total() const noexcept;
 };
@@ -52,6 +55,10 @@ struct StepResult {
 // under destroy thresholds, creates under create thresholds for changed
 // objects and pairs with a changed member close enough in the broadphase,
 // and re-derives derived attributes wherever the relations under them moved.
+// A relation with a dwell changes a triplet only once its test has passed
+// (create) or failed (destroy) at every cycle over the dwell; until then the
+// triplet is pending and its test is evaluated every cycle, moved or not
+// (docs/SEMANTICS.md "Dwell").
 StepResult step(const CellModel& model, SceneState& state, const PoseFrame& frame) noexcept;
 
 }  // namespace sg

@@ -237,6 +237,54 @@ void read_realtime(const Reader& r, const toml::table& t, CellConfig& c) {
   }
 }
 
+// { position_m = 0.003, rotation_deg = 1.5 }, or a [noise] table.
+NoiseConfig read_noise(const Reader& r, const toml::node& node, const std::string& where) {
+  const toml::table& t = r.table(node, where);
+  r.check_keys(t, where + ".", {"position_m", "rotation_deg"});
+  NoiseConfig noise;
+  noise.pos = r.pos(node);
+  if (const auto* n = t.get("position_m")) noise.position_m = r.number_in(*n, where + ".position_m", 0, 1, "m");
+  if (const auto* n = t.get("rotation_deg")) {
+    noise.rotation_rad = r.number_in(*n, where + ".rotation_deg", 0, 90, "degrees") * std::numbers::pi / 180.0;
+  }
+  return noise;
+}
+
+void read_filter(const Reader& r, const toml::table& t, CellConfig& c) {
+  r.check_keys(t, "filter.", {"enabled", "min_cutoff_hz", "beta", "speed_cutoff_hz", "outlier_gate_m",
+                              "outlier_gate_deg"});
+  FilterConfig& f = c.filter;
+  f.pos = r.pos(t);
+  if (const auto* n = t.get("enabled")) {
+    const auto* b = n->as_boolean();
+    if (b == nullptr) r.fail(*n, "filter.enabled", std::string("expected true or false, got ") + Reader::type_name(*n));
+    f.enabled = b->get();
+  }
+  if (const auto* n = t.get("min_cutoff_hz")) f.min_cutoff_hz = r.positive(*n, "filter.min_cutoff_hz", "Hz");
+  if (const auto* n = t.get("beta")) f.beta = r.number_in(*n, "filter.beta", 0, 1000, "Hz per (sigma/s)");
+  if (const auto* n = t.get("speed_cutoff_hz")) f.speed_cutoff_hz = r.positive(*n, "filter.speed_cutoff_hz", "Hz");
+  if (const auto* n = t.get("outlier_gate_m")) f.outlier_gate_m = r.number_in(*n, "filter.outlier_gate_m", 0, 100, "m");
+  if (const auto* n = t.get("outlier_gate_deg")) {
+    f.outlier_gate_rad = r.number_in(*n, "filter.outlier_gate_deg", 0, 180, "degrees") * std::numbers::pi / 180.0;
+  }
+}
+
+void read_dwell(const Reader& r, const toml::table& t, CellConfig& c) {
+  DwellConfig& d = c.dwell;
+  d.pos = r.pos(t);
+  // A day is far beyond any cell's notion of "held for a moment": a typo.
+  constexpr double kMaxDwell_ms = 86'400'000.0;
+  for (const auto& [key, value] : t) {
+    const std::string k(key.str());
+    const double ms = r.number_in(value, "dwell." + k, 0, kMaxDwell_ms, "ms");
+    if (k == "default_ms") {
+      d.default_s = ms / 1000.0;
+    } else {
+      d.relations.push_back({k, ms / 1000.0, r.pos(value)});
+    }
+  }
+}
+
 TypeConfig read_type(const Reader& r, const std::string& name, const toml::node& node) {
   const std::string where = "types." + name;
   const toml::table& t = r.table(node, where);
@@ -244,6 +292,7 @@ TypeConfig read_type(const Reader& r, const std::string& name, const toml::node&
   TypeConfig type;
   type.name = name;
   type.pos = r.pos(node);
+  if (const auto* n = t.get("noise")) type.noise = read_noise(r, *n, where + ".noise");
   const toml::node* shape_node = t.get("shape");
   if (shape_node == nullptr) r.fail(node, where + ".shape", "missing: one of box, cube, cylinder, cone, sphere, gripper");
   const std::string shape = r.string(*shape_node, where + ".shape");
@@ -253,7 +302,7 @@ TypeConfig read_type(const Reader& r, const std::string& name, const toml::node&
     return *n;
   };
   if (shape == "box") {
-    r.check_keys(t, where + ".", {"shape", "size_m"});
+    r.check_keys(t, where + ".", {"shape", "size_m", "noise"});
     const toml::node& n = need("size_m");
     const toml::array& a = r.array(n, where + ".size_m");
     if (a.size() != 3) {
@@ -263,20 +312,20 @@ TypeConfig read_type(const Reader& r, const std::string& name, const toml::node&
     type.shape = SG_SHAPE_BOX;
     for (std::size_t i = 0; i < 3; ++i) type.dims[i] = r.length(a[i], where + ".size_m[" + std::to_string(i) + "]");
   } else if (shape == "cube") {
-    r.check_keys(t, where + ".", {"shape", "edge_m"});
+    r.check_keys(t, where + ".", {"shape", "edge_m", "noise"});
     const double e = r.length(need("edge_m"), where + ".edge_m");
     type.shape = SG_SHAPE_BOX;
     type.dims = {e, e, e};
   } else if (shape == "cylinder" || shape == "cone") {
-    r.check_keys(t, where + ".", {"shape", "radius_m", "height_m"});
+    r.check_keys(t, where + ".", {"shape", "radius_m", "height_m", "noise"});
     type.shape = shape == "cone" ? SG_SHAPE_CONE : SG_SHAPE_CYLINDER;
     type.dims = {r.length(need("radius_m"), where + ".radius_m"), r.length(need("height_m"), where + ".height_m"), 0};
   } else if (shape == "sphere") {
-    r.check_keys(t, where + ".", {"shape", "radius_m"});
+    r.check_keys(t, where + ".", {"shape", "radius_m", "noise"});
     type.shape = SG_SHAPE_SPHERE;
     type.dims = {r.length(need("radius_m"), where + ".radius_m"), 0, 0};
   } else if (shape == "gripper") {
-    r.check_keys(t, where + ".", {"shape"});
+    r.check_keys(t, where + ".", {"shape", "noise"});
     type.shape = SG_SHAPE_POINT;
     type.is_gripper = true;
   } else {
@@ -387,13 +436,17 @@ void read_tables(const Reader& r, const toml::table& t, CellConfig& c) {
 CellConfig read_config(const Reader& r, const toml::table& root) {
   CellConfig c;
   c.source = r.source();
-  r.check_keys(root, "", {"cell", "change_detection", "capacity", "realtime", "types", "plugins", "plugin", "tables"});
+  r.check_keys(root, "", {"cell", "change_detection", "capacity", "realtime", "noise", "filter", "dwell", "types",
+                         "plugins", "plugin", "tables"});
   if (const auto* n = root.get("cell")) read_cell(r, r.table(*n, "cell"), c);
   if (const auto* n = root.get("change_detection")) {
     read_change_detection(r, r.table(*n, "change_detection"), c);
   }
   if (const auto* n = root.get("capacity")) read_capacity(r, r.table(*n, "capacity"), c);
   if (const auto* n = root.get("realtime")) read_realtime(r, r.table(*n, "realtime"), c);
+  if (const auto* n = root.get("noise")) c.noise = read_noise(r, *n, "noise");
+  if (const auto* n = root.get("filter")) read_filter(r, r.table(*n, "filter"), c);
+  if (const auto* n = root.get("dwell")) read_dwell(r, r.table(*n, "dwell"), c);
 
   const toml::node* types = root.get("types");
   if (types == nullptr) throw ConfigError{r.source().string() + ": types: missing: at least one [types.NAME] table"};

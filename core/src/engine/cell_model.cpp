@@ -118,7 +118,8 @@ Expected<CellModel> CellModel::build(const CellConfig& config,
   const SourcePos file_pos{config.source.string(), 0};
   try {
     for (const TypeConfig& t : config.types) {
-      m.types_.push_back(ObjectType{t.name, t.shape, t.dims, t.is_gripper});
+      const NoiseConfig& noise = t.noise ? *t.noise : config.noise;
+      m.types_.push_back(ObjectType{t.name, t.shape, t.dims, t.is_gripper, noise.position_m, noise.rotation_rad});
     }
     std::vector<std::filesystem::path> dirs = config.plugin_dirs;
     dirs.insert(dirs.end(), default_plugin_dirs.begin(), default_plugin_dirs.end());
@@ -218,6 +219,20 @@ Expected<CellModel> CellModel::build(const CellConfig& config,
       }
       return *r;
     };
+    // Dwell (docs/SEMANTICS.md "Dwell"): the default for every relation the
+    // plugins decide, a named one's own; derived attributes follow the
+    // relations they rest on and have none.
+    for (Relation& r : m.relations_) r.dwell_s = r.kind == SG_KIND_DERIVED ? 0.0 : config.dwell.default_s;
+    for (const DwellEntry& e : config.dwell.relations) {
+      const RelationId r = relation_of(e.relation, e.pos, "dwell." + e.relation);
+      Relation& rel = m.relations_[r.value()];
+      if (rel.kind == SG_KIND_DERIVED && e.seconds > 0) {
+        fail(e.pos, "dwell." + e.relation + ": '" + e.relation +
+                        "' is a derived attribute: it follows the relations it rests on, which have the dwell; "
+                        "give it 0 or leave it out");
+      }
+      rel.dwell_s = e.seconds;
+    }
     // A row written twice is a slip (a copy, or the same row inline and in a
     // CSV file): named with where it was first written.
     std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, SourcePos> seen;

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
 
+#include "engine/pending_set.hpp"
 #include "geometry/geometry_world.hpp"
 #include "sg/step.hpp"
 
@@ -17,7 +19,10 @@ SceneState::SceneState(const CellModel& model)
       id_index_(std::bit_ceil(std::max<std::size_t>(16, std::size_t{model.config().max_objects} * 2)),
                 ObjectIndex::kInvalid),
       pool_(model.config().max_triplets, model.config().max_objects),
-      geometry_(std::make_unique<GeometryWorld>(model, model.config().max_objects, model.max_reach())) {
+      geometry_(std::make_unique<GeometryWorld>(model, model.config().max_objects, model.max_reach())),
+      // A pending triplet is one the pool holds (waiting to go) or one it
+      // would hold without the dwell (waiting to come): at most twice it.
+      pending_(std::make_unique<PendingSet>(2 * model.config().max_triplets)) {
   const std::uint32_t n = model.config().max_objects;
   free_slots_.reserve(n);
   released_slots_.reserve(n);
@@ -28,8 +33,23 @@ SceneState::SceneState(const CellModel& model)
   // at the end, what is removed was present at the start.
   added_.reserve(model.config().max_triplets);
   removed_.reserve(model.config().max_triplets);
+  due_.reserve(pending_->capacity());
+  set_period_ns(static_cast<std::int64_t>(std::llround(model.config().period_s * 1e9)));
   install_host_services(*this, host_);
 }
+
+void SceneState::set_period_ns(std::int64_t period_ns) noexcept {
+  period_ns_ = std::max<std::int64_t>(1, period_ns);
+  const auto relations = model_->relations();
+  for (std::size_t r = 0; r < relations.size(); ++r) {
+    // Whole cycles, rounded up: a 50 ms dwell at 10 ms is 5 cycles after the
+    // first that passes (the test has held for 50 ms), at 15 ms it is 4.
+    const double cycles = std::ceil(relations[r].dwell_s * 1e9 / static_cast<double>(period_ns_) - 1e-9);
+    dwell_cycles_[r] = cycles <= 0 ? 0 : static_cast<std::uint32_t>(std::min(cycles, 4e9));
+  }
+}
+
+std::uint32_t SceneState::pending_count() const noexcept { return pending_->size(); }
 
 SceneState::~SceneState() = default;
 
@@ -76,6 +96,7 @@ ObjectIndex SceneState::insert_object(std::string_view id, TypeId type) noexcept
   for (int k = 0; k < 3; ++k) o.view.dims[k] = t.dims[k];
   o.view.is_gripper = t.is_gripper ? 1 : 0;
   o.orientation = {0, 0, 0, 1};
+  o.filter = FilterState{};
   o.seen_cycle = 0;
   o.changed_cycle = 0;
   o.appearance = ++appearances_;

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "engine/pending_set.hpp"
+#include "engine/pose_filter.hpp"
 #include "geometry/geometry_world.hpp"
 
 namespace sg {
@@ -97,6 +99,7 @@ struct StepEngine {
   void remove(TripletSlot slot) noexcept {
     const Triplet t{s.pool_.subject(slot), s.pool_.relation(slot), s.pool_.object(slot)};
     s.pool_.erase(slot);
+    if (s.pending_->size() != 0) s.pending_->erase(t);  // it waited to go: gone
     record(s.removed_, s.added_, t);
     if (t.subject != t.object) {
       mark_dirty(t.subject);
@@ -124,6 +127,7 @@ struct StepEngine {
       return;
     }
     record(s.added_, s.removed_, Triplet{subject, relation, object});
+    if (s.pending_->size() != 0) s.pending_->erase(Triplet{subject, relation, object});  // it waited to come
     if (subject != object) {
       mark_dirty(subject);
       mark_dirty(object);
@@ -140,6 +144,116 @@ struct StepEngine {
                                                    b != nullptr ? &s.objects_[b->value()].view : nullptr, &s.host_);
     if (v < 0) ++result.stats.plugin_errors;
     return v;
+  }
+
+  // --- dwell (docs/SEMANTICS.md "Dwell") ------------------------------------
+  // A test that decides a change starts (or continues) a run; a test that
+  // does not ends it. The change is made when the run has lasted the
+  // relation's dwell (settle()), or at once for a relation without one.
+
+  // t is absent and its create test passed this cycle.
+  void create_passed(const Triplet& t) noexcept {
+    if (s.dwell_cycles_[t.relation.value()] == 0) {
+      add(t.subject, t.relation, t.object);
+      return;
+    }
+    Pending* p = s.pending_->find(t);
+    if (p == nullptr) p = s.pending_->insert(t, false, cycle);
+    if (p == nullptr) {  // no room to wait: change now, counted
+      ++result.stats.pending_full;
+      add(t.subject, t.relation, t.object);
+      return;
+    }
+    p->checked = cycle;
+  }
+
+  // t is absent and its create test did not pass: a run waiting to add it ends.
+  void create_failed(const Triplet& t) noexcept {
+    if (s.pending_->size() != 0) s.pending_->erase(t);
+  }
+
+  // The triplet at `slot` failed its destroy test this cycle.
+  void destroy_failed(TripletSlot slot) noexcept {
+    const Triplet t{s.pool_.subject(slot), s.pool_.relation(slot), s.pool_.object(slot)};
+    if (s.dwell_cycles_[t.relation.value()] == 0) {
+      remove(slot);
+      return;
+    }
+    Pending* p = s.pending_->find(t);
+    if (p == nullptr) p = s.pending_->insert(t, true, cycle);
+    if (p == nullptr) {
+      ++result.stats.pending_full;
+      remove(slot);
+      return;
+    }
+    p->checked = cycle;
+  }
+
+  // The triplet at `slot` passed its destroy test: a run waiting to remove it ends.
+  void destroy_held(TripletSlot slot) noexcept {
+    if (s.pending_->size() != 0) s.pending_->erase(Triplet{s.pool_.subject(slot), s.pool_.relation(slot), s.pool_.object(slot)});
+  }
+
+  // Whether a present relational triplet fails its destroy test: its members
+  // out of each other's reach in the broadphase, or the plugin says so.
+  bool relational_destroy_fails(RelationId r, ObjectIndex a, ObjectIndex b) noexcept {
+    return (!naive() && !s.geometry_->near(a, b)) || evaluate(r, SG_MODE_DESTROY, a, &b) == SG_DOES_NOT_HOLD;
+  }
+
+  // Every pending triplet not evaluated this cycle (its objects did not
+  // move) is evaluated now, so a run counts every cycle; the runs that have
+  // lasted their dwell make their change.
+  void settle() noexcept {
+    PendingSet& pending = *s.pending_;
+    if (pending.size() == 0) return;
+    // Backwards: erase_at(i) moves the last entry, already seen, into i.
+    for (std::uint32_t i = pending.size(); i-- > 0;) {
+      Pending& p = pending.at(i);
+      if (p.checked != cycle) {
+        const Triplet t = p.triplet;
+        const bool relational = t.subject != t.object;
+        bool goes_on = false;
+        if (p.destroy) {
+          goes_on = relational ? relational_destroy_fails(t.relation, t.subject, t.object)
+                               : evaluate(t.relation, SG_MODE_DESTROY, t.subject, nullptr) == SG_DOES_NOT_HOLD;
+        } else {
+          goes_on = evaluate(t.relation, SG_MODE_CREATE, t.subject, relational ? &t.object : nullptr) == SG_HOLDS;
+        }
+        if (!goes_on) {
+          pending.erase_at(i);
+          continue;
+        }
+        pending.at(i).checked = cycle;
+      }
+      const Pending& q = pending.at(i);
+      if (cycle - q.since >= s.dwell_cycles_[q.triplet.relation.value()]) s.due_.push_back(q);  // capacity: the set's
+    }
+    // The changes, in the order the runs began (oldest first), so that the
+    // outcome does not depend on where the set's entries happen to lie.
+    std::sort(s.due_.begin(), s.due_.end(), [](const Pending& a, const Pending& b) {
+      if (a.since != b.since) return a.since < b.since;
+      if (a.triplet.subject != b.triplet.subject) return a.triplet.subject < b.triplet.subject;
+      if (a.triplet.relation != b.triplet.relation) return a.triplet.relation < b.triplet.relation;
+      return a.triplet.object < b.triplet.object;
+    });
+    for (const Pending& d : s.due_) {
+      const Triplet& t = d.triplet;
+      if (pending.find(t) == nullptr) continue;  // an earlier change took it (an exclusive attribute displaced)
+      if (d.destroy) {
+        const TripletSlot slot = s.pool_.find(t.subject, t.relation, t.object);
+        if (slot.valid()) {
+          remove(slot);
+        } else {
+          pending.erase(t);
+        }
+      } else if (!s.pool_.contains(t.subject, t.relation, t.object)) {
+        add(t.subject, t.relation, t.object);
+        pending.erase(t);  // add() erased it unless the pool was full
+      } else {
+        pending.erase(t);
+      }
+    }
+    s.due_.clear();
   }
 
   // --- phase 0: objects that leave (docs/SEMANTICS.md "Objects that leave") -
@@ -165,6 +279,12 @@ struct StepEngine {
         const TripletSlot next = s.pool_.next_as_object(t);
         remove(t);
         t = next;
+      }
+      // Runs waiting to add a triplet of it end with it (those waiting to
+      // remove one went with the triplet).
+      for (std::uint32_t i = s.pending_->size(); i-- > 0;) {
+        const Triplet& p = s.pending_->at(i).triplet;
+        if (p.subject == *index || p.object == *index) s.pending_->erase_at(i);
       }
       s.geometry_->remove(*index);
       s.release_object(*index);
@@ -207,8 +327,19 @@ struct StepEngine {
       o.seen_cycle = cycle;
 
       const auto& q = sample.orientation;
-      const Eigen::Quaterniond q_new = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized();
-      const Eigen::Vector3d p_new(sample.position[0], sample.position[1], sample.position[2]);
+      Eigen::Quaterniond q_new = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized();
+      Eigen::Vector3d p_new(sample.position[0], sample.position[1], sample.position[2]);
+      if (model.filtered(o.type)) {
+        const ObjectType& type = model.type(o.type);
+        if (filter_pose(o.filter, config.filter, type.noise_position_m, type.noise_rotation_rad, cycle,
+                        static_cast<double>(s.period_ns_) * 1e-9, p_new, q_new) == FilterResult::kHeldBack) {
+          // An outlier, or the first sample of a jump: the object keeps the
+          // pose it was evaluated at (its gripper flag still counts).
+          ++result.stats.outliers_held;
+          p_new = Eigen::Vector3d(o.view.position[0], o.view.position[1], o.view.position[2]);
+          q_new = Eigen::Quaterniond(o.orientation[3], o.orientation[0], o.orientation[1], o.orientation[2]);
+        }
+      }
       bool is_changed = appeared || naive();
       if (!is_changed) {
         const Eigen::Vector3d p_old(o.view.position[0], o.view.position[1], o.view.position[2]);
@@ -255,8 +386,10 @@ struct StepEngine {
     if (s.pool_.stamp(t) == cycle) return;  // both members changed: checked once
     s.pool_.set_stamp(t, cycle);
     const ObjectIndex a = s.pool_.subject(t), b = s.pool_.object(t);
-    if ((!naive() && !s.geometry_->near(a, b)) || evaluate(s.pool_.relation(t), SG_MODE_DESTROY, a, &b) == SG_DOES_NOT_HOLD) {
-      remove(t);
+    if (relational_destroy_fails(s.pool_.relation(t), a, b)) {
+      destroy_failed(t);
+    } else {
+      destroy_held(t);
     }
   }
 
@@ -267,9 +400,12 @@ struct StepEngine {
         const TripletSlot next = s.pool_.next_as_subject(t);
         const RelationId r = s.pool_.relation(t);
         if (s.pool_.descriptive(t)) {
-          if (model.relation(r).kind == SG_KIND_ATTRIBUTE &&
-              evaluate(r, SG_MODE_DESTROY, x, nullptr) == SG_DOES_NOT_HOLD) {
-            remove(t);
+          if (model.relation(r).kind == SG_KIND_ATTRIBUTE) {
+            if (evaluate(r, SG_MODE_DESTROY, x, nullptr) == SG_DOES_NOT_HOLD) {
+              destroy_failed(t);
+            } else {
+              destroy_held(t);
+            }
           }
         } else {
           prune_relational(t);
@@ -290,14 +426,24 @@ struct StepEngine {
   void create_attributes() noexcept {
     for (const ObjectIndex x : s.changed_) {
       for (const RelationId a : model.attributes_of(s.objects_[x.value()].type)) {
-        if (!s.pool_.contains(x, a, x) && evaluate(a, SG_MODE_CREATE, x, nullptr) == SG_HOLDS) add(x, a, x);
+        if (s.pool_.contains(x, a, x)) continue;
+        if (evaluate(a, SG_MODE_CREATE, x, nullptr) == SG_HOLDS) {
+          create_passed(Triplet{x, a, x});
+        } else {
+          create_failed(Triplet{x, a, x});
+        }
       }
     }
   }
 
   void create_pair(ObjectIndex a, ObjectIndex b) noexcept {
     for (const RelationId p : model.predicates_of(s.objects_[a.value()].type, s.objects_[b.value()].type)) {
-      if (!s.pool_.contains(a, p, b) && evaluate(p, SG_MODE_CREATE, a, &b) == SG_HOLDS) add(a, p, b);
+      if (s.pool_.contains(a, p, b)) continue;
+      if (evaluate(p, SG_MODE_CREATE, a, &b) == SG_HOLDS) {
+        create_passed(Triplet{a, p, b});
+      } else {
+        create_failed(Triplet{a, p, b});
+      }
     }
   }
 
@@ -367,10 +513,12 @@ struct StepEngine {
       create_attributes();
       create_relations();
     }
+    settle();  // the dwells, moved or not
     derive();  // also after removals alone: the neighbours of what left
     result.added = s.added_;
     result.removed = s.removed_;
     result.changed = !s.added_.empty() || !s.removed_.empty();
+    result.stats.pending = s.pending_->size();
   }
 };
 
