@@ -7,7 +7,7 @@ add_executable(sg_acceptance_tests
   test_mujoco.cpp
   test_faults.cpp
 )
-target_include_directories(sg_acceptance_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
+target_include_directories(sg_acceptance_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(sg_acceptance_tests PRIVATE sg_dds sg_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(sg_acceptance_tests PRIVATE
   SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"

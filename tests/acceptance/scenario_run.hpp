@@ -2,6 +2,8 @@
 // graphs it passes through: the acceptance harness. Not real-time code.
 #pragma once
 
+#include "thesis_text.hpp"
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -66,12 +68,17 @@ inline std::string scenario_path(const std::string& scenario) {
 }
 
 // Plays a scenario and evaluates it; the graph after every change.
-inline Evaluation play(const std::string& scenario, const std::string& sim_flags = "") {
+// `config`: the cell to evaluate on (default: sg eval's own, the thesis
+// cell as shipped).
+inline Evaluation play(const std::string& scenario, const std::string& sim_flags = "",
+                       const std::filesystem::path& config = {}) {
   TempDir dir;
   const ProcessResult sim = run(bin("sg-sim") + " --scenario " + shell_quoted(scenario_path(scenario)) + " --out " +
                                 shell_quoted(dir / "poses.jsonl") + " " + sim_flags);
   EXPECT_EQ(sim.exit_code, 0) << sim.err;
-  const ProcessResult eval = run(bin("sg") + " eval --poses " + shell_quoted(dir / "poses.jsonl") + " --format json");
+  const std::string config_flag = config.empty() ? std::string() : " --config " + shell_quoted(config);
+  const ProcessResult eval =
+      run(bin("sg") + " eval" + config_flag + " --poses " + shell_quoted(dir / "poses.jsonl") + " --format json");
   EXPECT_EQ(eval.exit_code, 0) << eval.err;
   EXPECT_EQ(eval.err.find("skipped"), std::string::npos) << "sg-sim writes no bad frame: " << eval.err;
   return graphs_of_records(eval.out);

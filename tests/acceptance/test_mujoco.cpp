@@ -62,13 +62,15 @@ TEST(Mujoco, ACubeDroppedOntoAStackIsSeenFallingThenLandsOnIt) {
 }
 
 // The same scene on the kinematic player lands at once: the flight is
-// physics'.
+// physics'. The landing is seen the cell's dwell (50 ms) later.
 TEST(Mujoco, TheKinematicPlayerLandsTheDroppedCubeAtOnce) {
   const Evaluation e = play("mujoco_drop_onto_stack.toml");
   const auto after = after_release(e);
-  ASSERT_EQ(after.size(), 1u) << e.log;
-  EXPECT_EQ(after[0].second, kLanded);
-  EXPECT_NEAR(after[0].first, 12.0, 1e-9);
+  ASSERT_EQ(after.size(), 2u) << e.log;
+  EXPECT_EQ(after[0].second, kFalling);
+  EXPECT_NEAR(after[0].first, 12.0, 1e-9) << "let go at once: the flag and holding have no dwell";
+  EXPECT_EQ(after[1].second, kLanded);
+  EXPECT_NEAR(after[1].first, 12.05, 1e-9) << "on top a dwell after it landed";
 }
 
 TEST(Mujoco, ATowerPushedOverFallsApart) {

@@ -13,9 +13,28 @@ Graph with(Graph g, std::initializer_list<const char*> add, std::initializer_lis
   return g;
 }
 
-TEST(OwnScenes, StaticTowerUnderNoiseChangesNothingAfterTheFirstCycle) {
-  // σ 1 mm per axis and 0.5° per axis, 10,001 frames at 100 Hz.
-  const Evaluation e = play("static_tower.toml", "--noise-pos 0.001 --noise-rot 0.0087 --seed 5");
+TEST(OwnScenes, StaticTowerUnderNoiseChangesNothingAfterTheFirstRecord) {
+  // σ 3 mm per axis and 1.5° per axis (the shipped cell's declared noise),
+  // 10,001 frames at 100 Hz: one change record, when the objects enter.
+  for (const char* seed : {"5", "6"}) {
+    const Evaluation e = play("static_tower.toml", std::string("--noise-pos 0.003 --noise-rot 0.02618 --seed ") + seed);
+    ASSERT_EQ(e.graphs.size(), 1u) << "triplets created or destroyed after the first record:\n" << e.log;
+    EXPECT_NEAR(e.graphs[0].first, 0.05, 1e-9) << "the objects enter a dwell (50 ms) after they appear";
+    EXPECT_EQ(e.graphs[0].second,
+              state({"gripper_1 open", "cube_3 upright", "cube_3 graspable", "cube_3 stacked", "cube_3 on_top_of cube_2",
+                     "cube_2 upright", "cube_2 blocked", "cube_2 on_top_of cube_1", "cube_1 upright", "cube_1 blocked"}));
+  }
+}
+
+TEST(OwnScenes, StaticTowerUnderNoiseWithoutItsDwellAndFilterFlickers) {
+  // The same scene on the thesis cell's thresholds alone: the test above can fail.
+  const Evaluation e = play("static_tower.toml", "--noise-pos 0.003 --noise-rot 0.02618 --seed 5", immediate_thesis_file());
+  EXPECT_GT(e.graphs.size(), 50u);
+}
+
+TEST(OwnScenes, StaticTowerUnderLowNoiseChangesNothingEvenWithoutDwell) {
+  // σ 1 mm and 0.5°: inside the thresholds' bands, the first cycle holds.
+  const Evaluation e = play("static_tower.toml", "--noise-pos 0.001 --noise-rot 0.0087 --seed 5", immediate_thesis_file());
   ASSERT_EQ(e.graphs.size(), 1u) << "triplets created or destroyed after the first cycle:\n" << e.log;
   EXPECT_EQ(e.graphs[0].first, 0.0);
   EXPECT_EQ(e.graphs[0].second,
@@ -77,7 +96,7 @@ TEST(OwnScenes, AnObjectThatAppearsMidStream) {
   const Evaluation e = play("late_arrival.toml");
   expect_passes_through(e, {s1, s2, s3, s4, s5});
   ASSERT_GE(e.graphs.size(), 2u);
-  EXPECT_NEAR(e.graphs[1].first, 2.0, 1e-9) << "cube_2 joins the graph in the cycle it first appears";
+  EXPECT_NEAR(e.graphs[1].first, 2.05, 1e-9) << "cube_2 joins the graph a dwell (50 ms) after it first appears";
 }
 
 }  // namespace

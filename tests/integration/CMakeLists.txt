@@ -2,7 +2,7 @@
 add_executable(sg_integration_tests
   test_sg_eval.cpp
 )
-target_include_directories(sg_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(sg_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(sg_integration_tests PRIVATE sg_io sg_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(sg_integration_tests PRIVATE
   SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
@@ -39,7 +39,8 @@ endif()
 # sg-bridge-tcp against a pose server in the test, into sgd / sg record over
 # DDS on config/dds/loopback.xml; the PyRep server script compiles.
 add_executable(sg_bridge_tcp_tests test_bridge_tcp.cpp)
-target_include_directories(sg_bridge_tcp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/acceptance)
+target_include_directories(sg_bridge_tcp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/acceptance
+                           ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(sg_bridge_tcp_tests PRIVATE sg_io sg_warnings GTest::gtest_main nlohmann_json::nlohmann_json
                       Eigen3::Eigen)
 target_compile_definitions(sg_bridge_tcp_tests PRIVATE

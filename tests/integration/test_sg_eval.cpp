@@ -15,6 +15,7 @@
 
 #include "pose_log.hpp"
 #include "process.hpp"
+#include "thesis_text.hpp"
 #include "time_text.hpp"
 
 namespace sg::test {
@@ -23,7 +24,10 @@ namespace {
 using io::LogFrame;
 using io::LogObject;
 
-const std::string kConfig = std::string(SG_SOURCE_CONFIG_DIR) + "/thesis_cell.toml";
+// The thesis cell's rules decided at once (no declared noise, no dwell): the
+// tests of sg eval's own mechanics. The cell as shipped is tested below.
+const std::string kConfig = immediate_thesis_file().string();
+const std::string kShipped = std::string(SG_SOURCE_CONFIG_DIR) + "/thesis_cell.toml";
 
 constexpr std::int64_t kMs = 1'000'000;  // ns
 
@@ -214,7 +218,10 @@ TEST(SgEval, TheDefaultConfigIsTheThesisCell) {
   write_log(dir / "log.jsonl", stacking());
   const ProcessResult r = run(bin("sg") + " eval --poses " + shell_quoted(dir / "log.jsonl"));
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(r.out, eval(dir / "log.jsonl").out);
+  const ProcessResult shipped =
+      run(bin("sg") + " eval --config " + shell_quoted(kShipped) + " --poses " + shell_quoted(dir / "log.jsonl"));
+  EXPECT_EQ(r.out, shipped.out);
+  EXPECT_NE(r.out, eval(dir / "log.jsonl").out) << "the shipped cell has its dwell";
 }
 
 // ---------------------------------------------------------------- times

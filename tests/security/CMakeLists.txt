@@ -8,7 +8,7 @@ set(SG_MAKE_DDS_SECURITY ${PROJECT_SOURCE_DIR}/scripts/make-dds-security)
 
 add_executable(sg_security_tests test_dds_security.cpp)
 target_include_directories(sg_security_tests PRIVATE
-  ${PROJECT_SOURCE_DIR}/tests/integration ${PROJECT_SOURCE_DIR}/tests/acceptance)
+  ${PROJECT_SOURCE_DIR}/tests/integration ${PROJECT_SOURCE_DIR}/tests/acceptance ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(sg_security_tests PRIVATE sg_dds sg_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(sg_security_tests PRIVATE
   SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"

@@ -16,19 +16,13 @@
 #include <vector>
 
 #include "sg/cell_model.hpp"
+#include "thesis_text.hpp"
 #include "sg/scene_state.hpp"
 #include "sg/step.hpp"
 
 namespace sg::test {
 
-inline std::string read_text(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
-inline std::filesystem::path source_config_dir() { return SG_SOURCE_CONFIG_DIR; }
 inline std::filesystem::path plugin_dir() { return SG_PLUGIN_DIR_FOR_TESTS; }
 
 // [x, y, z, w] from roll, pitch, yaw in degrees (rotations about x, y, z).
@@ -69,8 +63,9 @@ class Cell {
  public:
   // `patch` is appended to the thesis cell's TOML text, or replaces it when
   // `replace` is set.
+  // The thesis cell's rules decided at once (immediate_thesis_text()).
   explicit Cell(const std::string& patch = {}, bool replace = false) {
-    const std::string text = replace ? patch : read_text(source_config_dir() / "thesis_cell.toml") + "\n" + patch;
+    const std::string text = replace ? patch : immediate_thesis_text() + "\n" + patch;
     Expected<CellModel> m = build_model(text);
     if (!m) throw std::runtime_error(m.error().message);
     model_ = std::make_unique<CellModel>(std::move(m).value());

@@ -28,17 +28,50 @@ Obj base() { return cube("cube_2", 0, 0, kHalf); }
 Obj resting() { return cube("cube_1", 0, 0, kHalf + kEdge); }
 Obj lifted() { return cube("cube_1", 0, 0, kHalf + kEdge + 0.1); }
 
+Obj apart() { return cube("cube_1", 0.3, 0, kHalf); }
+
+// Objects enter the graph a dwell after they appear; the tests below start
+// from a cell whose objects have entered.
+void enter(Cell& sut, const std::vector<Obj>& objects) {
+  for (std::uint32_t k = 0; k <= sut.state().entry_cycles(); ++k) sut.step(objects);
+}
+
+TEST(Dwell, ANewObjectEntersADwellAfterItAppearsWithEverythingAtOnce) {
+  Cell sut(kDwell50);
+  EXPECT_EQ(sut.state().entry_cycles(), 5u) << "the longest dwell";
+  const std::vector<Obj> tower = {parked(), base(), resting(), cube("cube_3", 0, 0, kHalf + 2 * kEdge)};
+  for (int k = 1; k <= 5; ++k) {
+    const StepResult r = sut.step(tower);
+    EXPECT_FALSE(r.changed) << "cycle " << k;
+    EXPECT_TRUE(sut.graph().empty()) << "cycle " << k;
+  }
+  const StepResult r = sut.step(tower);
+  EXPECT_TRUE(r.changed);
+  Cell immediate;
+  immediate.step(tower);
+  EXPECT_EQ(sut.graph(), immediate.graph()) << "in one record: the graph the cell without dwells has at once";
+  EXPECT_EQ(sut.names(r.added), immediate.graph());
+  for (int k = 0; k < 20; ++k) EXPECT_FALSE(sut.step(tower).changed);
+  // An object arriving later waits its own entry; the others go on.
+  for (int k = 1; k <= 5; ++k) {
+    sut.step({cube("cube_4", 0.3, 0, kHalf)});
+    EXPECT_FALSE(sut.graph().count("cube_4 upright")) << "cycle " << k;
+  }
+  sut.step({});
+  EXPECT_TRUE(sut.graph().count("cube_4 upright"));
+}
+
 TEST(Dwell, ATripletComesOnceItsTestHasHeldForTheDwellEvenWhenNothingMoves) {
   Cell sut(kDwell50);
   EXPECT_EQ(sut.state().dwell_cycles(*sut.model().find_relation("on_top_of")), 5u);
   EXPECT_EQ(sut.state().dwell_cycles(*sut.model().find_relation("open")), 0u);
   EXPECT_EQ(sut.state().dwell_cycles(*sut.model().find_relation("stacked")), 0u) << "derived: never";
-  StepResult r = sut.step({parked(), base(), resting()});
-  EXPECT_TRUE(sut.graph().count("gripper_1 open")) << "no dwell: at once";
+  enter(sut, {parked(), base(), apart()});
+  ASSERT_TRUE(sut.graph().count("gripper_1 open") && sut.graph().count("cube_1 upright"));
+  StepResult r = sut.step({resting()});
   EXPECT_FALSE(sut.graph().count("cube_1 on_top_of cube_2"));
-  EXPECT_FALSE(sut.graph().count("cube_1 upright"));
-  EXPECT_GE(r.stats.pending, 3u);
-  // The same poses again: nothing moves, the pending tests are still run.
+  EXPECT_EQ(r.stats.pending, 1u);
+  // The same poses again: nothing moves, the pending test is still run.
   for (int k = 2; k <= 5; ++k) {
     r = sut.step({parked(), base(), resting()});
     EXPECT_FALSE(sut.graph().count("cube_1 on_top_of cube_2")) << "cycle " << k;
@@ -46,7 +79,6 @@ TEST(Dwell, ATripletComesOnceItsTestHasHeldForTheDwellEvenWhenNothingMoves) {
   }
   r = sut.step({});  // no sample at all: the object keeps its pose, the run goes on
   EXPECT_TRUE(sut.graph().count("cube_1 on_top_of cube_2")) << "cycle 6: 50 ms after the first";
-  EXPECT_TRUE(sut.graph().count("cube_1 upright") && sut.graph().count("cube_2 upright"));
   EXPECT_TRUE(sut.graph().count("cube_1 stacked")) << "a derived attribute follows in the same cycle";
   EXPECT_EQ(sut.graph(), [] {
     Cell immediate;
@@ -58,7 +90,7 @@ TEST(Dwell, ATripletComesOnceItsTestHasHeldForTheDwellEvenWhenNothingMoves) {
 
 TEST(Dwell, ATripletGoesOnceItsDestroyTestHasFailedForTheDwell) {
   Cell sut(kDwell50);
-  for (int k = 0; k < 6; ++k) sut.step({parked(), base(), resting()});
+  enter(sut, {parked(), base(), resting()});
   ASSERT_TRUE(sut.graph().count("cube_1 on_top_of cube_2"));
   sut.step({lifted()});
   for (int k = 2; k <= 5; ++k) {
@@ -84,6 +116,7 @@ TEST(Dwell, EveryRunShorterThanTheDwellIsIgnoredAndEveryLongerOneCounts) {
     const int dwell = dwell_ms / 10;
     std::mt19937 rng(static_cast<unsigned>(dwell_ms));
     std::uniform_int_distribution<int> run_length(1, 2 * dwell + 2);
+    enter(sut, {parked(), base(), lifted()});
     bool present = false, rest = true;
     int run = 0, changes = 0, cycle = 0;
     while (cycle < 3000) {
@@ -109,6 +142,7 @@ TEST(Dwell, EveryRunShorterThanTheDwellIsIgnoredAndEveryLongerOneCounts) {
 
 TEST(Dwell, ARunEndsWhenItsObjectMovesOutOfReach) {
   Cell sut(kDwell50);
+  enter(sut, {parked(), base(), apart()});
   for (int k = 0; k < 3; ++k) sut.step({parked(), base(), resting()});
   // Far away: no broadphase pair brings the pending test back, settle() must.
   for (int k = 0; k < 10; ++k) {
@@ -129,6 +163,8 @@ TEST(Dwell, TheDwellCountsCyclesOfThePeriodTheCellIsSteppedAt) {
   sut.state().set_period_ns(100'000'000);
   EXPECT_EQ(sut.state().dwell_cycles(on_top_of), 1u) << "a dwell shorter than a period still waits one";
   sut.state().set_period_ns(25'000'000);
+  EXPECT_EQ(sut.state().entry_cycles(), 2u);
+  enter(sut, {parked(), base(), apart()});
   for (int k = 0; k < 2; ++k) sut.step({parked(), base(), resting()});
   EXPECT_FALSE(sut.graph().count("cube_1 on_top_of cube_2"));
   sut.step({});
@@ -139,7 +175,7 @@ TEST(Dwell, ExclusiveAttributesNeverCoexistWhileTheyWait) {
   Cell sut(kDwell50);
   const Obj upright = cube("cube_1", 0.2, 0, kHalf);
   const Obj on_side = cube("cube_1", 0.2, 0, kHalf, rpy_deg(90, 0, 0));
-  for (int k = 0; k < 6; ++k) sut.step({parked(), upright});
+  enter(sut, {parked(), upright});
   ASSERT_TRUE(sut.graph().count("cube_1 upright"));
   bool seen_side = false;
   for (int k = 0; k < 10; ++k) {
@@ -154,6 +190,7 @@ TEST(Dwell, ExclusiveAttributesNeverCoexistWhileTheyWait) {
 
 TEST(Dwell, AnObjectThatLeavesTakesItsPendingTripletsWithIt) {
   Cell sut(kDwell50);
+  enter(sut, {parked(), base(), apart()});
   sut.step({parked(), base(), resting()});
   ASSERT_GT(sut.state().pending_count(), 0u);
   sut.step({}, {"cube_1", "cube_2"});
@@ -165,25 +202,33 @@ TEST(Dwell, AnObjectThatLeavesTakesItsPendingTripletsWithIt) {
 }
 
 TEST(Dwell, WithNoRoomToWaitAChangeIsMadeAtOnceAndCounted) {
-  // capacity.triplets = 10: room for 20 pending; 24 cubes on the table bring
-  // 24 upright runs at once.
-  std::string toml = read_text(source_config_dir() / "thesis_cell.toml");
+  // capacity.triplets = 10: room for 20 waiting. 24 cubes enter on their
+  // sides (10 fit the pool), then all turn upright in one cycle: 10 runs to
+  // remove and 24 to add ask for room.
+  std::string toml = immediate_thesis_text();
   const std::string capacity = "objects = 64\ntriplets = 1024";
   ASSERT_NE(toml.find(capacity), std::string::npos);
   toml.replace(toml.find(capacity), capacity.size(), "objects = 32\ntriplets = 10");
   Cell sut(toml + "\n" + kDwell50, /*replace=*/true);
-  std::vector<Obj> many = {parked()};
-  for (int i = 0; i < 24; ++i) many.push_back(cube("cube_" + std::to_string(i + 1), 0.1 * (i % 6), 0.1 * (i / 6) - 0.5, kHalf));
-  const StepResult r = sut.step(many);
-  EXPECT_EQ(r.stats.pending, 20u);
-  EXPECT_EQ(r.stats.pending_full, 4u);
-  int upright = 0;
-  for (const std::string& fact : sut.graph()) upright += fact.ends_with(" upright");
-  EXPECT_EQ(upright, 4) << "the four without room came at once";
+  std::vector<Obj> lying, standing;
+  for (int i = 0; i < 24; ++i) {
+    const double x = 0.1 * (i % 6), y = 0.1 * (i / 6) - 0.5;
+    lying.push_back(cube("cube_" + std::to_string(i + 1), x, y, kHalf, rpy_deg(90, 0, 0)));
+    standing.push_back(cube("cube_" + std::to_string(i + 1), x, y, kHalf));
+  }
+  enter(sut, lying);
+  const StepResult r = sut.step(standing);
+  EXPECT_GT(r.stats.pending_full, 0u);
+  EXPECT_LE(r.stats.pending, 20u);
+  std::uint32_t full = r.stats.pool_full;
+  for (int k = 0; k < 6; ++k) full += sut.step({}).stats.pool_full;
+  EXPECT_GT(full, 0u) << "the pool is as full as the set";
+  for (const std::string& fact : sut.graph()) EXPECT_EQ(fact.find("on_a_side"), std::string::npos) << fact;
+  EXPECT_EQ(sut.state().pending_count(), 0u);
 }
 
 TEST(Dwell, ConfigErrorsNameTheFieldAndLine) {
-  const std::string thesis = read_text(source_config_dir() / "thesis_cell.toml");
+  const std::string thesis = immediate_thesis_text();
   struct Case {
     const char* patch;
     const char* says;

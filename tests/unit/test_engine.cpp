@@ -262,7 +262,7 @@ TEST(Engine, ASlightlyUnnormalisedQuaternionIsRenormalised) {
 }
 
 TEST(Engine, MoreObjectsThanCapacityAreRefusedAndCounted) {
-  std::string text = read_text(source_config_dir() / "thesis_cell.toml");
+  std::string text = immediate_thesis_text();
   text.replace(text.find("objects = 64"), 12, "objects = 2");
   Cell sut2(text, true);
   const StepResult r = sut2.step({parked_gripper(), cube("cube_1", 0, 0, kHalf), cube("cube_2", 0.2, 0, kHalf)});
@@ -271,7 +271,7 @@ TEST(Engine, MoreObjectsThanCapacityAreRefusedAndCounted) {
 }
 
 TEST(Engine, AFullTripletPoolIsCountedNotUndefined) {
-  std::string text = read_text(source_config_dir() / "thesis_cell.toml");
+  std::string text = immediate_thesis_text();
   text.replace(text.find("triplets = 1024"), 15, "triplets = 3");
   Cell sut(text, true);
   const StepResult r = sut.step({parked_gripper(), cube("cube_1", 0, 0, kHalf), cube("cube_2", 0.2, 0, kHalf)});

@@ -116,7 +116,7 @@ TEST(ObjectsLeave, ASlotFreedInACycleIsTakenOnlyFromTheNextOne) {
   // At full capacity, one object leaves and another comes in the same frame:
   // the newcomer waits a cycle, so that this cycle's removals still name the
   // object that left.
-  std::string text = read_text(source_config_dir() / "thesis_cell.toml");
+  std::string text = immediate_thesis_text();
   text.replace(text.find("objects = 64"), 12, "objects = 2");
   Cell sut(text, true);
   sut.step({parked_gripper(), cube("cube_1", 0, 0, kHalf)});

@@ -164,8 +164,31 @@ TEST(PoseFilter, ARestingStackIsSteadyUnderNoiseWithTheFilterAndFlickersWithout)
   }
 }
 
+// Through the engine: a source that sends only what changed sends a jump
+// once; it is taken the next cycle. An outlier that the next sample
+// contradicts never moves the object.
+TEST(PoseFilter, AJumpSentOnceIsTakenAndAnOutlierContradictedIsNot) {
+  Cell sut("[noise]\nposition_m = 0.003\nrotation_deg = 1.5\n");
+  const Obj here = cube("cube_1", 0, 0, 0.025), there = cube("cube_1", 0.3, 0, 0.025);
+  for (int k = 0; k < 3; ++k) sut.step({here});
+  StepResult r = sut.step({there});
+  EXPECT_EQ(r.stats.outliers_held, 1u);
+  EXPECT_NEAR(sut.state().object(*sut.state().find_object("cube_1")).view.position[0], 0.0, 1e-9) << "held back";
+  r = sut.step({});
+  EXPECT_NEAR(sut.state().object(*sut.state().find_object("cube_1")).view.position[0], 0.3, 1e-9)
+      << "nothing came to contradict it: taken";
+  EXPECT_EQ(r.stats.changed_objects, 1u) << "it counts as moved in that cycle";
+  EXPECT_TRUE(sut.state().object(*sut.state().find_object("cube_1")).changed_cycle == sut.state().cycle());
+  // An outlier, contradicted by the next sample.
+  for (int k = 0; k < 3; ++k) sut.step({there});
+  sut.step({cube("cube_1", 0.3, 0.05, 0.025)});
+  sut.step({there});
+  sut.step({});
+  EXPECT_NEAR(sut.state().object(*sut.state().find_object("cube_1")).view.position[1], 0.0, 1e-9);
+}
+
 TEST(PoseFilter, NoiseAndFilterConfigAreReadAndCheckedWithTheirLine) {
-  const std::string thesis = read_text(source_config_dir() / "thesis_cell.toml");
+  const std::string thesis = immediate_thesis_text();
   const std::string cube_type = "[types.cube]\nshape = \"cube\"\nedge_m = 0.05\n";
   ASSERT_NE(thesis.find(cube_type), std::string::npos);
   std::string typed = thesis;

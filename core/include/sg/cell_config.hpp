@@ -92,6 +92,7 @@ struct FilterConfig {
   double min_cutoff_hz = 1.0;      // the cutoff at rest
   double beta = 0.03;              // cutoff rise, Hz per (noise sigma per second) of speed
   double speed_cutoff_hz = 0.5;    // the low-pass of the speed estimate
+  double follow_sigma = 6.0;       // a sample this many sigma from the estimate is followed at once (0: never)
   double outlier_gate_m = 0.03;    // a jump from the last accepted pose beyond this (or
   double outlier_gate_rad = 0.3490658503988659;  // this angle, 20 deg) is held back one sample
   SourcePos pos;

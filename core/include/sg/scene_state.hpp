@@ -30,6 +30,8 @@ struct FilterState {
   bool primed = false;                        // a first sample has come
   bool holding_back = false;                  // the last sample jumped past the gate
   std::uint64_t last_cycle = 0;               // the cycle of the last accepted sample
+  std::uint32_t samples = 0;                  // accepted since the last (re)start
+  std::uint64_t held_cycle = 0;               // the cycle the held-back sample came
   std::array<double, 3> position{};           // filtered
   std::array<double, 4> orientation{0, 0, 0, 1};
   std::array<double, 3> velocity{};           // low-passed, m/s
@@ -48,6 +50,7 @@ struct ObjectSlot {
   std::uint64_t seen_cycle = 0;              // last cycle a sample came (duplicates)
   std::uint64_t changed_cycle = 0;           // last cycle it counted as changed
   std::uint64_t dirty_cycle = 0;             // last cycle its derived attributes were due
+  std::uint64_t enters_cycle = 0;            // the cycle its triplets are first decided (docs/SEMANTICS.md "Dwell")
   FilterState filter;
   std::uint64_t appearance = 0;              // when it came (1, 2, ...): the stable print order
   bool live = false;                         // in the cell now (false: free, or left)
@@ -101,6 +104,9 @@ class SceneState {
   // The cycles a relation's test must hold (or fail) before its triplet
   // changes: 0 changes it in the cycle the test decides.
   [[nodiscard]] std::uint32_t dwell_cycles(RelationId r) const noexcept { return dwell_cycles_[r.value()]; }
+  // The cycles a new object waits before its triplets are decided: the
+  // longest dwell of the cell (0 without dwells).
+  [[nodiscard]] std::uint32_t entry_cycles() const noexcept { return entry_cycles_; }
   // Triplets waiting out their dwell now.
   [[nodiscard]] std::uint32_t pending_count() const noexcept;
 
@@ -149,6 +155,7 @@ class SceneState {
   std::unique_ptr<PendingSet> pending_;  // triplets waiting out their dwell
   std::int64_t period_ns_ = 0;
   std::array<std::uint32_t, kMaxRelations> dwell_cycles_{};
+  std::uint32_t entry_cycles_ = 0;
   sg_host host_{};
 
   // Scratch for one cycle, sized at construction.
@@ -158,6 +165,8 @@ class SceneState {
   std::vector<Triplet> removed_;
   std::vector<ObjectIndex> near_;  // broadphase candidates of one object
   std::vector<Pending> due_;       // pending triplets whose dwell ends this cycle
+  std::vector<ObjectIndex> entering_;  // new objects whose triplets are not decided yet
+  std::vector<ObjectIndex> held_;      // objects whose last sample the filter's gate held back
 };
 
 }  // namespace sg

@@ -251,8 +251,8 @@ NoiseConfig read_noise(const Reader& r, const toml::node& node, const std::strin
 }
 
 void read_filter(const Reader& r, const toml::table& t, CellConfig& c) {
-  r.check_keys(t, "filter.", {"enabled", "min_cutoff_hz", "beta", "speed_cutoff_hz", "outlier_gate_m",
-                              "outlier_gate_deg"});
+  r.check_keys(t, "filter.", {"enabled", "min_cutoff_hz", "beta", "speed_cutoff_hz", "follow_sigma",
+                              "outlier_gate_m", "outlier_gate_deg"});
   FilterConfig& f = c.filter;
   f.pos = r.pos(t);
   if (const auto* n = t.get("enabled")) {
@@ -263,6 +263,7 @@ void read_filter(const Reader& r, const toml::table& t, CellConfig& c) {
   if (const auto* n = t.get("min_cutoff_hz")) f.min_cutoff_hz = r.positive(*n, "filter.min_cutoff_hz", "Hz");
   if (const auto* n = t.get("beta")) f.beta = r.number_in(*n, "filter.beta", 0, 1000, "Hz per (sigma/s)");
   if (const auto* n = t.get("speed_cutoff_hz")) f.speed_cutoff_hz = r.positive(*n, "filter.speed_cutoff_hz", "Hz");
+  if (const auto* n = t.get("follow_sigma")) f.follow_sigma = r.number_in(*n, "filter.follow_sigma", 0, 1000, "sigma");
   if (const auto* n = t.get("outlier_gate_m")) f.outlier_gate_m = r.number_in(*n, "filter.outlier_gate_m", 0, 100, "m");
   if (const auto* n = t.get("outlier_gate_deg")) {
     f.outlier_gate_rad = r.number_in(*n, "filter.outlier_gate_deg", 0, 180, "degrees") * std::numbers::pi / 180.0;

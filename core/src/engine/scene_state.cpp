@@ -34,6 +34,8 @@ SceneState::SceneState(const CellModel& model)
   added_.reserve(model.config().max_triplets);
   removed_.reserve(model.config().max_triplets);
   due_.reserve(pending_->capacity());
+  entering_.reserve(n);
+  held_.reserve(n);
   set_period_ns(static_cast<std::int64_t>(std::llround(model.config().period_s * 1e9)));
   install_host_services(*this, host_);
 }
@@ -47,6 +49,8 @@ void SceneState::set_period_ns(std::int64_t period_ns) noexcept {
     const double cycles = std::ceil(relations[r].dwell_s * 1e9 / static_cast<double>(period_ns_) - 1e-9);
     dwell_cycles_[r] = cycles <= 0 ? 0 : static_cast<std::uint32_t>(std::min(cycles, 4e9));
   }
+  entry_cycles_ = 0;
+  for (std::size_t r = 0; r < relations.size(); ++r) entry_cycles_ = std::max(entry_cycles_, dwell_cycles_[r]);
 }
 
 std::uint32_t SceneState::pending_count() const noexcept { return pending_->size(); }

@@ -70,6 +70,10 @@ struct StepEngine {
 
   [[nodiscard]] bool changed(ObjectIndex x) const noexcept { return s.objects_[x.value()].changed_cycle == cycle; }
   [[nodiscard]] bool naive() const noexcept { return s.mode_ == EvaluationMode::kNaive; }
+  // A new object's triplets are decided only from its entry cycle on, a
+  // cell's longest dwell after it appeared (docs/SEMANTICS.md "Dwell").
+  [[nodiscard]] bool entered(ObjectIndex x) const noexcept { return s.objects_[x.value()].enters_cycle <= cycle; }
+  [[nodiscard]] bool enters_now(ObjectIndex x) const noexcept { return s.objects_[x.value()].enters_cycle == cycle; }
 
   void mark_dirty(ObjectIndex x) noexcept {
     ObjectSlot& o = s.objects_[x.value()];
@@ -153,7 +157,9 @@ struct StepEngine {
 
   // t is absent and its create test passed this cycle.
   void create_passed(const Triplet& t) noexcept {
-    if (s.dwell_cycles_[t.relation.value()] == 0) {
+    // An object entering now brings what holds of it at once: it has waited
+    // its dwell already.
+    if (s.dwell_cycles_[t.relation.value()] == 0 || enters_now(t.subject) || enters_now(t.object)) {
       add(t.subject, t.relation, t.object);
       return;
     }
@@ -292,6 +298,58 @@ struct StepEngine {
     }
   }
 
+  // The object's pose for this cycle: counted as changed past the change
+  // thresholds (or when `force`d), then placed.
+  void move(ObjectIndex index, const Eigen::Vector3d& p_new, const Eigen::Quaterniond& q_new, std::int32_t closed,
+            bool force) noexcept {
+    const CellConfig& config = model.config();
+    ObjectSlot& o = s.objects_[index.value()];
+    bool is_changed = force;
+    if (!is_changed) {
+      const Eigen::Vector3d p_old(o.view.position[0], o.view.position[1], o.view.position[2]);
+      const Eigen::Quaterniond q_old(o.orientation[3], o.orientation[0], o.orientation[1], o.orientation[2]);
+      // The angle of R_old^T R_new, from the relative quaternion.
+      const Eigen::Quaterniond rel = q_old.conjugate() * q_new;
+      const double angle = 2.0 * std::atan2(rel.vec().norm(), std::abs(rel.w()));
+      is_changed = (p_new - p_old).norm() > config.change_distance_m || angle > config.change_angle_rad;
+    }
+    is_changed = is_changed || closed != o.view.closed;
+    if (!is_changed || o.changed_cycle == cycle) return;
+
+    o.view.closed = closed;
+    for (int k = 0; k < 3; ++k) o.view.position[k] = p_new[k];
+    const Eigen::Matrix3d R = q_new.toRotationMatrix();
+    for (int row = 0; row < 3; ++row) {
+      for (int col = 0; col < 3; ++col) o.view.rotation[row * 3 + col] = R(row, col);
+    }
+    o.orientation = {q_new.x(), q_new.y(), q_new.z(), q_new.w()};
+    o.changed_cycle = cycle;
+    s.changed_.push_back(index);  // capacity = max objects, each at most once a cycle
+    mark_dirty(index);
+    s.geometry_->place(index, o.type, o.view);
+  }
+
+  // A sample the gate held back in an earlier cycle, and no sample of that
+  // object since: nothing contradicts it, the jump is taken (a source that
+  // sends only what changed sends a move once).
+  void confirm_held() noexcept {
+    for (std::size_t i = s.held_.size(); i-- > 0;) {
+      const ObjectIndex x = s.held_[i];
+      ObjectSlot& o = s.objects_[x.value()];
+      if (o.live && o.filter.holding_back && o.filter.held_cycle < cycle && o.seen_cycle < cycle) {
+        Eigen::Vector3d p(o.filter.held_position[0], o.filter.held_position[1], o.filter.held_position[2]);
+        Eigen::Quaterniond q(o.filter.held_orientation[3], o.filter.held_orientation[0], o.filter.held_orientation[1],
+                             o.filter.held_orientation[2]);
+        restart_filter(o.filter, p, q, cycle);
+        move(x, p, q, o.view.closed, false);
+      } else if (o.live && o.filter.holding_back && o.filter.held_cycle == cycle) {
+        continue;  // held back this very cycle: wait for the next
+      }
+      s.held_[i] = s.held_.back();
+      s.held_.pop_back();
+    }
+  }
+
   // --- phase 1: newest pose per object, change detection (thesis alg. 2.2) -
 
   void ingest(const PoseFrame& frame) noexcept {
@@ -315,6 +373,9 @@ struct StepEngine {
         } else if (const ObjectIndex fresh = s.insert_object(sample.id, *type); fresh.valid()) {
           index = fresh;
           appeared = true;
+          ObjectSlot& fresh_slot = s.objects_[fresh.value()];
+          fresh_slot.enters_cycle = cycle + s.entry_cycles_;
+          if (s.entry_cycles_ > 0) s.entering_.push_back(fresh);  // capacity: max objects, each once
         } else {
           error = SampleError::kCapacityFull;
         }
@@ -329,6 +390,7 @@ struct StepEngine {
       const auto& q = sample.orientation;
       Eigen::Quaterniond q_new = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized();
       Eigen::Vector3d p_new(sample.position[0], sample.position[1], sample.position[2]);
+      const bool was_holding_back = o.filter.holding_back;
       if (model.filtered(o.type)) {
         const ObjectType& type = model.type(o.type);
         if (filter_pose(o.filter, config.filter, type.noise_position_m, type.noise_rotation_rad, cycle,
@@ -340,31 +402,11 @@ struct StepEngine {
           q_new = Eigen::Quaterniond(o.orientation[3], o.orientation[0], o.orientation[1], o.orientation[2]);
         }
       }
-      bool is_changed = appeared || naive();
-      if (!is_changed) {
-        const Eigen::Vector3d p_old(o.view.position[0], o.view.position[1], o.view.position[2]);
-        const Eigen::Quaterniond q_old(o.orientation[3], o.orientation[0], o.orientation[1], o.orientation[2]);
-        // The angle of R_old^T R_new, from the relative quaternion.
-        const Eigen::Quaterniond rel = q_old.conjugate() * q_new;
-        const double angle = 2.0 * std::atan2(rel.vec().norm(), std::abs(rel.w()));
-        is_changed = (p_new - p_old).norm() > config.change_distance_m || angle > config.change_angle_rad;
-      }
       const std::int32_t closed = o.view.is_gripper && sample.closed >= 0 ? sample.closed : o.view.closed;
-      is_changed = is_changed || closed != o.view.closed;
-      if (!is_changed) continue;
-
-      o.view.closed = closed;
-      for (int k = 0; k < 3; ++k) o.view.position[k] = p_new[k];
-      const Eigen::Matrix3d R = q_new.toRotationMatrix();
-      for (int row = 0; row < 3; ++row) {
-        for (int col = 0; col < 3; ++col) o.view.rotation[row * 3 + col] = R(row, col);
-      }
-      o.orientation = {q_new.x(), q_new.y(), q_new.z(), q_new.w()};
-      o.changed_cycle = cycle;
-      s.changed_.push_back(*index);  // capacity = max objects, each at most once a cycle
-      mark_dirty(*index);
-      s.geometry_->place(*index, o.type, o.view);
+      move(*index, p_new, q_new, closed, appeared || naive());
+      if (o.filter.holding_back && !was_holding_back) s.held_.push_back(*index);  // capacity: max objects, each once
     }
+    confirm_held();
     if (naive()) {
       // No change detection: every object is evaluated again, moved or not.
       for (std::uint32_t i = 0; i < s.slot_count_; ++i) {
@@ -378,6 +420,22 @@ struct StepEngine {
     }
     s.geometry_->commit();
     result.stats.changed_objects = static_cast<std::uint32_t>(s.changed_.size());
+  }
+
+  // New objects whose entry cycle is now are evaluated as if they moved.
+  void admit() noexcept {
+    for (std::size_t i = s.entering_.size(); i-- > 0;) {
+      const ObjectIndex x = s.entering_[i];
+      ObjectSlot& o = s.objects_[x.value()];
+      if (o.live && o.enters_cycle > cycle) continue;
+      if (o.live && o.changed_cycle != cycle) {
+        o.changed_cycle = cycle;
+        s.changed_.push_back(x);  // capacity = max objects, each at most once a cycle
+        mark_dirty(x);
+      }
+      s.entering_[i] = s.entering_.back();
+      s.entering_.pop_back();
+    }
   }
 
   // --- phase 2: prune under destroy thresholds (thesis alg. 2.4) ------------
@@ -425,6 +483,7 @@ struct StepEngine {
 
   void create_attributes() noexcept {
     for (const ObjectIndex x : s.changed_) {
+      if (!entered(x)) continue;
       for (const RelationId a : model.attributes_of(s.objects_[x.value()].type)) {
         if (s.pool_.contains(x, a, x)) continue;
         if (evaluate(a, SG_MODE_CREATE, x, nullptr) == SG_HOLDS) {
@@ -437,6 +496,7 @@ struct StepEngine {
   }
 
   void create_pair(ObjectIndex a, ObjectIndex b) noexcept {
+    if (!entered(a) || !entered(b)) return;
     for (const RelationId p : model.predicates_of(s.objects_[a.value()].type, s.objects_[b.value()].type)) {
       if (s.pool_.contains(a, p, b)) continue;
       if (evaluate(p, SG_MODE_CREATE, a, &b) == SG_HOLDS) {
@@ -478,7 +538,7 @@ struct StepEngine {
   void derive() noexcept {
     for (std::size_t i = 0; i < s.dirty_.size(); ++i) {
       const ObjectIndex x = s.dirty_[i];
-      if (!s.objects_[x.value()].live) continue;  // it left this cycle
+      if (!s.objects_[x.value()].live || !entered(x)) continue;  // it left this cycle, or has not entered
       for (const RelationId d : model.derived_of(s.objects_[x.value()].type)) {
         const int32_t v = evaluate(d, SG_MODE_CREATE, x, nullptr);
         if (v < 0) continue;
@@ -508,6 +568,7 @@ struct StepEngine {
     result.stats.samples = static_cast<std::uint32_t>(frame.samples.size());
     leave(frame);
     ingest(frame);
+    if (!s.entering_.empty()) admit();
     if (!s.changed_.empty()) {
       prune();
       create_attributes();

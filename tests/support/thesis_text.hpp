@@ -1,0 +1,54 @@
+// The thesis cell's text for tests, as shipped or with its rules decided at
+// once. Header-only, no engine dependency: unit, integration and acceptance
+// tests share it. Not real-time code.
+#pragma once
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+namespace sg::test {
+
+inline std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+inline std::filesystem::path source_config_dir() { return SG_SOURCE_CONFIG_DIR; }
+
+// Removes a top-level table ("[dwell]" with its keys, up to the next blank
+// line) from a config's text.
+inline std::string without_table(std::string text, const std::string& header) {
+  const std::size_t at = text.find("\n" + header + "\n");
+  if (at == std::string::npos) return text;
+  const std::size_t end = text.find("\n\n", at + 1);
+  text.erase(at + 1, end == std::string::npos ? std::string::npos : end - at);
+  return text;
+}
+
+// The thesis cell's rules decided at once: the shipped cell without its
+// declared noise (so no pose filter) and without its dwells. What the tests
+// of the rules themselves use; the tests of noise and dwell use the cell as
+// shipped.
+inline std::string immediate_thesis_text() {
+  return without_table(without_table(read_text(source_config_dir() / "thesis_cell.toml"), "[noise]"), "[dwell]");
+}
+inline std::string shipped_thesis_text() { return read_text(source_config_dir() / "thesis_cell.toml"); }
+
+// immediate_thesis_text() in a file, for tools run with --config: written
+// once per test process, in the temporary directory.
+inline std::filesystem::path immediate_thesis_file() {
+  static const std::filesystem::path file = [] {
+    const std::filesystem::path f =
+        std::filesystem::temp_directory_path() / ("sg_thesis_immediate_" + std::to_string(::getpid()) + ".toml");
+    std::ofstream(f) << immediate_thesis_text();
+    return f;
+  }();
+  return file;
+}
+
+}  // namespace sg::test
