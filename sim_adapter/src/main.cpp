@@ -75,6 +75,11 @@ constexpr std::string_view kUsage =
     "  --noise-pos M     Gaussian position noise, sigma in metres per axis\n"
     "  --noise-rot RAD   Gaussian rotation noise, sigma in radians per axis of a\n"
     "                    rotation vector\n"
+    "  --outliers R      per object, R samples a second off by --outlier-m in a\n"
+    "                    random direction (a pose estimator's blunders)\n"
+    "  --outlier-m M     the size of an outlier's jump in metres (default 0.05)\n"
+    "  --dropout F       per object and frame, the chance F in [0, 1) that the\n"
+    "                    object is missing from the frame (it keeps its last pose)\n"
     "  --seed N          seed of the noise (std::mt19937_64); same seed, same log\n"
     "  --timeline        print each labelled step as 'START END LABEL' (seconds) on\n"
     "                    standard output; with it, --out and --publish may be\n"
@@ -92,6 +97,9 @@ struct Options {
   std::optional<double> rate_hz;
   std::optional<double> noise_pos;
   std::optional<double> noise_rot;
+  std::optional<double> outliers_per_s;
+  std::optional<double> outlier_m;
+  std::optional<double> dropout;
   std::optional<std::uint64_t> seed;
   bool help = false;
   bool timeline = false;
@@ -123,7 +131,7 @@ std::optional<double> parse_double(std::string_view text) {
 // Returns the exit code to stop with, or nullopt to go on.
 std::optional<int> parse_options(int argc, char** argv, Options& o) {
   const std::vector<std::string_view> known = {"--scenario",  "--out",   "--config",    "--rate-hz",  "--noise-pos",
-                                               "--noise-rot", "--seed",  "--help",      "--timeline", "--publish",
+                                               "--noise-rot", "--outliers", "--outlier-m", "--dropout", "--seed",  "--help",      "--timeline", "--publish",
                                                "--cell",      "--speed", "--dds-config", "--backend"};
   for (int i = 1; i < argc; ++i) {
     std::string_view arg = argv[i];
@@ -200,6 +208,15 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
         if (!v || *v < 0)
           return usage_error("--noise-pos " + std::string(value) + ": expected a sigma >= 0 (metres)");
         o.noise_pos = v;
+      } else if (arg == "--outliers") {
+        if (!v || *v < 0) return usage_error("--outliers " + std::string(value) + ": expected a rate >= 0 (per second)");
+        o.outliers_per_s = v;
+      } else if (arg == "--outlier-m") {
+        if (!v || *v < 0) return usage_error("--outlier-m " + std::string(value) + ": expected a distance >= 0 (metres)");
+        o.outlier_m = v;
+      } else if (arg == "--dropout") {
+        if (!v || *v < 0 || *v >= 1) return usage_error("--dropout " + std::string(value) + ": expected a fraction in [0, 1)");
+        o.dropout = v;
       } else if (arg == "--noise-rot") {
         if (!v || *v < 0)
           return usage_error("--noise-rot " + std::string(value) + ": expected a sigma >= 0 (radians)");
@@ -287,6 +304,9 @@ static int run_tool(int argc, char** argv) {
   if (options.rate_hz) scenario->rate_hz = *options.rate_hz;
   if (options.noise_pos) scenario->noise_pos = *options.noise_pos;
   if (options.noise_rot) scenario->noise_rot = *options.noise_rot;
+  if (options.outliers_per_s) scenario->outliers_per_s = *options.outliers_per_s;
+  if (options.outlier_m) scenario->outlier_m = *options.outlier_m;
+  if (options.dropout) scenario->dropout = *options.dropout;
   if (options.seed) scenario->seed = *options.seed;
   if (options.config) {
     scenario->cell = *options.config;

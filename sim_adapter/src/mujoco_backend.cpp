@@ -325,7 +325,7 @@ struct Joint {
 struct MujocoPlayer::Impl {
   explicit Impl(Plan p)
       : plan(std::move(p)),
-        noise(plan.scenario().noise_pos, plan.scenario().noise_rot, plan.scenario().seed) {}
+        noise(plan.scenario()) {}
 
   Plan plan;
   MeasurementNoise noise;
@@ -628,11 +628,12 @@ bool MujocoPlayer::next_frame(io::LogFrame& out) {
     Eigen::Vector3d p(q[0], q[1], q[2]);
     Eigen::Quaterniond r(q[3], q[4], q[5], q[6]);  // MuJoCo: w, x, y, z
     r.normalize();
-    s.noise.apply(p, r);
+    if (!s.noise.apply(p, r)) continue;  // missing from this frame
     const bool gripper = s.plan.objects()[i].is_gripper;
     write_log_object(out.objects[slot++], s.scenario().objects[i], p, r,
                      gripper ? static_cast<std::int8_t>(s.closed[i] ? 1 : 0) : static_cast<std::int8_t>(-1));
   }
+  out.objects.resize(slot);
   return true;
 }
 

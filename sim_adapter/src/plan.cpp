@@ -330,10 +330,23 @@ void Plan::tool_pose(std::size_t object, double t, Eigen::Vector3d& p, Eigen::Qu
 }
 
 MeasurementNoise::MeasurementNoise(double sigma_pos, double sigma_rot, std::uint64_t seed)
-    : sigma_pos_(sigma_pos), sigma_rot_(sigma_rot), rng_(seed) {}
+    : sigma_pos_(sigma_pos), sigma_rot_(sigma_rot), rng_(seed), faults_(seed ^ 0x9e3779b97f4a7c15ULL) {}
 
-void MeasurementNoise::apply(Eigen::Vector3d& p, Eigen::Quaterniond& q) {
-  if (!active()) return;
+MeasurementNoise::MeasurementNoise(const Scenario& sc) : MeasurementNoise(sc.noise_pos, sc.noise_rot, sc.seed) {
+  outlier_chance_ = sc.rate_hz > 0 ? std::min(1.0, sc.outliers_per_s / sc.rate_hz) : 0.0;
+  outlier_m_ = sc.outlier_m;
+  dropout_ = sc.dropout;
+}
+
+bool MeasurementNoise::apply(Eigen::Vector3d& p, Eigen::Quaterniond& q) {
+  if (dropout_ > 0 || outlier_chance_ > 0) {
+    // Two draws per sample, always, so that one rate does not shift the other.
+    const double drop = uniform_(faults_), jump = uniform_(faults_);
+    Eigen::Vector3d direction(unit_normal_(faults_), unit_normal_(faults_), unit_normal_(faults_));
+    if (drop < dropout_) return false;
+    if (jump < outlier_chance_ && direction.norm() > 0) p += outlier_m_ * direction.normalized();
+  }
+  if (!active()) return true;
   // Always six draws per object, so that one sigma being zero does not
   // change the other's sequence.
   Eigen::Vector3d dp, rv;
@@ -343,6 +356,7 @@ void MeasurementNoise::apply(Eigen::Vector3d& p, Eigen::Quaterniond& q) {
   rv *= sigma_rot_;
   const double angle = rv.norm();
   if (angle > 0) q = (Eigen::Quaterniond(Eigen::AngleAxisd(angle, rv / angle)) * q).normalized();
+  return true;
 }
 
 void write_log_object(io::LogObject& out, const ScenarioObject& object, const Eigen::Vector3d& p,

@@ -61,7 +61,7 @@ struct Body {
 struct Player::Impl {
   explicit Impl(Plan p)
       : plan(std::move(p)),
-        noise(plan.scenario().noise_pos, plan.scenario().noise_rot, plan.scenario().seed) {}
+        noise(plan.scenario()) {}
 
   Plan plan;
   MeasurementNoise noise;
@@ -280,10 +280,11 @@ bool Player::next_frame(io::LogFrame& out) {
     Eigen::Vector3d p;
     Eigen::Quaterniond q;
     s.pose_at(b, t, p, q);
-    s.noise.apply(p, q);
+    if (!s.noise.apply(p, q)) continue;  // missing from this frame
     write_log_object(out.objects[k++], s.scenario().objects[b], p, q,
                      body.is_gripper ? static_cast<std::int8_t>(body.closed ? 1 : 0) : static_cast<std::int8_t>(-1));
   }
+  out.objects.resize(k);
   return true;
 }
 

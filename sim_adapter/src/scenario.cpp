@@ -83,7 +83,7 @@ std::string join(const std::vector<std::string_view>& words) {
 const std::vector<std::string_view> kTopKeys = {"scenario", "object", "step", "mujoco"};
 const std::vector<std::string_view> kMujocoKeys = {"timestep", "density", "friction", "grip_force", "physics_only"};
 const std::vector<std::string_view> kScenarioKeys = {
-    "name", "description", "cell", "rate_hz", "table_z", "grasp_radius", "noise_pos", "noise_rot", "seed"};
+    "name", "description", "cell", "rate_hz", "table_z", "grasp_radius", "noise_pos", "noise_rot", "outliers_per_s", "outlier_m", "dropout", "seed"};
 const std::vector<std::string_view> kObjectKeys = {"id",     "type",      "p",    "q",       "rpy_deg",
                                                    "closed", "appear_at", "mass", "friction"};
 const std::vector<std::string_view> kStepKeys = {"action", "gripper", "label",   "at",      "p",
@@ -299,6 +299,11 @@ class Parser {
       out.noise_pos = *v;
     if (auto v = bounded(t, "noise_rot", "radians", ">= 0", [](double x) { return x >= 0; }))
       out.noise_rot = *v;
+    if (auto v = bounded(t, "outliers_per_s", "per second", ">= 0", [](double x) { return x >= 0; }))
+      out.outliers_per_s = *v;
+    if (auto v = bounded(t, "outlier_m", "metres", ">= 0", [](double x) { return x >= 0; })) out.outlier_m = *v;
+    if (auto v = bounded(t, "dropout", "a fraction", "in [0, 1)", [](double x) { return x >= 0 && x < 1; }))
+      out.dropout = *v;
     if (const toml::node* n = t.get("seed")) {
       const auto* i = n->as_integer();
       if (i == nullptr || i->get() < 0) {

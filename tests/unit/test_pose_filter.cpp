@@ -174,7 +174,7 @@ TEST(PoseFilter, AJumpSentOnceIsTakenAndAnOutlierContradictedIsNot) {
   StepResult r = sut.step({there});
   EXPECT_EQ(r.stats.outliers_held, 1u);
   EXPECT_NEAR(sut.state().object(*sut.state().find_object("cube_1")).view.position[0], 0.0, 1e-9) << "held back";
-  r = sut.step({});
+  r = sut.step({});  // without dwells: taken after one silent cycle
   EXPECT_NEAR(sut.state().object(*sut.state().find_object("cube_1")).view.position[0], 0.3, 1e-9)
       << "nothing came to contradict it: taken";
   EXPECT_EQ(r.stats.changed_objects, 1u) << "it counts as moved in that cycle";
@@ -185,6 +185,19 @@ TEST(PoseFilter, AJumpSentOnceIsTakenAndAnOutlierContradictedIsNot) {
   sut.step({there});
   sut.step({});
   EXPECT_NEAR(sut.state().object(*sut.state().find_object("cube_1")).view.position[1], 0.0, 1e-9);
+
+  // With a dwell, the silence must last it: an outlier then a dropout is no move.
+  Cell dwelling("[noise]\nposition_m = 0.003\nrotation_deg = 1.5\n[dwell]\ndefault_ms = 50\n");
+  for (int k = 0; k < 8; ++k) dwelling.step({here});
+  dwelling.step({there});
+  for (int k = 1; k < 5; ++k) {
+    dwelling.step({});
+    EXPECT_NEAR(dwelling.state().object(*dwelling.state().find_object("cube_1")).view.position[0], 0.0, 1e-9)
+        << k << " silent cycles";
+  }
+  dwelling.step({});
+  EXPECT_NEAR(dwelling.state().object(*dwelling.state().find_object("cube_1")).view.position[0], 0.3, 1e-9)
+      << "5 silent cycles: taken";
 }
 
 TEST(PoseFilter, NoiseAndFilterConfigAreReadAndCheckedWithTheirLine) {

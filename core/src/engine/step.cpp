@@ -329,21 +329,24 @@ struct StepEngine {
     s.geometry_->place(index, o.type, o.view);
   }
 
-  // A sample the gate held back in an earlier cycle, and no sample of that
-  // object since: nothing contradicts it, the jump is taken (a source that
-  // sends only what changed sends a move once).
+  // A sample the gate held back, and no sample of that object for the
+  // cell's longest dwell (at least a cycle) since: nothing contradicts it,
+  // the jump is taken (a source that sends only what changed sends a move
+  // once). Waiting the dwell keeps an outlier followed by a dropout or two
+  // from being taken for a move.
   void confirm_held() noexcept {
+    const std::uint64_t wait = std::max<std::uint32_t>(1, s.entry_cycles_);
     for (std::size_t i = s.held_.size(); i-- > 0;) {
       const ObjectIndex x = s.held_[i];
       ObjectSlot& o = s.objects_[x.value()];
-      if (o.live && o.filter.holding_back && o.filter.held_cycle < cycle && o.seen_cycle < cycle) {
+      if (o.live && o.filter.holding_back && cycle - o.filter.held_cycle >= wait) {
         Eigen::Vector3d p(o.filter.held_position[0], o.filter.held_position[1], o.filter.held_position[2]);
         Eigen::Quaterniond q(o.filter.held_orientation[3], o.filter.held_orientation[0], o.filter.held_orientation[1],
                              o.filter.held_orientation[2]);
         restart_filter(o.filter, p, q, cycle);
         move(x, p, q, o.view.closed, false);
-      } else if (o.live && o.filter.holding_back && o.filter.held_cycle == cycle) {
-        continue;  // held back this very cycle: wait for the next
+      } else if (o.live && o.filter.holding_back) {
+        continue;  // still waiting
       }
       s.held_[i] = s.held_.back();
       s.held_.pop_back();

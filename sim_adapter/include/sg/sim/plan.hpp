@@ -116,14 +116,24 @@ class Plan {
 class MeasurementNoise {
  public:
   MeasurementNoise(double sigma_pos, double sigma_rot, std::uint64_t seed);
+  // The scenario's noise: Gaussian, outliers and dropouts.
+  explicit MeasurementNoise(const Scenario& scenario);
   [[nodiscard]] bool active() const noexcept { return sigma_pos_ > 0 || sigma_rot_ > 0; }
-  void apply(Eigen::Vector3d& p, Eigen::Quaterniond& q);
+  // Applies the noise to one object's sample; false: the sample is missing
+  // from this frame (a dropout). Outliers and dropouts draw from a stream of
+  // their own, so that turning them on leaves the Gaussian noise as it was.
+  bool apply(Eigen::Vector3d& p, Eigen::Quaterniond& q);
 
  private:
   double sigma_pos_;
   double sigma_rot_;
+  double outlier_chance_ = 0;  // per sample
+  double outlier_m_ = 0;
+  double dropout_ = 0;
   std::mt19937_64 rng_;
+  std::mt19937_64 faults_;
   std::normal_distribution<double> unit_normal_{0.0, 1.0};
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
 };
 
 // Fills one pose-log object: q written with w >= 0; `closed` < 0 for

@@ -89,6 +89,9 @@ struct Scenario {
   double grasp_radius = kDefaultGraspRadiusM;  // metres, tool point to object centre
   double noise_pos = 0;                        // metres, sigma per axis
   double noise_rot = 0;                        // radians, sigma per axis of a rotation vector
+  double outliers_per_s = 0;                   // per object: samples off by outlier_m, a rate
+  double outlier_m = 0.05;                     // metres, the size of an outlier's jump
+  double dropout = 0;                          // per object and frame: the chance it is missing
   std::uint64_t seed = kDefaultSeed;
   std::vector<ScenarioObject> objects;  // in file order: the order of every frame
   std::vector<ScenarioStep> steps;      // in file order
