@@ -70,6 +70,8 @@ Scene:
   --cones F            fraction of cones among the objects               [0.25]
   --per-gripper K      objects per gripper (at least one gripper)        [50]
   --close-to M         enable close_to at M metres (0: off, the thesis)  [0]
+  --immediate          the thesis cell's rules decided at once: without its
+                       declared noise (so no pose filter) and its dwell
   --frame K            full (every object each cycle) | delta (only
                        what moved)                                       [full]
 Sweep:
@@ -192,6 +194,8 @@ std::variant<Options, UsageError> parse_options(int argc, const char* const* arg
       r.print_graph = true;
     } else if (arg == "--load") {
       r.load = true;
+    } else if (arg == "--immediate") {
+      s.immediate = true;
     } else if (arg == "--sweep") {
       o.sweep = SweepKind::kObjects;
     } else if (arg == "--sweep-moving") {

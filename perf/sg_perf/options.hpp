@@ -32,6 +32,7 @@ struct SceneOptions {
   double noise_pos_m = 0;            // Gaussian, every object, every cycle (std dev)
   double noise_rot_rad = 0;
   double close_to_m = 0;             // 0: close_to disabled, as in the thesis cell
+  bool immediate = false;            // the thesis cell without its declared noise and dwell
   std::uint64_t seed = 1;
   FrameContent frame = FrameContent::kFull;
 };

@@ -134,6 +134,7 @@ nlohmann::ordered_json to_json(const RunResult& r, const Machine& m) {
                 {"noise_pos_m", o.scene.noise_pos_m},
                 {"noise_rot_rad", o.scene.noise_rot_rad},
                 {"close_to_m", o.scene.close_to_m},
+                {"immediate", o.scene.immediate},
                 {"frame", o.scene.frame == FrameContent::kFull ? "full" : "delta"}};
   j["first_cycle_us"] = round_to(r.first_cycle_us, 100);
   j["warmup_s"] = round_to(r.warmup_s, 1000);

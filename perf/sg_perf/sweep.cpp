@@ -61,6 +61,7 @@ std::vector<std::string> common_flags(const RunOptions& r) {
   number("--noise-rot", s.noise_rot_rad);
   number("--close-to", s.close_to_m);
   if (r.load) a.emplace_back("--load");
+  if (s.immediate) a.emplace_back("--immediate");
   return a;
 }
 

@@ -67,6 +67,12 @@ Expected<std::string> synthetic_cell_config(const SceneOptions& scene) {
   if (!replace_section(text, "capacity", capacity.str())) {
     return Error{"sg-perf: the embedded thesis cell has no [capacity] section"};
   }
+  if (scene.immediate) {
+    // Off: no noise declared (the pose filter runs for declared noise only),
+    // no dwell.
+    replace_section(text, "noise", "");
+    replace_section(text, "dwell", "");
+  }
   if (scene.close_to_m > 0) {
     const std::size_t plugin = text.find("name = \"close_to\"");
     const std::size_t line = plugin == std::string::npos ? plugin : text.find("\ndistance_m", plugin);

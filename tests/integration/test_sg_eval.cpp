@@ -213,6 +213,20 @@ TEST(SgEval, BadConfigsAndFilesExitTwoWithTheReason) {
   EXPECT_NE(no_config.err.find("/nonexistent.toml"), std::string::npos);
 }
 
+TEST(SgEval, ABandTooNarrowForTheDeclaredNoiseIsWarnedAndTheRunGoesOn) {
+  TempDir dir;
+  write_log(dir / "log.jsonl", stacking());
+  {
+    std::ofstream(dir / "noisy.toml") << immediate_thesis_text() << "\n[noise]\nposition_m = 0.003\n[filter]\nenabled = false\n";
+  }
+  const ProcessResult r = run(bin("sg") + " eval --config " + shell_quoted(dir / "noisy.toml") + " --poses " +
+                              shell_quoted(dir / "log.jsonl"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("sg eval: warning: " + (dir / "noisy.toml").string() + ":"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("contact_gap_m: the hysteresis band"), std::string::npos) << r.err;
+  EXPECT_EQ(eval(dir / "log.jsonl").err.find("warning"), std::string::npos);
+}
+
 TEST(SgEval, TheDefaultConfigIsTheThesisCell) {
   TempDir dir;
   write_log(dir / "log.jsonl", stacking());

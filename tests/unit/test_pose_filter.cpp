@@ -200,6 +200,39 @@ TEST(PoseFilter, AJumpSentOnceIsTakenAndAnOutlierContradictedIsNot) {
       << "5 silent cycles: taken";
 }
 
+TEST(PoseFilter, ABandTooNarrowForTheDeclaredNoiseIsWarnedWithItsLine) {
+  const std::string thesis = immediate_thesis_text();
+  // The shipped cell: 3 mm / 1.5 deg with the filter on: every band is wide enough.
+  const Expected<CellModel> shipped = build_model(shipped_thesis_text());
+  ASSERT_TRUE(shipped) << shipped.error().message;
+  EXPECT_TRUE(shipped->warnings().empty()) << shipped->warnings().front();
+  // Without the filter, the contact gap's 5 mm band is under 3 sigma
+  // (3 x sqrt(2) x 3 mm = 12.7 mm), and so is the holding band (10 mm).
+  const Expected<CellModel> raw =
+      build_model(thesis + "\n[noise]\nposition_m = 0.003\nrotation_deg = 1.5\n[filter]\nenabled = false\n");
+  ASSERT_TRUE(raw) << raw.error().message;
+  std::string all;
+  for (const std::string& w : raw->warnings()) all += w + "\n";
+  EXPECT_NE(all.find("plugin 'on_top_of'.contact_gap_m: the hysteresis band 0.005 m (create 0.005, destroy 0.01) "
+                     "is narrower than 3 sigma = 0.0127279 m"),
+            std::string::npos)
+      << all;
+  EXPECT_NE(all.find("plugin 'holding'.surface_distance_m"), std::string::npos) << all;
+  EXPECT_EQ(all.find("upright_deg"), std::string::npos) << "15 deg against 3 x sqrt(2) x 1.5 deg = 6.4: wide enough";
+  EXPECT_NE(all.find("test_cell.toml:"), std::string::npos) << all;
+  // 6 deg of rotation noise, unfiltered: the orientation bands too.
+  const Expected<CellModel> wobbly = build_model(thesis + "\n[noise]\nrotation_deg = 6\n[filter]\nenabled = false\n");
+  ASSERT_TRUE(wobbly);
+  all.clear();
+  for (const std::string& w : wobbly->warnings()) all += w + "\n";
+  EXPECT_NE(all.find("plugin 'orientation'.upright_deg"), std::string::npos) << all;
+  EXPECT_EQ(all.find("contact_gap_m"), std::string::npos) << "no position noise declared";
+  // No noise declared: nothing to say.
+  const Expected<CellModel> quiet = build_model(thesis);
+  ASSERT_TRUE(quiet);
+  EXPECT_TRUE(quiet->warnings().empty());
+}
+
 TEST(PoseFilter, NoiseAndFilterConfigAreReadAndCheckedWithTheirLine) {
   const std::string thesis = immediate_thesis_text();
   const std::string cube_type = "[types.cube]\nshape = \"cube\"\nedge_m = 0.05\n";

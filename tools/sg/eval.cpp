@@ -134,6 +134,7 @@ int eval_main(int argc, char** argv) {
     std::cerr << "sg eval: " << model.error().message << '\n';
     return cli::kExitBadInput;
   }
+  for (const std::string& w : model->warnings()) std::cerr << "sg eval: warning: " << w << '\n';
   std::vector<io::LogIssue> issues;
   Expected<std::vector<io::LogFrame>> frames = io::read_pose_log(opt.poses, issues);
   if (!frames) {

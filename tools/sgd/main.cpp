@@ -103,6 +103,7 @@ static int run_tool(int argc, char** argv) {
     std::cerr << "sgd: " << model.error().message << '\n';
     return sg::cli::kExitBadInput;
   }
+  for (const std::string& w : model->warnings()) std::cerr << "sgd: warning: " << w << '\n';
   if (opt.cell.empty()) opt.cell = model->config().name;
   if (const std::string why = sg::tools::check_cell_name(opt.cell); !why.empty()) return usage_error(why);
 

@@ -159,6 +159,10 @@ class CellModel {
     const ObjectType& type = types_[t.value()];
     return config_.filter.enabled && (type.noise_position_m > 0 || type.noise_rotation_rad > 0);
   }
+  // What the loader noticed but did not refuse, one sentence each with the
+  // file and line: a hysteresis band too narrow for the declared noise
+  // (docs/SEMANTICS.md "Noise and the pose filter"). Tools print them.
+  [[nodiscard]] std::span<const std::string> warnings() const noexcept { return warnings_; }
   // Largest reach of any admissible predicate: the broadphase margin.
   [[nodiscard]] double max_reach() const noexcept { return max_reach_; }
 
@@ -174,6 +178,7 @@ class CellModel {
   std::vector<std::vector<RelationId>> predicates_of_;
   std::vector<std::uint64_t> exclusive_;
   double max_reach_ = 0;
+  std::vector<std::string> warnings_;
 };
 
 // The directory holding the built-in plugins for an executable at `exe`:

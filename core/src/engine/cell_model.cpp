@@ -3,6 +3,8 @@
 
 #include "sg/cell_model.hpp"
 
+#include "engine/pose_filter.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -186,6 +188,43 @@ Expected<CellModel> CellModel::build(const CellConfig& config,
       if (!std::isfinite(r.reach) || r.reach < 0) {
         fail(config.plugins[r.plugin].pos, "plugin '" + r.name + "': reach() gave " + fmt(r.reach) +
                                                "; a finite distance >= 0 was expected");
+      }
+    }
+
+    // Bands too narrow for the declared noise. The rule: a threshold in
+    // metres (a key ending _m) measures a distance between two objects'
+    // poses, whose noise is sqrt(2) times one pose's sigma per axis, times
+    // the pose filter's noise gain at rest when the filter is on; one in
+    // degrees (_deg), an angle, the same with the rotation sigma. A band
+    // (destroy - create) under 3 sigma of that is crossed by noise alone
+    // often enough to see; the dwell does not enter the rule.
+    {
+      double sigma_p = 0, sigma_r = 0;
+      bool filtered = false;
+      for (std::size_t t = 0; t < m.types_.size(); ++t) {
+        sigma_p = std::max(sigma_p, m.types_[t].noise_position_m);
+        sigma_r = std::max(sigma_r, m.types_[t].noise_rotation_rad);
+        filtered = filtered || m.filtered(TypeId(static_cast<TypeId::rep>(t)));
+      }
+      const double gain = filtered ? filter_noise_gain(config.filter, config.period_s) : 1.0;
+      for (const PluginConfig& p : config.plugins) {
+        for (const ParamConfig& param : p.params) {
+          if (!param.has_pair) continue;
+          const bool metres = param.key.ends_with("_m"), degrees = param.key.ends_with("_deg");
+          const double sigma = metres ? sigma_p : degrees ? sigma_r * 180.0 / std::numbers::pi : 0.0;
+          if (sigma <= 0) continue;
+          const double band = std::abs(param.destroy - param.create);
+          const double three_sigma = 3.0 * std::sqrt(2.0) * sigma * gain;
+          if (band >= three_sigma) continue;
+          const char* unit = metres ? " m" : " deg";
+          m.warnings_.push_back(
+              param.pos.str() + ": plugin '" + p.name + "'." + param.key + ": the hysteresis band " + fmt(band) + unit +
+              " (create " + fmt(param.create) + ", destroy " + fmt(param.destroy) + ") is narrower than 3 sigma = " +
+              fmt(three_sigma) + unit + " of " + (metres ? "a distance" : "an angle") +
+              " between two poses with the declared noise (sigma " + fmt(sigma) + unit + " per axis, x sqrt(2)" +
+              (filtered ? ", x " + fmt(gain) + " after the pose filter" : std::string(", no pose filter")) +
+              "): noise alone will cross it; widen the band, filter, or give the relation a dwell");
+        }
       }
     }
 
