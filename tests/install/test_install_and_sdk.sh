@@ -166,7 +166,7 @@ poses=$example/tray_poses.jsonl
 "$P/bin/sg" eval --config "$t/etc/sg/tray_cell.toml" --poses "$poses" >"$t/tray.txt" 2>"$t/tray.err" ||
   fail "sg eval on the tray cell failed: $(cat "$t/tray.err")"
 inside_changes=$(grep -F "(cube_1, inside, tray_1)" "$t/tray.txt" || true)
-expected_changes=$'t=2.000 + (cube_1, inside, tray_1)\nt=4.000 - (cube_1, inside, tray_1)'
+expected_changes=$'t=2.100 + (cube_1, inside, tray_1)\nt=4.100 - (cube_1, inside, tray_1)'  # the jump taken, then the dwell (docs/PLUGINS.md)
 [ "$inside_changes" = "$expected_changes" ] ||
   fail "inside changes were [$inside_changes], expected [$expected_changes]; sg eval said: $(cat "$t/tray.txt")"
 "$P/bin/sg" eval --config "$t/etc/sg/tray_cell.toml" --poses "$poses" --at 1.9,2.1,3.9,4.1 --format json \

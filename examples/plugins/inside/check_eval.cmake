@@ -9,7 +9,11 @@ if(NOT status EQUAL 0)
   message(FATAL_ERROR "sg eval exited ${status}:\n${err}")
 endif()
 string(REGEX MATCHALL "t=[0-9.]+ [+-] \\(cube_1, inside, tray_1\\)" inside_changes "${out}")
-set(expected "t=2.000 + (cube_1, inside, tray_1);t=4.000 - (cube_1, inside, tray_1)")
+# The cube is in from t = 2 to t = 4. The log sends a pose only when it
+# changes, and the cube jumps 30 cm at once: the pose filter's gate takes
+# such a jump after 50 ms without a sample that contradicts it, and the
+# 50 ms dwell shows the change 50 ms after that.
+set(expected "t=2.100 + (cube_1, inside, tray_1);t=4.100 - (cube_1, inside, tray_1)")
 if(NOT inside_changes STREQUAL expected)
   message(FATAL_ERROR "inside changes:\n  ${inside_changes}\nexpected:\n  ${expected}\nsg eval said:\n${out}${err}")
 endif()
