@@ -40,15 +40,21 @@ inline std::string immediate_thesis_text() {
 inline std::string shipped_thesis_text() { return read_text(source_config_dir() / "thesis_cell.toml"); }
 
 // immediate_thesis_text() in a file, for tools run with --config: written
-// once per test process, in the temporary directory.
+// once per test process, in the temporary directory, removed at its exit.
 inline std::filesystem::path immediate_thesis_file() {
-  static const std::filesystem::path file = [] {
-    const std::filesystem::path f =
+  struct File {
+    std::filesystem::path path =
         std::filesystem::temp_directory_path() / ("sg_thesis_immediate_" + std::to_string(::getpid()) + ".toml");
-    std::ofstream(f) << immediate_thesis_text();
-    return f;
-  }();
-  return file;
+    File() { std::ofstream(path) << immediate_thesis_text(); }
+    File(const File&) = delete;
+    File& operator=(const File&) = delete;
+    ~File() {
+      std::error_code ignored;
+      std::filesystem::remove(path, ignored);
+    }
+  };
+  static const File file;
+  return file.path;
 }
 
 }  // namespace sg::test
