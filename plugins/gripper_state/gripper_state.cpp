@@ -15,8 +15,9 @@ enum Relation : uint32_t { kOpen = 0, kClosed = 1, kRelationCount = 2 };
 
 constexpr sg_relation_spec kRelations[kRelationCount] = {{"open"}, {"closed"}};
 
-// No state; an instance exists so that every plugin has one to destroy.
-struct GripperState {};
+// No state: every instance is this one object (not null, which the host
+// refuses), and nothing is allocated or freed.
+constexpr char kNoState = 0;
 
 // NOT real-time.
 int32_t create(const sg_param_value* values, uint32_t value_count, const sg_host* /*host*/,
@@ -26,9 +27,7 @@ int32_t create(const sg_param_value* values, uint32_t value_count, const sg_host
   const int32_t checked =
       sg::plugins::check_values("gripper_state", nullptr, 0, values, value_count, err, err_size);
   if (checked != SG_OK) return checked;
-  auto* self = new (std::nothrow) GripperState{};
-  if (self == nullptr) return SG_ERR_NOMEM;
-  *instance = self;
+  *instance = const_cast<char*>(&kNoState);  // never written through
   return SG_OK;
 }
 
@@ -49,7 +48,7 @@ int32_t evaluate(void* instance, uint32_t relation, uint32_t mode, const sg_obje
 double reach(void* /*instance*/, uint32_t /*relation*/) noexcept { return 0.0; }
 
 // NOT real-time.
-void destroy(void* instance) noexcept { delete static_cast<GripperState*>(instance); }
+void destroy(void* /*instance: kNoState*/) noexcept {}
 
 constexpr sg_plugin kPlugin = {
     SG_PLUGIN_ABI_VERSION,

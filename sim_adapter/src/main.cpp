@@ -156,8 +156,8 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
     }
     if (std::find(known.begin(), known.end(), arg) == known.end()) {
       std::string m = "unknown option '" + std::string(arg) + "'";
-      const std::string_view near = sg::sim::nearest_word(arg, known);
-      if (!near.empty()) m += "; did you mean '" + std::string(near) + "'?";
+      const std::string near = sg::nearest_name(arg, known);
+      if (!near.empty()) m += "; did you mean '" + near + "'?";
       return usage_error(m);
     }
     if (!has_value) {

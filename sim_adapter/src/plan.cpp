@@ -2,6 +2,7 @@
 // types, every gripper's segments, the events in time order; the noise and
 // the pose-log object both write.
 
+#include "sg/suggest.hpp"
 #include "sg/sim/plan.hpp"
 
 #include <algorithm>
@@ -138,8 +139,8 @@ Expected<Plan> Plan::create(Scenario scenario, std::vector<TypeGeometry> types) 
         std::find_if(s.types_.begin(), s.types_.end(), [&](const TypeGeometry& t) { return t.name == o.type; });
     if (type == s.types_.end()) {
       std::string m = "unknown type '" + o.type + "' for object '" + o.id + "'";
-      const std::string_view near = nearest_word(o.type, type_names);
-      if (!near.empty()) m += "; did you mean '" + std::string(near) + "'?";
+      const std::string near = nearest_name(o.type, type_names);
+      if (!near.empty()) m += "; did you mean '" + near + "'?";
       m += " (the cell " + sc.cell.string() + " defines: " + list(type_names) + ")";
       check.error(o.type_line ? o.type_line : o.line, m);
       continue;
@@ -199,8 +200,8 @@ Expected<Plan> Plan::create(Scenario scenario, std::vector<TypeGeometry> types) 
       const auto it = std::find(object_ids.begin(), object_ids.end(), step.gripper);
       if (it == object_ids.end()) {
         std::string m = "unknown gripper '" + step.gripper + "'";
-        const std::string_view near = nearest_word(step.gripper, gripper_ids);
-        if (!near.empty()) m += "; did you mean '" + std::string(near) + "'?";
+        const std::string near = nearest_name(step.gripper, gripper_ids);
+        if (!near.empty()) m += "; did you mean '" + near + "'?";
         m += gripper_ids.empty() ? std::string(" (the scenario has no gripper)")
                                  : " (the scenario's grippers: " + list(gripper_ids) + ")";
         check.error(step.gripper_line, m);

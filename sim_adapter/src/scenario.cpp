@@ -44,14 +44,6 @@ Eigen::Quaterniond quaternion_from_rpy_deg(double roll, double pitch, double yaw
   return q.normalized();
 }
 
-std::string_view nearest_word(std::string_view word, const std::vector<std::string_view>& candidates) {
-  const std::string nearest = nearest_name(word, candidates);
-  for (const std::string_view c : candidates) {
-    if (c == nearest) return c;
-  }
-  return {};
-}
-
 namespace {
 
 std::uint32_t line_of(const toml::node& n) { return n.source().begin.line; }
@@ -138,8 +130,8 @@ class Parser {
     for (auto&& [key, value] : table) {
       if (contains(known, key.str())) continue;
       std::string m = "unknown key '" + std::string(key.str()) + "' in " + std::string(where);
-      const std::string_view near = nearest_word(key.str(), known);
-      if (!near.empty()) m += "; did you mean '" + std::string(near) + "'?";
+      const std::string near = nearest_name(key.str(), known);
+      if (!near.empty()) m += "; did you mean '" + near + "'?";
       m += " (expected one of: " + join(known) + ")";
       error(key.source().begin.line ? key.source().begin.line : line_of(value), m);
     }
@@ -452,8 +444,8 @@ class Parser {
       s.action = Action::kWait;
     } else {
       std::string m = "unknown action '" + *action + "'";
-      const std::string_view near = nearest_word(*action, kActions);
-      if (!near.empty()) m += "; did you mean '" + std::string(near) + "'?";
+      const std::string near = nearest_name(*action, kActions);
+      if (!near.empty()) m += "; did you mean '" + near + "'?";
       m += " (expected one of: " + join(kActions) + ")";
       error(action_line, m);
       return;

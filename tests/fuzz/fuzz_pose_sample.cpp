@@ -80,7 +80,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         check(sg::validate_sample(samples.back()) == sg::SampleError::kOk);
       }
       const sg::StepResult r = sg::step(model, state, sg::PoseFrame{frame.t_ns, samples});
-      check(state.object_count() <= state.object_capacity());
+      check(state.object_count() <= model.config().max_objects);
       check(state.triplets().size() <= state.triplets().capacity());
       for (const sg::Triplet& t : r.added) {
         check(state.live(t.subject) && state.live(t.object));

@@ -13,6 +13,7 @@
 
 #include "pose_log.hpp"
 #include "time_text.hpp"
+#include "sg/suggest.hpp"
 #include "sg/sim/player.hpp"
 #include "sg/sim/scenario.hpp"
 
@@ -796,9 +797,9 @@ at = 1
 
 TEST(SimScenario, SuggestionsAreForTyposOnly) {
   const std::vector<std::string_view> keys = {"duration", "rpy_deg", "gripper"};
-  EXPECT_EQ(sg::sim::nearest_word("duraton", keys), "duration");
-  EXPECT_EQ(sg::sim::nearest_word("rpy", keys), "rpy_deg");
-  EXPECT_EQ(sg::sim::nearest_word("colour", keys), "");
+  EXPECT_EQ(sg::nearest_name("duraton", keys), "duration");
+  EXPECT_EQ(sg::nearest_name("rpy", keys), "rpy_deg");
+  EXPECT_EQ(sg::nearest_name("colour", keys), "");
 }
 
 }  // namespace

@@ -131,8 +131,7 @@ Expected<dds_entity_t> Participant::writer(Topic t, std::int32_t history_depth) 
 }
 
 Waiter::Waiter(const Participant& p, std::initializer_list<dds_entity_t> readers)
-    : waitset_(dds_create_waitset(p.handle())), guard_(dds_create_guardcondition(p.handle())) {
-  dds_waitset_attach(waitset_, guard_, 0);
+    : waitset_(dds_create_waitset(p.handle())) {
   for (const dds_entity_t r : readers) {
     const dds_entity_t c = dds_create_readcondition(r, DDS_ANY_STATE);
     dds_waitset_attach(waitset_, c, r);
@@ -142,16 +141,12 @@ Waiter::Waiter(const Participant& p, std::initializer_list<dds_entity_t> readers
 
 Waiter::~Waiter() {
   for (const dds_entity_t c : conditions_) dds_delete(c);
-  if (guard_ > 0) dds_delete(guard_);
   if (waitset_ > 0) dds_delete(waitset_);
 }
 
 void Waiter::wait(std::chrono::microseconds timeout) const {
   dds_waitset_wait(waitset_, nullptr, 0, DDS_USECS(timeout.count()));
-  dds_set_guardcondition(guard_, false);
 }
-
-void Waiter::wake() const { dds_set_guardcondition(guard_, true); }
 
 bool wait_for_reader(dds_entity_t writer, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;

@@ -74,8 +74,7 @@ class Participant {
   mutable dds_entity_t topics_[4] = {0, 0, 0, 0};
 };
 
-// Blocks until one of the readers has data, the guard is triggered, or the
-// timeout passes.
+// Blocks until one of the readers has data or the timeout passes.
 class Waiter {
  public:
   Waiter(const Participant& p, std::initializer_list<dds_entity_t> readers);
@@ -83,12 +82,9 @@ class Waiter {
   Waiter(const Waiter&) = delete;
   Waiter& operator=(const Waiter&) = delete;
   void wait(std::chrono::microseconds timeout) const;
-  // Wakes wait() from any thread or a signal-free context.
-  void wake() const;
 
  private:
   dds_entity_t waitset_ = 0;
-  dds_entity_t guard_ = 0;
   std::vector<dds_entity_t> conditions_;
 };
 

@@ -78,9 +78,6 @@ class SceneState {
   // Slots ever taken: every live object's index is below it (iterate up to
   // it and skip the slots that are not live()).
   [[nodiscard]] std::uint32_t slot_count() const noexcept { return slot_count_; }
-  [[nodiscard]] std::uint32_t object_capacity() const noexcept {
-    return static_cast<std::uint32_t>(objects_.size());
-  }
   [[nodiscard]] bool live(ObjectIndex i) const noexcept { return objects_[i.value()].live; }
   // A slot keeps the id and type of the object that left it until the slot
   // is taken again, never in the cycle it was freed: the removals a step()

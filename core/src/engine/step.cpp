@@ -1,7 +1,7 @@
-// The update cycle (thesis algorithms 2.1-2.6, docs/SEMANTICS.md "Update cycle"). REAL-TIME: every
-// function in this file runs on the cycle thread, except none. No allocation
-// (all buffers are sized by SceneState's constructor), no lock, no system
-// call, no exception.
+// The update cycle (thesis algorithms 2.1-2.6, docs/SEMANTICS.md "Update
+// cycle"). REAL-TIME: every function in this file runs on the cycle thread.
+// No allocation (all buffers are sized by SceneState's constructor), no
+// lock, no system call, no exception.
 
 #include "sg/step.hpp"
 

@@ -110,8 +110,4 @@ Expected<Scenario> parse_scenario(std::string_view text, const std::filesystem::
 // R = Rz(yaw) * Ry(pitch) * Rx(roll) (the ROS/URDF convention).
 Eigen::Quaterniond quaternion_from_rpy_deg(double roll, double pitch, double yaw);
 
-// The candidate nearest to `word` if it is plausibly a typo of it, else empty
-// (sg::nearest_name, as a view into `candidates`).
-std::string_view nearest_word(std::string_view word, const std::vector<std::string_view>& candidates);
-
 }  // namespace sg::sim
