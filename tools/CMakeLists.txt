@@ -17,7 +17,7 @@ target_compile_definitions(sg_io PRIVATE SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_
 
 
 # The DDS edge: participants, topics, QoS, conversions (not on any cycle thread).
-add_library(sg_dds STATIC dds/dds_edge.cpp common/pose_publisher.cpp)
+add_library(sg_dds STATIC dds/dds_edge.cpp dds/pose_publisher.cpp)
 target_include_directories(sg_dds PUBLIC dds)
 target_link_libraries(sg_dds PUBLIC sg_io sg_msgs CycloneDDS::ddsc PRIVATE sg_warnings)
 
