@@ -3,7 +3,7 @@
 
 #include "sg/cell_model.hpp"
 
-#include "engine/pose_filter.hpp"
+#include "engine/low_pass.hpp"
 
 #include <unistd.h>
 
