@@ -27,6 +27,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl 0.7 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 2 REQUIRED)   # every executable's command line (sg/io/command_line.hpp)
 find_package(Threads REQUIRED)
 find_package(CycloneDDS 0.10 REQUIRED)
 
@@ -37,10 +38,12 @@ include(cmake/sg_add_plugin.cmake)
 set(SG_PLUGIN_COMMON_LIBRARIES sg_warnings)   # every in-tree plugin builds with the project's warnings
 
 add_subdirectory(core)
-add_subdirectory(idl)
 add_subdirectory(plugins)
-add_subdirectory(tools)
-add_subdirectory(sim_adapter)
+add_subdirectory(io)        # sg::io, <sg/io/...>: pose log, graph text, cell input
+add_subdirectory(idl)
+add_subdirectory(dds)       # sg::dds, <sg/dds/...>: the DDS edge
+add_subdirectory(tools)     # sg, sgd, sg-plugin-check
+add_subdirectory(sources)   # sg-sim, sg-bridge-tcp
 add_subdirectory(perf)
 
 if(SG_BUILD_TESTS)

@@ -1,26 +1,3 @@
-# Shared by the tools: the pose-log format (docs/SEMANTICS.md "Pose log"),
-# graph printing (docs/SEMANTICS.md "Commands") and small command-line helpers.
-add_library(sg_io STATIC
-  common/cell_input.cpp
-  common/cli.cpp
-  common/cycle_input.cpp
-  common/pose_log.cpp
-  common/graph_format.cpp
-  common/time_text.cpp
-)
-target_include_directories(sg_io PUBLIC common)
-target_link_libraries(sg_io PUBLIC sg::core PRIVATE sg_warnings nlohmann_json::nlohmann_json)
-# The source tree's config/ is a fallback for executables in the build tree only
-# (SG_BUILD_BIN_DIR); an installed one finds <bin>/../share/sg (cli.hpp).
-target_compile_definitions(sg_io PRIVATE SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
-                           SG_BUILD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-
-
-# The DDS edge: participants, topics, QoS, conversions (not on any cycle thread).
-add_library(sg_dds STATIC dds/dds_edge.cpp dds/pose_publisher.cpp)
-target_include_directories(sg_dds PUBLIC dds)
-target_link_libraries(sg_dds PUBLIC sg_io sg_msgs CycloneDDS::ddsc PRIVATE sg_warnings)
-
 # sg: eval (offline) and the live tools over DDS.
 add_executable(sg
   sg/main.cpp

@@ -12,8 +12,8 @@
 #include <thread>
 #include <vector>
 
-#include "cli.hpp"
-#include "dds_edge.hpp"
+#include "sg/io/cli.hpp"
+#include "sg/dds/dds_edge.hpp"
 
 namespace {
 

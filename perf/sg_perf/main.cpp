@@ -7,7 +7,7 @@
 #include <variant>
 
 #include "bench_run.hpp"
-#include "cli.hpp"
+#include "sg/io/cli.hpp"
 #include "options.hpp"
 #include "report.hpp"
 #include "sweep.hpp"

@@ -13,7 +13,7 @@
 #include <map>
 #include <thread>
 
-#include "dds_edge.hpp"
+#include "sg/dds/dds_edge.hpp"
 #include "thesis_states.hpp"
 
 namespace sg::test {

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "dds_edge.hpp"
+#include "sg/dds/dds_edge.hpp"
 #include "thesis_states.hpp"
 
 namespace sg::test {

@@ -9,7 +9,7 @@ set(SG_FUZZ_SECONDS 20 CACHE STRING "How long each fuzz target runs in ctest, se
 set(sg_fuzz_common_defs
   SG_FUZZ_CELL_CONFIG="${PROJECT_SOURCE_DIR}/config/thesis_cell.toml"
   SG_FUZZ_PLUGIN_DIR="${SG_PLUGIN_OUTPUT_DIR}"
-  SG_FUZZ_BRIDGE_MAP="${PROJECT_SOURCE_DIR}/sim_adapter/pyrep/thesis_cell_map.toml")
+  SG_FUZZ_BRIDGE_MAP="${PROJECT_SOURCE_DIR}/sources/pyrep/thesis_cell_map.toml")
 
 function(sg_add_fuzz_target name)
   add_executable(fuzz_${name} fuzz_${name}.cpp)

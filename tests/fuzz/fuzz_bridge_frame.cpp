@@ -2,7 +2,7 @@
 // bytes to pose samples. The first byte chooses the framing (bit 0: length
 // prefix, else newline) and how the rest is cut into reads (bits 1-7: the
 // chunk size), as a socket may deliver it; each frame goes through
-// parse_frame() with the thesis cell's map (sim_adapter/pyrep).
+// parse_frame() with the thesis cell's map (sources/pyrep).
 // Properties beyond "no crash, no undefined behaviour": no payload is longer
 // than the maximum; a frame parse_frame() accepts gives samples the engine's
 // own check accepts (finite, unit quaternions) and, with a time field, a
@@ -17,7 +17,7 @@
 #include "sg/bridge/frame.hpp"
 #include "sg/bridge/map.hpp"
 #include "sg/pose.hpp"
-#include "time_text.hpp"
+#include "sg/io/time_text.hpp"
 
 namespace {
 

@@ -14,7 +14,7 @@
 #include <string_view>
 #include <vector>
 
-#include "pose_log.hpp"
+#include "sg/io/pose_log.hpp"
 #include "sg/pose.hpp"
 
 namespace {

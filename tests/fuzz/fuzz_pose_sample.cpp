@@ -20,8 +20,8 @@
 #include <vector>
 
 #include "cdr_type.hpp"
-#include "cell_input.hpp"
-#include "dds_edge.hpp"
+#include "sg/io/cell_input.hpp"
+#include "sg/dds/dds_edge.hpp"
 #include "sg/cell_model.hpp"
 #include "sg/scene_state.hpp"
 #include "sg/step.hpp"

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "cdr_type.hpp"
-#include "dds_edge.hpp"
+#include "sg/dds/dds_edge.hpp"
 
 namespace {
 

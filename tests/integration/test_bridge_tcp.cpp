@@ -23,8 +23,8 @@
 #include <thread>
 #include <vector>
 
-#include "pose_log.hpp"
-#include "time_text.hpp"
+#include "sg/io/pose_log.hpp"
+#include "sg/io/time_text.hpp"
 #include "process.hpp"
 #include "thesis_states.hpp"
 
@@ -37,7 +37,7 @@ using Clock = std::chrono::steady_clock;
 const std::string kConfigDir = SG_SOURCE_CONFIG_DIR;
 const std::string kLoopback = kConfigDir + "/dds/loopback.xml";
 const std::string kThesisCell = kConfigDir + "/thesis_cell.toml";
-const std::string kPyrepDir = std::string(SG_SOURCE_DIR) + "/sim_adapter/pyrep";
+const std::string kPyrepDir = std::string(SG_SOURCE_DIR) + "/sources/pyrep";
 const std::string kThesisMap = kPyrepDir + "/thesis_cell_map.toml";
 
 std::string unique_cell(const std::string& name) { return "bridge_" + name + "_" + std::to_string(getpid()); }

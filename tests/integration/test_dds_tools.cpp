@@ -16,11 +16,11 @@
 #include <thread>
 #include <vector>
 
-#include "dds_edge.hpp"
-#include "graph_format.hpp"
-#include "pose_log.hpp"
+#include "sg/dds/dds_edge.hpp"
+#include "sg/io/graph_format.hpp"
+#include "sg/io/pose_log.hpp"
 #include "process.hpp"
-#include "time_text.hpp"
+#include "sg/io/time_text.hpp"
 
 namespace sg::test {
 namespace {
@@ -476,7 +476,7 @@ TEST(DdsTools, BadArgumentsExitTwoNamingTheProblem) {
       {sim(scenario + " --publish --dds-config /no/such.xml"), "/no/such.xml: no such file"},
       {sim(scenario + " --publish --dds-config " + shell_quoted(dir / "bad.xml")), "bad.xml"},
       {sim(" --scenario /no/such.toml --publish" + loopback), "/no/such.toml"},
-      {sg("status --format yaml"), "--format is text or json"},
+      {sg("status --format yaml"), "--format: must be text or json"},
       {sg("status --timeout 0"), "--timeout"},
       {sg("status --onec"), "did you mean '--once'"},
       {sg("status --cell " + long_cell), "at most 63"},

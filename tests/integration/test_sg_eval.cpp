@@ -13,10 +13,10 @@
 #include <utility>
 #include <vector>
 
-#include "pose_log.hpp"
+#include "sg/io/pose_log.hpp"
 #include "process.hpp"
 #include "thesis_text.hpp"
-#include "time_text.hpp"
+#include "sg/io/time_text.hpp"
 
 namespace sg::test {
 namespace {

@@ -18,7 +18,7 @@
 #include <optional>
 #include <regex>
 
-#include "dds_edge.hpp"
+#include "sg/dds/dds_edge.hpp"
 #include "thesis_states.hpp"
 
 namespace sg::test {

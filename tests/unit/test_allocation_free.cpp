@@ -11,7 +11,7 @@
 
 #include "alloc_probe.hpp"
 #include "cell_fixture.hpp"
-#include "pose_log.hpp"
+#include "sg/io/pose_log.hpp"
 #include "sg/sim/player.hpp"
 #include "sg/sim/scenario.hpp"
 

@@ -1,11 +1,11 @@
-// The command-line helpers every sg executable shares (tools/common/cli.hpp).
+// The command-line helpers every sg executable shares (io/include/sg/io/cli.hpp).
 
 #include <gtest/gtest.h>
 
 #include <new>
 #include <stdexcept>
 
-#include "cli.hpp"
+#include "sg/io/cli.hpp"
 
 namespace sg::cli {
 namespace {

@@ -1,4 +1,4 @@
-// Unit tests of the MuJoCo backend (sim_adapter/src/mujoco_backend.cpp): the
+// Unit tests of the MuJoCo backend (sources/sim/src/mujoco_backend.cpp): the
 // MJCF it generates (half sizes, w-first quaternions, masses, the cone's
 // frame), the conventions of the poses it reads back, its time stepping, its
 // [mujoco] keys and its errors.
@@ -15,8 +15,8 @@
 
 #include <gtest/gtest.h>
 
-#include "pose_log.hpp"
-#include "time_text.hpp"
+#include "sg/io/pose_log.hpp"
+#include "sg/io/time_text.hpp"
 #include "sg/sim/mujoco_backend.hpp"
 #include "sg/sim/plan.hpp"
 #include "sg/sim/scenario.hpp"

@@ -9,8 +9,8 @@
 #include <fstream>
 #include <limits>
 
-#include "cycle_input.hpp"
-#include "pose_log.hpp"
+#include "sg/io/cycle_input.hpp"
+#include "sg/io/pose_log.hpp"
 
 namespace sg::io {
 namespace {

@@ -1,4 +1,4 @@
-// Unit tests of the scenario player (sim_adapter/): parsing, planning,
+// Unit tests of the scenario player (sources/sim/): parsing, planning,
 // grasping, settling, noise, timing. Each drives the code sg-sim runs.
 
 #include <array>
@@ -11,8 +11,8 @@
 
 #include <gtest/gtest.h>
 
-#include "pose_log.hpp"
-#include "time_text.hpp"
+#include "sg/io/pose_log.hpp"
+#include "sg/io/time_text.hpp"
 #include "sg/suggest.hpp"
 #include "sg/sim/player.hpp"
 #include "sg/sim/scenario.hpp"

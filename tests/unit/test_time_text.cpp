@@ -1,4 +1,4 @@
-// Times as text (tools/common/time_text.hpp): a number's exact text into
+// Times as text (io/include/sg/io/time_text.hpp): a number's exact text into
 // integer nanoseconds and back, so that an epoch-stamped log (t ~ 1.7e9 s,
 // where doubles are 2.4e-7 s apart) is treated as exactly as one at 0.
 
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "time_text.hpp"
+#include "sg/io/time_text.hpp"
 
 namespace sg::io {
 namespace {

@@ -24,10 +24,11 @@
 #include <system_error>
 #include <vector>
 
-#include "cli.hpp"
-#include "dds_edge.hpp"
-#include "graph_format.hpp"
-#include "pose_publisher.hpp"
+#include "sg/io/cli.hpp"
+#include "sg/dds/dds_edge.hpp"
+#include "sg/io/graph_format.hpp"
+#include "sg/dds/options.hpp"
+#include "sg/dds/pose_publisher.hpp"
 #include "sg/suggest.hpp"
 
 extern char** environ;

@@ -12,12 +12,12 @@
 #include <string>
 #include <vector>
 
-#include "cell_input.hpp"
-#include "cli.hpp"
-#include "cycle_input.hpp"
-#include "graph_format.hpp"
-#include "pose_log.hpp"
-#include "time_text.hpp"
+#include "sg/io/cell_input.hpp"
+#include "sg/io/cli.hpp"
+#include "sg/io/cycle_input.hpp"
+#include "sg/io/graph_format.hpp"
+#include "sg/io/pose_log.hpp"
+#include "sg/io/time_text.hpp"
 #include "sg/cell_model.hpp"
 #include "sg/scene_state.hpp"
 #include "sg/step.hpp"

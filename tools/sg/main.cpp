@@ -1,11 +1,14 @@
 // sg: the command-line front of the scene graph. Subcommands share the
 // engine and the output formats; see docs/SEMANTICS.md "Commands" and `sg --help`.
 
-#include <cstring>
-#include <iostream>
+#include <algorithm>
+#include <string>
 #include <string_view>
+#include <vector>
 
-#include "cli.hpp"
+#include "sg/io/cli.hpp"
+#include "sg/io/command_line.hpp"
+#include "sg/suggest.hpp"
 
 namespace sg::tools {
 int eval_main(int argc, char** argv);
@@ -19,42 +22,54 @@ int plugin_check_main(int argc, char** argv);
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: sg <command> [options]
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(int, char**);
+};
 
-Commands:
-  eval    evaluate a pose log offline, deterministically, with the engine of the service
-  echo    print the live scene graph of a cell (from sgd, over DDS)
-  dot     render the live scene graph with Graphviz, again on every change
-  record  write the live pose stream of a cell as a pose log
-  replay  publish a pose log as a live pose stream
-  status  print sgd's status of a cell: cycles, overruns, step() time, errors, stale objects
-  plugin-check  check a plugin against the plugin contract: ABI, parameters, and in a child
-          process zero allocations, determinism, time per call, errors, crashes of evaluate
+constexpr Command kCommands[] = {
+    {"eval", "evaluate a pose log offline, deterministically, with the engine of the service",
+     sg::tools::eval_main},
+    {"echo", "print the live scene graph of a cell (from sgd, over DDS)", sg::tools::echo_main},
+    {"dot", "render the live scene graph with Graphviz, again on every change", sg::tools::dot_main},
+    {"record", "write the live pose stream of a cell as a pose log", sg::tools::record_main},
+    {"replay", "publish a pose log as a live pose stream", sg::tools::replay_main},
+    {"status", "print sgd's status of a cell: cycles, overruns, step() time, errors, stale objects",
+     sg::tools::status_main},
+    {"plugin-check",
+     "check a plugin against the plugin contract: ABI, parameters, and in a child process zero "
+     "allocations, determinism, time per call, errors, crashes of evaluate",
+     sg::tools::plugin_check_main},
+};
 
-Run 'sg <command> --help' for the options of one command.
-)";
+// `sg <command> ...`: the command is chosen here; everything after it is the
+// command's own command line, which it parses itself (its argv[0] is the
+// command's name).
+int run_tool(int argc, char** argv) {
+  sg::cli::CommandLine line("sg", "sg: the command-line front of the scene graph.\nRun 'sg <command> --help' for the options of one command.");
+  CLI::App& app = line.app();
+  app.require_subcommand(1);
+  for (const Command& c : kCommands) app.add_subcommand(c.name, c.summary)->prefix_command();
+  // Only the command's name is sg's: parse argv up to it.
+  int upto = 1;
+  while (upto < argc && argv[upto][0] == '-') ++upto;
+  if (upto == argc && upto == 1) return line.usage_error("a command is required (eval, echo, dot, ...: see 'sg --help')");
+  if (upto < argc) {
+    const std::string_view name = argv[upto];
+    std::vector<std::string_view> names;
+    for (const Command& c : kCommands) names.emplace_back(c.name);
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+      return line.usage_error("unknown command '" + std::string(name) + "'" + sg::did_you_mean(name, names));
+    }
+  }
+  if (const auto exit = line.parse(std::min(argc, upto + 1), argv)) return *exit;
+  for (const Command& c : kCommands) {
+    if (app.got_subcommand(c.name)) return c.run(argc - upto, argv + upto);
+  }
+  return line.usage_error("no command");
+}
 
 }  // namespace
-
-static int run_tool(int argc, char** argv) {
-  if (argc < 2) {
-    std::cerr << kUsage;
-    return sg::cli::kExitBadInput;
-  }
-  const std::string_view command = argv[1];
-  if (command == "--help" || command == "-h" || command == "help") {
-    std::cout << kUsage;
-    return sg::cli::kExitOk;
-  }
-  if (command == "eval") return sg::tools::eval_main(argc - 1, argv + 1);
-  if (command == "echo") return sg::tools::echo_main(argc - 1, argv + 1);
-  if (command == "dot") return sg::tools::dot_main(argc - 1, argv + 1);
-  if (command == "record") return sg::tools::record_main(argc - 1, argv + 1);
-  if (command == "replay") return sg::tools::replay_main(argc - 1, argv + 1);
-  if (command == "status") return sg::tools::status_main(argc - 1, argv + 1);
-  if (command == "plugin-check") return sg::tools::plugin_check_main(argc - 1, argv + 1);
-  std::cerr << "sg: unknown command '" << command << "'\n" << kUsage;
-  return sg::cli::kExitBadInput;
-}
 
 int main(int argc, char** argv) { return sg::cli::guarded_main("sg", run_tool, argc, argv); }

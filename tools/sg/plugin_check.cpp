@@ -32,7 +32,7 @@
 #include <vector>
 
 #include "alloc_probe.hpp"
-#include "cli.hpp"
+#include "sg/io/cli.hpp"
 #include "sg/cell_model.hpp"
 #include "sg/scene_state.hpp"
 #include "sg/step.hpp"

@@ -12,7 +12,7 @@
 #include <system_error>
 #include <vector>
 
-#include "cli.hpp"
+#include "sg/io/cli.hpp"
 
 namespace sg::tools {
 

@@ -14,11 +14,12 @@
 #include <system_error>
 #include <unordered_set>
 
-#include "cli.hpp"
-#include "dds_edge.hpp"
-#include "pose_log.hpp"
-#include "pose_publisher.hpp"
-#include "time_text.hpp"
+#include "sg/io/cli.hpp"
+#include "sg/dds/dds_edge.hpp"
+#include "sg/io/pose_log.hpp"
+#include "sg/dds/options.hpp"
+#include "sg/dds/pose_publisher.hpp"
+#include "sg/io/time_text.hpp"
 #include "sg/suggest.hpp"
 
 namespace sg::tools {

@@ -9,44 +9,52 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <variant>
 
 #include <nlohmann/json.hpp>
 
-#include "cli.hpp"
-#include "dds_edge.hpp"
-#include "graph_format.hpp"
-#include "pose_publisher.hpp"
-#include "sg/suggest.hpp"
+#include "sg/io/cli.hpp"
+#include "sg/io/command_line.hpp"
+#include "sg/dds/options.hpp"
+#include "sg/dds/dds_edge.hpp"
+#include "sg/io/graph_format.hpp"
+#include "sg/dds/pose_publisher.hpp"
 
 namespace sg::tools {
 namespace {
 
-constexpr const char* kUsage = R"(usage: sg status [--cell NAME] [--format text|json] [--once] [--timeout S]
-                 [--dds-config FILE.xml]
-
-Prints the status sgd publishes for a cell once a second (rt/sg/status):
+constexpr const char* kDescription = R"(Prints the status sgd publishes for a cell once a second (rt/sg/status):
 one line per status sample. text:
   'cell=... t=... cycles=... overruns=... step_us=p50/p99/max
    input_errors=... frames=... pool=used/capacity pool_full=...
    stale=a,b,... realtime="..."'
 json: one object a line with the fields of sg_msgs Status_ (docs/DDS.md),
 "stale_objects" as an array of ids.
+Exit status 1: DDS failed or no sample came within --timeout.)";
 
-  --cell NAME         the cell; default: thesis_cell
-  --format text|json  default: text
-  --once              exit after the first sample (the transient-local one
-                      sgd keeps, if sgd runs)
-  --timeout S         exit when no sample came for S seconds (default: run
-                      until SIGINT/SIGTERM); exit 1 if none came at all
-  --dds-config XML    a Cyclone DDS config; default: CYCLONEDDS_URI or Cyclone's own
+struct Options {
+  std::string cell = "thesis_cell";
+  io::Format format = io::Format::kText;
+  std::optional<double> timeout;
+  std::optional<std::filesystem::path> dds_config;
+  bool once = false;
+};
 
-Exit status: 0 (stopped, or --once/--timeout after at least one sample),
-1 DDS failed or no sample came within --timeout, 2 a bad command line.
-)";
-
-int usage_error(const std::string& m) {
-  std::cerr << "sg status: " << m << "\n(run 'sg status --help' for the options)\n";
-  return cli::kExitBadInput;
+// Options from argv; an exit code instead when the tool must stop here.
+std::variant<Options, int> parse_options(int argc, char** argv) {
+  Options o;
+  cli::CommandLine line("sg status", kDescription);
+  CLI::App& app = line.app();
+  add_cell_option(app, o.cell);
+  cli::add_format_option(app, o.format);
+  app.add_flag("--once", o.once, "exit after the first sample (the transient-local one sgd keeps, if sgd runs)");
+  app.add_option("--timeout", o.timeout,
+                 "exit when no sample came for S seconds (default: run until SIGINT/SIGTERM); exit 1 if none came")
+      ->option_text("S")
+      ->check(cli::positive_number());
+  add_dds_config_option(app, o.dds_config);
+  if (const auto exit = line.parse(argc, argv)) return *exit;
+  return o;
 }
 
 void write_status(std::ostream& out, io::Format format, const sg_msgs_msg_dds__Status_& s) {
@@ -86,46 +94,9 @@ void write_status(std::ostream& out, io::Format format, const sg_msgs_msg_dds__S
   out << line.str() << '\n';
 }
 
-}  // namespace
-
-int status_main(int argc, char** argv) {
-  std::string cell = "thesis_cell";
-  io::Format format = io::Format::kText;
-  std::optional<double> timeout;
-  std::optional<std::filesystem::path> dds_config;
-  bool once = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return cli::kExitOk;
-    }
-    if (a == "--once") {
-      once = true;
-      continue;
-    }
-    const bool known = a == "--cell" || a == "--format" || a == "--timeout" || a == "--dds-config";
-    if (!known) {
-      return usage_error("unknown option '" + std::string(a) + "'" +
-                         did_you_mean(a, {"--cell", "--format", "--once", "--timeout", "--dds-config", "--help"}));
-    }
-    if (i + 1 >= argc) return usage_error(std::string(a) + " needs a value");
-    const std::string v = argv[++i];
-    if (a == "--cell") {
-      if (const std::string why = check_cell_name(v); !why.empty()) return usage_error(why);
-      cell = v;
-    } else if (a == "--format") {
-      if (v != "text" && v != "json") return usage_error("--format is text or json, not '" + v + "'");
-      format = v == "json" ? io::Format::kJson : io::Format::kText;
-    } else if (a == "--timeout") {
-      timeout = cli::parse_number(v);
-      if (!timeout || *timeout <= 0) return usage_error("--timeout needs a positive number of seconds");
-    } else {
-      if (const std::string why = check_dds_config(v); !why.empty()) return usage_error(why);
-      dds_config = v;
-    }
-  }
-
+// Prints each status sample of the cell until stopped, --once or --timeout.
+int run(const Options& o) {
+  const auto& [cell, format, timeout, dds_config, once] = o;
   Expected<dds::Participant> participant = dds::Participant::create(dds_config);
   if (!participant) {
     std::cerr << "sg status: " << participant.error().message << '\n';
@@ -162,6 +133,14 @@ int status_main(int argc, char** argv) {
     }
   }
   return cli::kExitOk;
+}
+
+}  // namespace
+
+int status_main(int argc, char** argv) {
+  auto options = parse_options(argc, argv);
+  if (const int* exit = std::get_if<int>(&options)) return *exit;
+  return run(std::get<Options>(options));
 }
 
 }  // namespace sg::tools

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <future>
 
-#include "time_text.hpp"
+#include "sg/io/time_text.hpp"
 
 namespace sg::service {
 namespace {

@@ -13,12 +13,13 @@
 #include <unordered_map>
 #include <vector>
 
-#include "cell_input.hpp"
-#include "cli.hpp"
+#include "sg/io/cell_input.hpp"
+#include "sg/io/cli.hpp"
 #include "cycle_loop.hpp"
-#include "dds_edge.hpp"
-#include "graph_format.hpp"
-#include "pose_publisher.hpp"
+#include "sg/dds/dds_edge.hpp"
+#include "sg/io/graph_format.hpp"
+#include "sg/dds/options.hpp"
+#include "sg/dds/pose_publisher.hpp"
 #include "sg/suggest.hpp"
 
 namespace {
