@@ -52,8 +52,10 @@ if(NOT _sg_bin_to_plugins STREQUAL "../lib/sg/plugins" OR NOT _sg_bin_to_data ST
 endif()
 
 # --- runtime: the executables -------------------------------------------------
-set(_sg_programs sg sgd sg-sim sg-latency)
-foreach(_sg_optional IN ITEMS sg-perf sg-plugin-check sg-bridge-tcp)  # the first two: not in a sanitizer build
+set(_sg_programs)
+# Those that are built: sg-perf and sg-plugin-check not in a sanitizer build,
+# the DDS tools only with SG_WITH_DDS, sg-sim only with SG_WITH_MUJOCO.
+foreach(_sg_optional IN ITEMS sg sgd sg-sim sg-latency sg-perf sg-plugin-check sg-bridge-tcp)
   if(TARGET ${_sg_optional})
     list(APPEND _sg_programs ${_sg_optional})
   endif()

@@ -14,7 +14,9 @@ add_library(sg_core STATIC
   src/config/suggest.cpp
   src/plugin/plugin_loader.cpp
   src/engine/cell_model.cpp
+  src/engine/host_services.cpp
   src/engine/pose.cpp
+  src/engine/sample_check.cpp
   src/engine/scene_state.cpp
   src/engine/step.cpp
   src/geometry/faces.cpp

@@ -1,6 +1,8 @@
 # Benchmarks: harnesses that print figures, never timed tests.
-add_executable(sg-latency latency/sg_latency.cpp)
-target_link_libraries(sg-latency PRIVATE sg_dds sg_io sg_warnings)
+if(SG_WITH_DDS)
+  add_executable(sg-latency latency/sg_latency.cpp)
+  target_link_libraries(sg-latency PRIVATE sg_dds sg_io sg_warnings)
+endif()
 
 if(SG_ALLOC_PROBE)  # not under a sanitizer (cmake/sanitizers.cmake)
 # sg-perf: the engine's step() on a pinned thread over synthetic cells of N

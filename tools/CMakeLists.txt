@@ -14,7 +14,6 @@ target_link_libraries(sg PRIVATE sg_dds sg_io sg::core sg_warnings nlohmann_json
 # sgd: the service. The cycle thread (cycle_loop) and the I/O thread (main).
 add_executable(sgd sgd/main.cpp sgd/cycle_loop.cpp)
 target_link_libraries(sgd PRIVATE sg_dds sg_io sg::core sg_warnings Threads::Threads)
-add_subdirectory(alloc_probe)
 
 # sg-plugin-check (`sg plugin-check` execs it from its own directory): the
 # plugin conformance check. Its own executable because it links the

@@ -1,5 +1,6 @@
 #include "sg/io/cell_input.hpp"
 
+#include "sg/sample_check.hpp"
 #include "sg/suggest.hpp"
 
 namespace sg::io {
@@ -10,18 +11,23 @@ CellInputCheck::CellInputCheck(const CellModel& model) : model_(model) {
 
 std::string CellInputCheck::refusal(const LogObject& o) {
   const PoseSample sample{o.id, o.type, o.p, o.q, o.closed};
-  if (const SampleError e = validate_sample(sample); e != SampleError::kOk) return describe(e);
-  if (!model_.find_type(o.type)) return "unknown type '" + o.type + "'" + did_you_mean(o.type, type_names_);
-  const auto it = type_of_.find(o.id);
-  if (it != type_of_.end()) {
-    return it->second == o.type ? std::string() : "type '" + o.type + "', but it was '" + it->second + "' before";
-  }
+  const auto known = type_of_.find(o.id);
+  const std::string_view known_type = known == type_of_.end() ? std::string_view() : known->second;
   const std::uint32_t capacity = model_.config().max_objects;
-  if (type_of_.size() >= capacity) {
-    return "more objects than the cell's capacity.objects (" + std::to_string(capacity) + ")";
+  const SampleError e = check_sample(model_, sample, known_type, type_of_.size() >= capacity);
+  switch (e) {
+    case SampleError::kOk:
+      if (known == type_of_.end()) type_of_.emplace(o.id, o.type);
+      return {};
+    case SampleError::kUnknownType:
+      return "unknown type '" + o.type + "'" + did_you_mean(o.type, type_names_);
+    case SampleError::kTypeMismatch:
+      return "type '" + o.type + "', but it was '" + known->second + "' before";
+    case SampleError::kCapacityFull:
+      return "more objects than the cell's capacity.objects (" + std::to_string(capacity) + ")";
+    default:
+      return describe(e);
   }
-  type_of_.emplace(o.id, o.type);
-  return {};
 }
 
 void CellInputCheck::left(const std::string& id) { type_of_.erase(id); }

@@ -123,7 +123,7 @@ struct CycleJob {
     for (std::uint32_t i = 0; i < options.warmup; ++i, ++k) {
       const PoseFrame frame = scene.next_frame(k * period_ns);
       const std::int64_t t0 = now_ns();
-      step(model, state, frame);
+      step(state, frame);
       if (i == 0) result.first_cycle_us = static_cast<double>(now_ns() - t0) * 1e-3;
     }
     result.warmup_s = static_cast<double>(now_ns() - warm_begin) * 1e-9;
@@ -157,7 +157,7 @@ struct CycleJob {
       clock_gettime(CLOCK_MONOTONIC, &woke);
       const std::uint64_t a0 = probe::allocations();
       clock_gettime(CLOCK_MONOTONIC, &begin);
-      const StepResult r = step(model, state, frame);
+      const StepResult r = step(state, frame);
       clock_gettime(CLOCK_MONOTONIC, &end);
       in_step += probe::allocations() - a0;
       wakeup[i] = to_ns(woke) - next;

@@ -79,7 +79,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         samples.push_back(sg::PoseSample{o.id, o.type, o.p, o.q, o.closed});
         check(sg::validate_sample(samples.back()) == sg::SampleError::kOk);
       }
-      const sg::StepResult r = sg::step(model, state, sg::PoseFrame{frame.t_ns, samples});
+      const sg::StepResult r = sg::step(state, sg::PoseFrame{frame.t_ns, samples});
       check(state.object_count() <= model.config().max_objects);
       check(state.triplets().size() <= state.triplets().capacity());
       for (const sg::Triplet& t : r.added) {

@@ -79,7 +79,7 @@ class Cell {
     samples_.clear();
     for (const Obj& o : objects) samples_.push_back(PoseSample{o.id, o.type, o.p, o.q, o.closed});
     leaving_.assign(leaving.begin(), leaving.end());
-    last_ = sg::step(*model_, *state_, PoseFrame{t_ns, samples_, leaving_});
+    last_ = sg::step(*state_, PoseFrame{t_ns, samples_, leaving_});
     return last_;
   }
 

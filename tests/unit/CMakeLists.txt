@@ -6,6 +6,7 @@ add_executable(sg_unit_tests
   test_support_property.cpp
   test_support_scenes.cpp
   test_engine.cpp
+  test_sample_check.cpp
   test_objects_leave.cpp
   test_dwell.cpp
   test_pose_filter.cpp

@@ -67,7 +67,7 @@ TEST_P(SteadyState, TenThousandCyclesAllocateNothing) {
   std::string lock_error;
   std::thread cycle_thread([&] {
     auto cycle = [&](const std::vector<PoseSample>& s) {
-      return step(cell.model(), cell.state(), PoseFrame{0, s});
+      return step(cell.state(), PoseFrame{0, s});
     };
     for (const auto& s : samples) cycle(s);  // warm-up: every scene once
     if (lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
@@ -134,15 +134,15 @@ TEST(AllocationFree, PartsLeavingAndComingAllocateNothing) {
   ASSERT_TRUE(probe::canary());
   std::uint64_t allocations = 0, removed = 0, cycles = 0;
   std::thread cycle_thread([&] {
-    step(cell.model(), cell.state(), PoseFrame{0, hand});
+    step(cell.state(), PoseFrame{0, hand});
     for (int round = 0; round < 2; ++round) {  // warm-up: every frame once
-      for (const Frame& f : frames) step(cell.model(), cell.state(), PoseFrame{0, f.samples, f.removed});
+      for (const Frame& f : frames) step(cell.state(), PoseFrame{0, f.samples, f.removed});
     }
     const std::uint64_t before = probe::allocations();
     probe::arm();
     while (cycles < 10'000) {
       for (const Frame& f : frames) {
-        removed += step(cell.model(), cell.state(), PoseFrame{0, f.samples, f.removed}).stats.objects_removed;
+        removed += step(cell.state(), PoseFrame{0, f.samples, f.removed}).stats.objects_removed;
         ++cycles;
       }
     }

@@ -86,7 +86,7 @@ TEST(PluginLoader, AGoodFakePluginWorksInACell) {
   ASSERT_TRUE(m) << m.error().message;
   SceneState state(*m);
   const PoseSample cube{"cube_1", "cube", {0, 0, 0.025}, {0, 0, 0, 1}, -1};
-  const StepResult r = step(*m, state, PoseFrame{0, std::span(&cube, 1)});
+  const StepResult r = step(state, PoseFrame{0, std::span(&cube, 1)});
   ASSERT_EQ(r.added.size(), 1u);
   EXPECT_EQ(m->relation(r.added[0].relation).name, "always");
 }

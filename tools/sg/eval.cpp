@@ -217,7 +217,7 @@ int eval_main(int argc, char** argv) {
       input.add(f);
     }
     const auto start = std::chrono::steady_clock::now();
-    const StepResult r = step(*model, state, input.frame(t));
+    const StepResult r = step(state, input.frame(t));
     const auto spent = std::chrono::steady_clock::now() - start;
     busy += spent;
     worst = std::max(worst, std::chrono::duration_cast<std::chrono::nanoseconds>(spent));

@@ -277,7 +277,7 @@ void drive(const sg::CellModel& model, const Target& target, const std::vector<G
     r.current.scene = scene;
     (void)std::snprintf(r.current.scene_kind, sizeof r.current.scene_kind, "%s", kind);
     r.current.relation = -1;  // a crash now is in the engine's own step()
-    const sg::StepResult res = sg::step(model, state, sg::PoseFrame{t_ns += 10'000'000, std::span(s)});
+    const sg::StepResult res = sg::step(state, sg::PoseFrame{t_ns += 10'000'000, std::span(s)});
     r.engine_plugin_errors += res.stats.plugin_errors;
   };
   // One pass over every (relation, mode, object or pair) of the current scene.

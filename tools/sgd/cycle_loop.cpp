@@ -26,11 +26,10 @@ long diff_ns(const timespec& a, const timespec& b) noexcept {  // a - b
 
 }  // namespace
 
-CycleLoop::CycleLoop(const CellModel& model, SceneState& state, double period_s, std::size_t change_capacity)
-    : model_(model),
-      state_(state),
+CycleLoop::CycleLoop(SceneState& state, double period_s, std::size_t change_capacity)
+    : state_(state),
       period_ns_(static_cast<long>(io::round_to_ns(period_s))),
-      mailbox_(model.config().max_objects),
+      mailbox_(state.model().config().max_objects),
       changes_(change_capacity),
       compute_ns_(1 << 16) {}
 
@@ -95,7 +94,7 @@ void CycleLoop::run() noexcept {
     }
     timespec begin{}, end{};
     clock_gettime(CLOCK_MONOTONIC, &begin);
-    const StepResult r = step(model_, state_, frame);
+    const StepResult r = step(state_, frame);
     clock_gettime(CLOCK_MONOTONIC, &end);
     compute_ns_.push(static_cast<std::uint32_t>(std::min<long>(diff_ns(end, begin), UINT32_MAX)));
 

@@ -40,7 +40,7 @@ struct CycleCounters {
 class CycleLoop {
  public:
   // Start-up: sizes the queues (allocates).
-  CycleLoop(const CellModel& model, SceneState& state, double period_s, std::size_t change_capacity);
+  CycleLoop(SceneState& state, double period_s, std::size_t change_capacity);
   ~CycleLoop();
   CycleLoop(const CycleLoop&) = delete;
   CycleLoop& operator=(const CycleLoop&) = delete;
@@ -59,7 +59,6 @@ class CycleLoop {
   void run() noexcept;  // REAL-TIME: the cycle thread's body
   void emit(const StepResult& r, std::int64_t stamp_ns) noexcept;
 
-  const CellModel& model_;
   SceneState& state_;
   long period_ns_;
   rt::PoseMailbox mailbox_;

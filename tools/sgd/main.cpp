@@ -127,7 +127,7 @@ static int run_tool(int argc, char** argv) {
   // Everything the cycle thread touches is allocated here, before it starts.
   sg::SceneState state(*model);
   const std::size_t change_capacity = std::size_t{model->config().max_triplets} * 4 + 1024;
-  sg::service::CycleLoop loop(*model, state, model->config().period_s, change_capacity);
+  sg::service::CycleLoop loop(state, model->config().period_s, change_capacity);
 
   sg::tools::install_stop_handlers();
 

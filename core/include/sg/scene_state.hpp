@@ -21,9 +21,6 @@
 namespace sg {
 
 struct Triplet;
-struct Pending;
-class GeometryWorld;  // FCL behind this name, in core/src/geometry
-class PendingSet;     // core/src/engine/pending_set.hpp
 
 // The pose filter's memory of one object (docs/SEMANTICS.md "Pose filter").
 struct FilterState {
@@ -63,6 +60,10 @@ struct ObjectSlot {
 // evaluated, with no broadphase.
 enum class EvaluationMode { kIncremental, kNaive };
 
+namespace engine {
+struct SceneData;  // core/src/engine/scene_data.hpp: the engine's side
+}
+
 class SceneState {
  public:
   // Allocates everything: object slots, geometry, broadphase, pool, scratch.
@@ -71,44 +72,47 @@ class SceneState {
   SceneState(const SceneState&) = delete;
   SceneState& operator=(const SceneState&) = delete;
 
+  // The cell model this state was built from: the one step() uses.
+  [[nodiscard]] const CellModel& model() const noexcept;
+
   // Read access for tools. REAL-TIME safe.
-  [[nodiscard]] std::uint64_t cycle() const noexcept { return cycle_; }
+  [[nodiscard]] std::uint64_t cycle() const noexcept;
   // Objects in the cell now.
-  [[nodiscard]] std::uint32_t object_count() const noexcept { return live_count_; }
+  [[nodiscard]] std::uint32_t object_count() const noexcept;
   // Slots ever taken: every live object's index is below it (iterate up to
   // it and skip the slots that are not live()).
-  [[nodiscard]] std::uint32_t slot_count() const noexcept { return slot_count_; }
-  [[nodiscard]] bool live(ObjectIndex i) const noexcept { return objects_[i.value()].live; }
+  [[nodiscard]] std::uint32_t slot_count() const noexcept;
+  [[nodiscard]] bool live(ObjectIndex i) const noexcept;
   // A slot keeps the id and type of the object that left it until the slot
   // is taken again, never in the cycle it was freed: the removals a step()
   // reports still name the object that left.
-  [[nodiscard]] const ObjectSlot& object(ObjectIndex i) const noexcept { return objects_[i.value()]; }
-  [[nodiscard]] std::string_view object_id(ObjectIndex i) const noexcept {
-    return objects_[i.value()].view.id;
-  }
+  [[nodiscard]] const ObjectSlot& object(ObjectIndex i) const noexcept;
+  [[nodiscard]] std::string_view object_id(ObjectIndex i) const noexcept;
   [[nodiscard]] std::optional<ObjectIndex> find_object(std::string_view id) const noexcept;
-  [[nodiscard]] const TripletPool& triplets() const noexcept { return pool_; }
+  [[nodiscard]] const TripletPool& triplets() const noexcept;
   // The services plugins get from the host (surface distance, support
   // contact, relation counts), bound to this state: what step() passes to
   // every evaluate, for tools that call a plugin themselves (sg plugin-check).
-  [[nodiscard]] const sg_host& host() const noexcept { return host_; }
+  [[nodiscard]] const sg_host& host() const noexcept;
 
   // The period the cell is stepped at (by default the config's
   // [cell].period_ms): dwells count whole cycles of it, ceil(dwell / period).
   // Start-up: call before the first step().
   void set_period_ns(std::int64_t period_ns) noexcept;
-  [[nodiscard]] std::int64_t period_ns() const noexcept { return period_ns_; }
+  [[nodiscard]] std::int64_t period_ns() const noexcept;
   // The cycles a relation's test must hold (or fail) before its triplet
   // changes: 0 changes it in the cycle the test decides.
-  [[nodiscard]] std::uint32_t dwell_cycles(RelationId r) const noexcept { return dwell_cycles_[r.value()]; }
+  [[nodiscard]] std::uint32_t dwell_cycles(RelationId r) const noexcept;
   // The cycles a new object waits before its triplets are decided: the
   // longest dwell of the cell (0 without dwells).
-  [[nodiscard]] std::uint32_t entry_cycles() const noexcept { return entry_cycles_; }
+  [[nodiscard]] std::uint32_t entry_cycles() const noexcept;
   // Triplets waiting out their dwell now.
   [[nodiscard]] std::uint32_t pending_count() const noexcept;
 
-  void set_mode(EvaluationMode mode) noexcept { mode_ = mode; }
-  [[nodiscard]] EvaluationMode mode() const noexcept { return mode_; }
+  // Benchmarks only (sg-perf): the naive mode. Start-up: call before the
+  // first step().
+  void set_mode(EvaluationMode mode) noexcept;
+  [[nodiscard]] EvaluationMode mode() const noexcept;
 
   // The stable order of triplets (docs/SEMANTICS.md "Output order"): by
   // subject in order of appearance, its attributes before its relations,
@@ -125,45 +129,12 @@ class SceneState {
   // The whole graph in the stable order. NOT real-time (appends to `out`).
   void snapshot(std::vector<Triplet>& out) const;
 
+  // The engine's side (step(), the host services): a type only core/src
+  // defines, so nothing outside the engine reads or writes through it.
+  [[nodiscard]] engine::SceneData& data() noexcept { return *data_; }
+
  private:
-  friend struct StepEngine;
-
-  ObjectIndex insert_object(std::string_view id, TypeId type) noexcept;
-  // Frees a live object's slot (its triplets must be gone): off the id index
-  // now, taken again from the next cycle on.
-  void release_object(ObjectIndex i) noexcept;
-  // Slots freed in earlier cycles become free to take.
-  void recycle_released() noexcept;
-  std::uint64_t id_bucket(std::string_view id) const noexcept;
-  [[nodiscard]] bool valid_object(std::uint32_t i) const noexcept { return i < slot_count_ && objects_[i].live; }
-
-  const CellModel* model_;
-  EvaluationMode mode_ = EvaluationMode::kIncremental;
-  std::uint64_t cycle_ = 0;
-  std::uint32_t slot_count_ = 0;   // slots ever taken
-  std::uint32_t live_count_ = 0;   // objects in the cell
-  std::uint64_t appearances_ = 0;  // objects that ever came
-  std::vector<ObjectSlot> objects_;
-  std::vector<std::uint32_t> free_slots_;      // reusable now (a stack)
-  std::vector<std::uint32_t> released_slots_;  // freed this cycle: reusable from the next
-  std::vector<std::uint32_t> id_index_;  // open addressing over the live objects' ids
-  TripletPool pool_;
-  std::unique_ptr<GeometryWorld> geometry_;
-  std::unique_ptr<PendingSet> pending_;  // triplets waiting out their dwell
-  std::int64_t period_ns_ = 0;
-  std::array<std::uint32_t, kMaxRelations> dwell_cycles_{};
-  std::uint32_t entry_cycles_ = 0;
-  sg_host host_{};
-
-  // Scratch for one cycle, sized at construction.
-  std::vector<ObjectIndex> changed_;
-  std::vector<ObjectIndex> dirty_;
-  std::vector<Triplet> added_;
-  std::vector<Triplet> removed_;
-  std::vector<ObjectIndex> near_;  // broadphase candidates of one object
-  std::vector<Pending> due_;       // pending triplets whose dwell ends this cycle
-  std::vector<ObjectIndex> entering_;  // new objects whose triplets are not decided yet
-  std::vector<ObjectIndex> held_;      // objects whose last sample the filter's gate held back
+  std::unique_ptr<engine::SceneData> data_;
 };
 
 }  // namespace sg

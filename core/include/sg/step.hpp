@@ -58,7 +58,8 @@ struct StepResult {
 // A relation with a dwell changes a triplet only once its test has passed
 // (create) or failed (destroy) at every cycle over the dwell; until then the
 // triplet is pending and its test is evaluated every cycle, moved or not
-// (docs/SEMANTICS.md "Dwell").
-StepResult step(const CellModel& model, SceneState& state, const PoseFrame& frame) noexcept;
+// (docs/SEMANTICS.md "Dwell"). The cell's rules are the state's model
+// (SceneState::model()).
+StepResult step(SceneState& state, const PoseFrame& frame) noexcept;
 
 }  // namespace sg

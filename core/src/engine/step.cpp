@@ -1,6 +1,6 @@
 // The update cycle (thesis algorithms 2.1-2.6, docs/SEMANTICS.md "Update
 // cycle"). REAL-TIME: every function in this file runs on the cycle thread.
-// No allocation (all buffers are sized by SceneState's constructor), no
+// No allocation (all buffers are sized by SceneData's constructor), no
 // lock, no system call, no exception.
 
 #include "sg/step.hpp"
@@ -10,9 +10,9 @@
 #include <cmath>
 #include <numeric>
 
-#include "engine/pending_set.hpp"
 #include "engine/pose_filter.hpp"
-#include "geometry/geometry_world.hpp"
+#include "engine/scene_data.hpp"
+#include "sg/sample_check.hpp"
 
 namespace sg {
 
@@ -20,66 +20,33 @@ std::uint32_t StepStats::rejected_total() const noexcept {
   return std::accumulate(rejected.begin(), rejected.end(), 0u);
 }
 
+namespace {
+
+// One cycle of the engine over a state's data. The mode is a template
+// parameter: the benchmark-only naive mode (sg-perf) is chosen once, in
+// step(), and compiled out of the product's path.
+template <EvaluationMode Mode>
 struct StepEngine {
+  static constexpr bool kNaive = Mode == EvaluationMode::kNaive;
+
   const CellModel& model;
-  SceneState& s;
+  engine::SceneData& s;
   StepResult result;
   std::uint64_t cycle;
 
-  // --- host services handed to plugins (ctx = SceneState*) ----------------
-
-  static int32_t host_surface_distance(void* ctx, uint32_t a, uint32_t b, double* out) {
-    const auto* state = static_cast<const SceneState*>(ctx);
-    if (!state->valid_object(a) || !state->valid_object(b) || out == nullptr) return SG_ERR_STATE;
-    return state->geometry_->surface_distance(ObjectIndex(a), ObjectIndex(b), out);
-  }
-
-  static int32_t host_support_contact(void* ctx, uint32_t upper, uint32_t lower, double max_tilt,
-                                      sg_support_contact* out) {
-    const auto* state = static_cast<const SceneState*>(ctx);
-    if (!state->valid_object(upper) || !state->valid_object(lower) || out == nullptr) return SG_ERR_STATE;
-    return state->geometry_->support_contact(state->objects_[upper].view, state->objects_[lower].view, max_tilt,
-                                             out);
-  }
-
-  static uint32_t host_count_relations(void* ctx, uint32_t x, uint32_t relation, uint32_t role) {
-    const auto* state = static_cast<const SceneState*>(ctx);
-    if (!state->valid_object(x)) return 0;
-    const TripletPool& pool = state->pool_;
-    const ObjectIndex object(x);
-    std::uint32_t n = 0;
-    if (role == SG_ROLE_SUBJECT) {
-      for (TripletSlot t = pool.first_as_subject(object); t.valid(); t = pool.next_as_subject(t)) {
-        n += !pool.descriptive(t) && pool.relation(t).value() == relation;
-      }
-    } else {
-      for (TripletSlot t = pool.first_as_object(object); t.valid(); t = pool.next_as_object(t)) {
-        n += pool.relation(t).value() == relation;
-      }
-    }
-    return n;
-  }
-
-  static uint32_t host_relation_id(void* ctx, const char* name) {
-    const auto* state = static_cast<const SceneState*>(ctx);
-    const auto r = state->model_->find_relation(name);
-    return r ? r->value() : UINT32_MAX;
-  }
-
   // --- bookkeeping ----------------------------------------------------------
 
-  [[nodiscard]] bool changed(ObjectIndex x) const noexcept { return s.objects_[x.value()].changed_cycle == cycle; }
-  [[nodiscard]] bool naive() const noexcept { return s.mode_ == EvaluationMode::kNaive; }
+  [[nodiscard]] bool changed(ObjectIndex x) const noexcept { return s.objects[x.value()].changed_cycle == cycle; }
   // A new object's triplets are decided only from its entry cycle on, a
   // cell's longest dwell after it appeared (docs/SEMANTICS.md "Dwell").
-  [[nodiscard]] bool entered(ObjectIndex x) const noexcept { return s.objects_[x.value()].enters_cycle <= cycle; }
-  [[nodiscard]] bool enters_now(ObjectIndex x) const noexcept { return s.objects_[x.value()].enters_cycle == cycle; }
+  [[nodiscard]] bool entered(ObjectIndex x) const noexcept { return s.objects[x.value()].enters_cycle <= cycle; }
+  [[nodiscard]] bool enters_now(ObjectIndex x) const noexcept { return s.objects[x.value()].enters_cycle == cycle; }
 
   void mark_dirty(ObjectIndex x) noexcept {
-    ObjectSlot& o = s.objects_[x.value()];
+    ObjectSlot& o = s.objects[x.value()];
     if (o.dirty_cycle == cycle) return;
     o.dirty_cycle = cycle;
-    if (s.dirty_.size() < s.dirty_.capacity()) s.dirty_.push_back(x);
+    if (s.dirty.size() < s.dirty.capacity()) s.dirty.push_back(x);
   }
 
   // Net changes: a triplet removed and added back in one cycle (or the other
@@ -101,10 +68,10 @@ struct StepEngine {
   }
 
   void remove(TripletSlot slot) noexcept {
-    const Triplet t{s.pool_.subject(slot), s.pool_.relation(slot), s.pool_.object(slot)};
-    s.pool_.erase(slot);
-    if (s.pending_->size() != 0) s.pending_->erase(t);  // it waited to go: gone
-    record(s.removed_, s.added_, t);
+    const Triplet t{s.pool.subject(slot), s.pool.relation(slot), s.pool.object(slot)};
+    s.pool.erase(slot);
+    if (s.pending->size() != 0) s.pending->erase(t);  // it waited to go: gone
+    record(s.removed, s.added, t);
     if (t.subject != t.object) {
       mark_dirty(t.subject);
       mark_dirty(t.object);
@@ -117,21 +84,21 @@ struct StepEngine {
       // strict create test displaces the others.
       const std::uint64_t exclusive = model.exclusive_with(relation);
       if (exclusive != 0) {
-        TripletSlot t = s.pool_.first_as_subject(subject);
+        TripletSlot t = s.pool.first_as_subject(subject);
         while (t.valid()) {
-          const TripletSlot next = s.pool_.next_as_subject(t);
-          if (s.pool_.descriptive(t) && (exclusive >> s.pool_.relation(t).value() & 1u)) remove(t);
+          const TripletSlot next = s.pool.next_as_subject(t);
+          if (s.pool.descriptive(t) && (exclusive >> s.pool.relation(t).value() & 1u)) remove(t);
           t = next;
         }
       }
     }
-    const TripletSlot slot = s.pool_.insert(subject, relation, object);
+    const TripletSlot slot = s.pool.insert(subject, relation, object);
     if (!slot.valid()) {
       ++result.stats.pool_full;
       return;
     }
-    record(s.added_, s.removed_, Triplet{subject, relation, object});
-    if (s.pending_->size() != 0) s.pending_->erase(Triplet{subject, relation, object});  // it waited to come
+    record(s.added, s.removed, Triplet{subject, relation, object});
+    if (s.pending->size() != 0) s.pending->erase(Triplet{subject, relation, object});  // it waited to come
     if (subject != object) {
       mark_dirty(subject);
       mark_dirty(object);
@@ -144,8 +111,8 @@ struct StepEngine {
     const LoadedPlugin& plugin = model.plugins()[rel.plugin];
     ++result.stats.evaluations;
     const int32_t v = plugin.descriptor().evaluate(plugin.instance(), rel.plugin_relation, mode,
-                                                   &s.objects_[a.value()].view,
-                                                   b != nullptr ? &s.objects_[b->value()].view : nullptr, &s.host_);
+                                                   &s.objects[a.value()].view,
+                                                   b != nullptr ? &s.objects[b->value()].view : nullptr, &s.host);
     if (v < 0) ++result.stats.plugin_errors;
     return v;
   }
@@ -159,12 +126,12 @@ struct StepEngine {
   void create_passed(const Triplet& t) noexcept {
     // An object entering now brings what holds of it at once: it has waited
     // its dwell already.
-    if (s.dwell_cycles_[t.relation.value()] == 0 || enters_now(t.subject) || enters_now(t.object)) {
+    if (s.dwell_cycles[t.relation.value()] == 0 || enters_now(t.subject) || enters_now(t.object)) {
       add(t.subject, t.relation, t.object);
       return;
     }
-    Pending* p = s.pending_->find(t);
-    if (p == nullptr) p = s.pending_->insert(t, false, cycle);
+    Pending* p = s.pending->find(t);
+    if (p == nullptr) p = s.pending->insert(t, false, cycle);
     if (p == nullptr) {  // no room to wait: change now, counted
       ++result.stats.pending_full;
       add(t.subject, t.relation, t.object);
@@ -175,18 +142,18 @@ struct StepEngine {
 
   // t is absent and its create test did not pass: a run waiting to add it ends.
   void create_failed(const Triplet& t) noexcept {
-    if (s.pending_->size() != 0) s.pending_->erase(t);
+    if (s.pending->size() != 0) s.pending->erase(t);
   }
 
   // The triplet at `slot` failed its destroy test this cycle.
   void destroy_failed(TripletSlot slot) noexcept {
-    const Triplet t{s.pool_.subject(slot), s.pool_.relation(slot), s.pool_.object(slot)};
-    if (s.dwell_cycles_[t.relation.value()] == 0) {
+    const Triplet t{s.pool.subject(slot), s.pool.relation(slot), s.pool.object(slot)};
+    if (s.dwell_cycles[t.relation.value()] == 0) {
       remove(slot);
       return;
     }
-    Pending* p = s.pending_->find(t);
-    if (p == nullptr) p = s.pending_->insert(t, true, cycle);
+    Pending* p = s.pending->find(t);
+    if (p == nullptr) p = s.pending->insert(t, true, cycle);
     if (p == nullptr) {
       ++result.stats.pending_full;
       remove(slot);
@@ -197,20 +164,20 @@ struct StepEngine {
 
   // The triplet at `slot` passed its destroy test: a run waiting to remove it ends.
   void destroy_held(TripletSlot slot) noexcept {
-    if (s.pending_->size() != 0) s.pending_->erase(Triplet{s.pool_.subject(slot), s.pool_.relation(slot), s.pool_.object(slot)});
+    if (s.pending->size() != 0) s.pending->erase(Triplet{s.pool.subject(slot), s.pool.relation(slot), s.pool.object(slot)});
   }
 
   // Whether a present relational triplet fails its destroy test: its members
   // out of each other's reach in the broadphase, or the plugin says so.
   bool relational_destroy_fails(RelationId r, ObjectIndex a, ObjectIndex b) noexcept {
-    return (!naive() && !s.geometry_->near(a, b)) || evaluate(r, SG_MODE_DESTROY, a, &b) == SG_DOES_NOT_HOLD;
+    return (!kNaive && !s.geometry->near(a, b)) || evaluate(r, SG_MODE_DESTROY, a, &b) == SG_DOES_NOT_HOLD;
   }
 
   // Every pending triplet not evaluated this cycle (its objects did not
   // move) is evaluated now, so a run counts every cycle; the runs that have
   // lasted their dwell make their change.
   void settle() noexcept {
-    PendingSet& pending = *s.pending_;
+    PendingSet& pending = *s.pending;
     if (pending.size() == 0) return;
     // Backwards: erase_at(i) moves the last entry, already seen, into i.
     for (std::uint32_t i = pending.size(); i-- > 0;) {
@@ -232,34 +199,34 @@ struct StepEngine {
         pending.at(i).checked = cycle;
       }
       const Pending& q = pending.at(i);
-      if (cycle - q.since >= s.dwell_cycles_[q.triplet.relation.value()]) s.due_.push_back(q);  // capacity: the set's
+      if (cycle - q.since >= s.dwell_cycles[q.triplet.relation.value()]) s.due.push_back(q);  // capacity: the set's
     }
     // The changes, in the order the runs began (oldest first), so that the
     // outcome does not depend on where the set's entries happen to lie.
-    std::sort(s.due_.begin(), s.due_.end(), [](const Pending& a, const Pending& b) {
+    std::sort(s.due.begin(), s.due.end(), [](const Pending& a, const Pending& b) {
       if (a.since != b.since) return a.since < b.since;
       if (a.triplet.subject != b.triplet.subject) return a.triplet.subject < b.triplet.subject;
       if (a.triplet.relation != b.triplet.relation) return a.triplet.relation < b.triplet.relation;
       return a.triplet.object < b.triplet.object;
     });
-    for (const Pending& d : s.due_) {
+    for (const Pending& d : s.due) {
       const Triplet& t = d.triplet;
       if (pending.find(t) == nullptr) continue;  // an earlier change took it (an exclusive attribute displaced)
       if (d.destroy) {
-        const TripletSlot slot = s.pool_.find(t.subject, t.relation, t.object);
+        const TripletSlot slot = s.pool.find(t.subject, t.relation, t.object);
         if (slot.valid()) {
           remove(slot);
         } else {
           pending.erase(t);
         }
-      } else if (!s.pool_.contains(t.subject, t.relation, t.object)) {
+      } else if (!s.pool.contains(t.subject, t.relation, t.object)) {
         add(t.subject, t.relation, t.object);
         pending.erase(t);  // add() erased it unless the pool was full
       } else {
         pending.erase(t);
       }
     }
-    s.due_.clear();
+    s.due.clear();
   }
 
   // --- phase 0: objects that leave (docs/SEMANTICS.md "Objects that leave") -
@@ -274,25 +241,25 @@ struct StepEngine {
         ++result.stats.removals_unknown;
         continue;
       }
-      TripletSlot t = s.pool_.first_as_subject(*index);
+      TripletSlot t = s.pool.first_as_subject(*index);
       while (t.valid()) {
-        const TripletSlot next = s.pool_.next_as_subject(t);
+        const TripletSlot next = s.pool.next_as_subject(t);
         remove(t);
         t = next;
       }
-      t = s.pool_.first_as_object(*index);
+      t = s.pool.first_as_object(*index);
       while (t.valid()) {
-        const TripletSlot next = s.pool_.next_as_object(t);
+        const TripletSlot next = s.pool.next_as_object(t);
         remove(t);
         t = next;
       }
       // Runs waiting to add a triplet of it end with it (those waiting to
       // remove one went with the triplet).
-      for (std::uint32_t i = s.pending_->size(); i-- > 0;) {
-        const Triplet& p = s.pending_->at(i).triplet;
-        if (p.subject == *index || p.object == *index) s.pending_->erase_at(i);
+      for (std::uint32_t i = s.pending->size(); i-- > 0;) {
+        const Triplet& p = s.pending->at(i).triplet;
+        if (p.subject == *index || p.object == *index) s.pending->erase_at(i);
       }
-      s.geometry_->remove(*index);
+      s.geometry->remove(*index);
       s.release_object(*index);
       ++result.stats.objects_removed;
     }
@@ -303,7 +270,7 @@ struct StepEngine {
   void move(ObjectIndex index, const Eigen::Vector3d& p_new, const Eigen::Quaterniond& q_new, std::int32_t closed,
             bool force) noexcept {
     const CellConfig& config = model.config();
-    ObjectSlot& o = s.objects_[index.value()];
+    ObjectSlot& o = s.objects[index.value()];
     bool is_changed = force;
     if (!is_changed) {
       const Eigen::Vector3d p_old(o.view.position[0], o.view.position[1], o.view.position[2]);
@@ -324,9 +291,9 @@ struct StepEngine {
     }
     o.orientation = {q_new.x(), q_new.y(), q_new.z(), q_new.w()};
     o.changed_cycle = cycle;
-    s.changed_.push_back(index);  // capacity = max objects, each at most once a cycle
+    s.changed.push_back(index);  // capacity = max objects, each at most once a cycle
     mark_dirty(index);
-    s.geometry_->place(index, o.type, o.view);
+    s.geometry->place(index, o.type, o.view);
   }
 
   // A sample the gate held back, and no sample of that object for the
@@ -335,10 +302,10 @@ struct StepEngine {
   // once). Waiting the dwell keeps an outlier followed by a dropout or two
   // from being taken for a move.
   void confirm_held() noexcept {
-    const std::uint64_t wait = std::max<std::uint32_t>(1, s.entry_cycles_);
-    for (std::size_t i = s.held_.size(); i-- > 0;) {
-      const ObjectIndex x = s.held_[i];
-      ObjectSlot& o = s.objects_[x.value()];
+    const std::uint64_t wait = std::max<std::uint32_t>(1, s.entry_cycles);
+    for (std::size_t i = s.held.size(); i-- > 0;) {
+      const ObjectIndex x = s.held[i];
+      ObjectSlot& o = s.objects[x.value()];
       if (o.live && o.filter.holding_back && cycle - o.filter.held_cycle >= wait) {
         Eigen::Vector3d p(o.filter.held_position[0], o.filter.held_position[1], o.filter.held_position[2]);
         Eigen::Quaterniond q(o.filter.held_orientation[3], o.filter.held_orientation[0], o.filter.held_orientation[1],
@@ -348,8 +315,8 @@ struct StepEngine {
       } else if (o.live && o.filter.holding_back) {
         continue;  // still waiting
       }
-      s.held_[i] = s.held_.back();
-      s.held_.pop_back();
+      s.held[i] = s.held.back();
+      s.held.pop_back();
     }
   }
 
@@ -358,36 +325,25 @@ struct StepEngine {
   void ingest(const PoseFrame& frame) noexcept {
     const CellConfig& config = model.config();
     for (const PoseSample& sample : frame.samples) {
-      SampleError error = validate_sample(sample);
-      std::optional<ObjectIndex> index;
+      std::optional<ObjectIndex> index = s.find_object(sample.id);
+      const bool full = s.free_slots.empty() && s.slot_count == s.objects.size();
+      SampleError error =
+          check_sample(model, sample, index ? std::string_view(s.objects[index->value()].view.type) : "", full);
       bool appeared = false;
-      if (error == SampleError::kOk) {
-        index = s.find_object(sample.id);
-        if (index) {
-          // A known object's type is checked against its own, not searched for.
-          const ObjectSlot& known = s.objects_[index->value()];
-          if (sample.type != std::string_view(known.view.type)) {
-            error = model.find_type(sample.type) ? SampleError::kTypeMismatch : SampleError::kUnknownType;
-          } else if (known.seen_cycle == cycle) {
-            error = SampleError::kDuplicateId;
-          }
-        } else if (const std::optional<TypeId> type = model.find_type(sample.type); !type) {
-          error = SampleError::kUnknownType;
-        } else if (const ObjectIndex fresh = s.insert_object(sample.id, *type); fresh.valid()) {
-          index = fresh;
-          appeared = true;
-          ObjectSlot& fresh_slot = s.objects_[fresh.value()];
-          fresh_slot.enters_cycle = cycle + s.entry_cycles_;
-          if (s.entry_cycles_ > 0) s.entering_.push_back(fresh);  // capacity: max objects, each once
-        } else {
-          error = SampleError::kCapacityFull;
-        }
+      if (error == SampleError::kOk && index && s.objects[index->value()].seen_cycle == cycle) {
+        error = SampleError::kDuplicateId;
+      } else if (error == SampleError::kOk && !index) {
+        const ObjectIndex fresh = s.insert_object(sample.id, *model.find_type(sample.type));
+        index = fresh;
+        appeared = true;
+        s.objects[fresh.value()].enters_cycle = cycle + s.entry_cycles;
+        if (s.entry_cycles > 0) s.entering.push_back(fresh);  // capacity: max objects, each once
       }
       if (error != SampleError::kOk) {
         ++result.stats.rejected[static_cast<std::size_t>(error)];
         continue;
       }
-      ObjectSlot& o = s.objects_[index->value()];
+      ObjectSlot& o = s.objects[index->value()];
       o.seen_cycle = cycle;
 
       const auto& q = sample.orientation;
@@ -397,7 +353,7 @@ struct StepEngine {
       if (model.filtered(o.type)) {
         const ObjectType& type = model.type(o.type);
         if (filter_pose(o.filter, config.filter, type.noise_position_m, type.noise_rotation_rad, cycle,
-                        static_cast<double>(s.period_ns_) * 1e-9, p_new, q_new) == FilterResult::kHeldBack) {
+                        static_cast<double>(s.period_ns) * 1e-9, p_new, q_new) == FilterResult::kHeldBack) {
           // An outlier, or the first sample of a jump: the object keeps the
           // pose it was evaluated at (its gripper flag still counts).
           ++result.stats.outliers_held;
@@ -406,48 +362,48 @@ struct StepEngine {
         }
       }
       const std::int32_t closed = o.view.is_gripper && sample.closed >= 0 ? sample.closed : o.view.closed;
-      move(*index, p_new, q_new, closed, appeared || naive());
-      if (o.filter.holding_back && !was_holding_back) s.held_.push_back(*index);  // capacity: max objects, each once
+      move(*index, p_new, q_new, closed, appeared || kNaive);
+      if (o.filter.holding_back && !was_holding_back) s.held.push_back(*index);  // capacity: max objects, each once
     }
     confirm_held();
-    if (naive()) {
+    if constexpr (kNaive) {
       // No change detection: every object is evaluated again, moved or not.
-      for (std::uint32_t i = 0; i < s.slot_count_; ++i) {
-        ObjectSlot& o = s.objects_[i];
+      for (std::uint32_t i = 0; i < s.slot_count; ++i) {
+        ObjectSlot& o = s.objects[i];
         if (!o.live || o.changed_cycle == cycle) continue;
         o.changed_cycle = cycle;
-        s.changed_.push_back(ObjectIndex(i));
+        s.changed.push_back(ObjectIndex(i));
         mark_dirty(ObjectIndex(i));
-        s.geometry_->place(ObjectIndex(i), o.type, o.view);
+        s.geometry->place(ObjectIndex(i), o.type, o.view);
       }
     }
-    s.geometry_->commit();
-    result.stats.changed_objects = static_cast<std::uint32_t>(s.changed_.size());
+    s.geometry->commit();
+    result.stats.changed_objects = static_cast<std::uint32_t>(s.changed.size());
   }
 
   // New objects whose entry cycle is now are evaluated as if they moved.
   void admit() noexcept {
-    for (std::size_t i = s.entering_.size(); i-- > 0;) {
-      const ObjectIndex x = s.entering_[i];
-      ObjectSlot& o = s.objects_[x.value()];
+    for (std::size_t i = s.entering.size(); i-- > 0;) {
+      const ObjectIndex x = s.entering[i];
+      ObjectSlot& o = s.objects[x.value()];
       if (o.live && o.enters_cycle > cycle) continue;
       if (o.live && o.changed_cycle != cycle) {
         o.changed_cycle = cycle;
-        s.changed_.push_back(x);  // capacity = max objects, each at most once a cycle
+        s.changed.push_back(x);  // capacity = max objects, each at most once a cycle
         mark_dirty(x);
       }
-      s.entering_[i] = s.entering_.back();
-      s.entering_.pop_back();
+      s.entering[i] = s.entering.back();
+      s.entering.pop_back();
     }
   }
 
   // --- phase 2: prune under destroy thresholds (thesis alg. 2.4) ------------
 
   void prune_relational(TripletSlot t) noexcept {
-    if (s.pool_.stamp(t) == cycle) return;  // both members changed: checked once
-    s.pool_.set_stamp(t, cycle);
-    const ObjectIndex a = s.pool_.subject(t), b = s.pool_.object(t);
-    if (relational_destroy_fails(s.pool_.relation(t), a, b)) {
+    if (s.pool.stamp(t) == cycle) return;  // both members changed: checked once
+    s.pool.set_stamp(t, cycle);
+    const ObjectIndex a = s.pool.subject(t), b = s.pool.object(t);
+    if (relational_destroy_fails(s.pool.relation(t), a, b)) {
       destroy_failed(t);
     } else {
       destroy_held(t);
@@ -455,12 +411,12 @@ struct StepEngine {
   }
 
   void prune() noexcept {
-    for (const ObjectIndex x : s.changed_) {
-      TripletSlot t = s.pool_.first_as_subject(x);
+    for (const ObjectIndex x : s.changed) {
+      TripletSlot t = s.pool.first_as_subject(x);
       while (t.valid()) {
-        const TripletSlot next = s.pool_.next_as_subject(t);
-        const RelationId r = s.pool_.relation(t);
-        if (s.pool_.descriptive(t)) {
+        const TripletSlot next = s.pool.next_as_subject(t);
+        const RelationId r = s.pool.relation(t);
+        if (s.pool.descriptive(t)) {
           if (model.relation(r).kind == SG_KIND_ATTRIBUTE) {
             if (evaluate(r, SG_MODE_DESTROY, x, nullptr) == SG_DOES_NOT_HOLD) {
               destroy_failed(t);
@@ -473,9 +429,9 @@ struct StepEngine {
         }
         t = next;
       }
-      t = s.pool_.first_as_object(x);
+      t = s.pool.first_as_object(x);
       while (t.valid()) {
-        const TripletSlot next = s.pool_.next_as_object(t);
+        const TripletSlot next = s.pool.next_as_object(t);
         prune_relational(t);
         t = next;
       }
@@ -485,10 +441,10 @@ struct StepEngine {
   // --- phase 3: create under create thresholds (thesis alg. 2.5, 2.6) -------
 
   void create_attributes() noexcept {
-    for (const ObjectIndex x : s.changed_) {
+    for (const ObjectIndex x : s.changed) {
       if (!entered(x)) continue;
-      for (const RelationId a : model.attributes_of(s.objects_[x.value()].type)) {
-        if (s.pool_.contains(x, a, x)) continue;
+      for (const RelationId a : model.attributes_of(s.objects[x.value()].type)) {
+        if (s.pool.contains(x, a, x)) continue;
         if (evaluate(a, SG_MODE_CREATE, x, nullptr) == SG_HOLDS) {
           create_passed(Triplet{x, a, x});
         } else {
@@ -500,8 +456,8 @@ struct StepEngine {
 
   void create_pair(ObjectIndex a, ObjectIndex b) noexcept {
     if (!entered(a) || !entered(b)) return;
-    for (const RelationId p : model.predicates_of(s.objects_[a.value()].type, s.objects_[b.value()].type)) {
-      if (s.pool_.contains(a, p, b)) continue;
+    for (const RelationId p : model.predicates_of(s.objects[a.value()].type, s.objects[b.value()].type)) {
+      if (s.pool.contains(a, p, b)) continue;
       if (evaluate(p, SG_MODE_CREATE, a, &b) == SG_HOLDS) {
         create_passed(Triplet{a, p, b});
       } else {
@@ -511,11 +467,11 @@ struct StepEngine {
   }
 
   void create_relations() noexcept {
-    if (naive()) {  // every pair, no broadphase
-      for (std::uint32_t i = 0; i < s.slot_count_; ++i) {
-        if (!s.objects_[i].live) continue;
-        for (std::uint32_t j = i + 1; j < s.slot_count_; ++j) {
-          if (!s.objects_[j].live) continue;
+    if constexpr (kNaive) {  // every pair, no broadphase
+      for (std::uint32_t i = 0; i < s.slot_count; ++i) {
+        if (!s.objects[i].live) continue;
+        for (std::uint32_t j = i + 1; j < s.slot_count; ++j) {
+          if (!s.objects[j].live) continue;
           ++result.stats.candidate_pairs;
           create_pair(ObjectIndex(i), ObjectIndex(j));
           create_pair(ObjectIndex(j), ObjectIndex(i));
@@ -523,11 +479,11 @@ struct StepEngine {
       }
       return;
     }
-    for (const ObjectIndex x : s.changed_) {
+    for (const ObjectIndex x : s.changed) {
       const std::uint32_t n =
-          s.geometry_->near_objects(x, s.near_.data(), static_cast<std::uint32_t>(s.near_.size()));
+          s.geometry->near_objects(x, s.near.data(), static_cast<std::uint32_t>(s.near.size()));
       for (std::uint32_t i = 0; i < n; ++i) {
-        const ObjectIndex y = s.near_[i];
+        const ObjectIndex y = s.near[i];
         if (changed(y) && y < x) continue;  // the pair was done from y
         ++result.stats.candidate_pairs;
         create_pair(x, y);
@@ -539,13 +495,13 @@ struct StepEngine {
   // --- phase 4: derived attributes, wherever the relations under them moved -
 
   void derive() noexcept {
-    for (std::size_t i = 0; i < s.dirty_.size(); ++i) {
-      const ObjectIndex x = s.dirty_[i];
-      if (!s.objects_[x.value()].live || !entered(x)) continue;  // it left this cycle, or has not entered
-      for (const RelationId d : model.derived_of(s.objects_[x.value()].type)) {
+    for (std::size_t i = 0; i < s.dirty.size(); ++i) {
+      const ObjectIndex x = s.dirty[i];
+      if (!s.objects[x.value()].live || !entered(x)) continue;  // it left this cycle, or has not entered
+      for (const RelationId d : model.derived_of(s.objects[x.value()].type)) {
         const int32_t v = evaluate(d, SG_MODE_CREATE, x, nullptr);
         if (v < 0) continue;
-        const TripletSlot present = s.pool_.find(x, d, x);
+        const TripletSlot present = s.pool.find(x, d, x);
         if (v == SG_HOLDS && !present.valid()) {
           add(x, d, x);
         } else if (v == SG_DOES_NOT_HOLD && present.valid()) {
@@ -555,47 +511,44 @@ struct StepEngine {
     }
   }
 
-  static StepResult step(const CellModel& model, SceneState& state, const PoseFrame& frame) noexcept {
-    StepEngine engine{model, state, StepResult{}, ++state.cycle_};
+  static StepResult step(engine::SceneData& state, const PoseFrame& frame) noexcept {
+    StepEngine engine{state.model, state, StepResult{}, ++state.cycle};
     engine.run(frame);
     return engine.result;
   }
 
   void run(const PoseFrame& frame) noexcept {
-    s.changed_.clear();
-    s.dirty_.clear();
-    s.added_.clear();
-    s.removed_.clear();
+    s.changed.clear();
+    s.dirty.clear();
+    s.added.clear();
+    s.removed.clear();
     s.recycle_released();
     result.cycle = cycle;
     result.stats.samples = static_cast<std::uint32_t>(frame.samples.size());
     leave(frame);
     ingest(frame);
-    if (!s.entering_.empty()) admit();
-    if (!s.changed_.empty()) {
+    if (!s.entering.empty()) admit();
+    if (!s.changed.empty()) {
       prune();
       create_attributes();
       create_relations();
     }
     settle();  // the dwells, moved or not
     derive();  // also after removals alone: the neighbours of what left
-    result.added = s.added_;
-    result.removed = s.removed_;
-    result.changed = !s.added_.empty() || !s.removed_.empty();
-    result.stats.pending = s.pending_->size();
+    result.added = s.added;
+    result.removed = s.removed;
+    result.changed = !s.added.empty() || !s.removed.empty();
+    result.stats.pending = s.pending->size();
   }
 };
 
-void install_host_services(SceneState& state, sg_host& host) noexcept {
-  host.ctx = &state;
-  host.surface_distance = &StepEngine::host_surface_distance;
-  host.support_contact = &StepEngine::host_support_contact;
-  host.count_relations = &StepEngine::host_count_relations;
-  host.relation_id = &StepEngine::host_relation_id;
-}
+}  // namespace
 
-StepResult step(const CellModel& model, SceneState& state, const PoseFrame& frame) noexcept {
-  return StepEngine::step(model, state, frame);
+StepResult step(SceneState& state, const PoseFrame& frame) noexcept {
+  engine::SceneData& data = state.data();
+  // The one seam of the naive mode: chosen here, once a cycle.
+  if (data.mode == EvaluationMode::kNaive) return StepEngine<EvaluationMode::kNaive>::step(data, frame);
+  return StepEngine<EvaluationMode::kIncremental>::step(data, frame);
 }
 
 }  // namespace sg
