@@ -66,6 +66,17 @@ bool finite_text(const std::string& text, double& v) {
   return true;
 }
 
+// A validator of finite numbers that `accept`, named `name`, saying `wanted`.
+template <typename Accept>
+CLI::Validator number_validator(Accept accept, const std::string& name, const std::string& wanted) {
+  return CLI::Validator(
+      [accept, wanted](const std::string& text) {
+        double x = 0;
+        return finite_text(text, x) && accept(x) ? std::string() : "must be " + wanted + ", not '" + text + "'";
+      },
+      name);
+}
+
 }  // namespace
 
 CommandLine::CommandLine(std::string tool, std::string description)
@@ -112,32 +123,19 @@ int CommandLine::usage_error(const std::string& message) const {
 }
 
 const CLI::Validator& finite_number() {
-  static const CLI::Validator v(
-      [](const std::string& text) {
-        double x = 0;
-        return finite_text(text, x) ? std::string() : "must be a finite number, not '" + text + "'";
-      },
-      "NUMBER");
+  static const CLI::Validator v = number_validator([](double) { return true; }, "NUMBER", "a finite number");
   return v;
 }
 
 const CLI::Validator& positive_number() {
-  static const CLI::Validator v(
-      [](const std::string& text) {
-        double x = 0;
-        return finite_text(text, x) && x > 0 ? std::string() : "must be a finite number > 0, not '" + text + "'";
-      },
-      "NUMBER>0");
+  static const CLI::Validator v =
+      number_validator([](double x) { return x > 0; }, "NUMBER>0", "a finite number > 0");
   return v;
 }
 
 const CLI::Validator& non_negative() {
-  static const CLI::Validator v(
-      [](const std::string& text) {
-        double x = 0;
-        return finite_text(text, x) && x >= 0 ? std::string() : "must be a finite number >= 0, not '" + text + "'";
-      },
-      "NUMBER>=0");
+  static const CLI::Validator v =
+      number_validator([](double x) { return x >= 0; }, "NUMBER>=0", "a finite number >= 0");
   return v;
 }
 
