@@ -37,7 +37,7 @@ const CLI::App& innermost(const CLI::App& app) {
 // CLI11's wording for the errors a user meets most, in the words every sg
 // tool uses (the rest, CLI11's own message, already names the option).
 std::string reworded(const CLI::ParseError& e) {
-  const std::string what = e.what();
+  std::string what = e.what();
   const std::string_view name_end = ": ";
   const auto colon = what.find(name_end);
   const std::string name = colon == std::string::npos ? "" : what.substr(0, colon);

@@ -96,8 +96,9 @@ void write_status(std::ostream& out, io::Format format, const sg_msgs_msg_dds__S
 
 // Prints each status sample of the cell until stopped, --once or --timeout.
 int run(const Options& o) {
-  const auto& [cell, format, timeout, dds_config, once] = o;
-  Expected<dds::Participant> participant = dds::Participant::create(dds_config);
+  const std::string& cell = o.cell;
+  const std::optional<double>& timeout = o.timeout;
+  Expected<dds::Participant> participant = dds::Participant::create(o.dds_config);
   if (!participant) {
     std::cerr << "sg status: " << participant.error().message << '\n';
     return cli::kExitFailure;
@@ -116,10 +117,10 @@ int run(const Options& o) {
     bool done = false;
     dds::take_each<sg_msgs_msg_dds__Status_>(*reader, [&](const sg_msgs_msg_dds__Status_& s) {
       if (done || cell != s.cell) return;
-      write_status(std::cout, format, s);
+      write_status(std::cout, o.format, s);
       ++printed;
       last_sample = std::chrono::steady_clock::now();
-      if (once) done = true;
+      if (o.once) done = true;
     });
     std::cout.flush();
     if (done) break;
