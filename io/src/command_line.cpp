@@ -85,8 +85,17 @@ std::optional<int> CommandLine::parse(int argc, const char* const* argv) {
     std::cout << app_.help("", CLI::AppFormatMode::All);
     return kExitOk;
   } catch (const CLI::ParseError& e) {
+    // "--pose x" for "--poses x" leaves a required option out: the
+    // misspelling is what to say.
+    if (dynamic_cast<const CLI::RequiredError*>(&e) != nullptr) {
+      if (const std::optional<int> exit = report_all_extras()) return exit;
+    }
     return usage_error(reworded(e));
   }
+  return report_all_extras();
+}
+
+std::optional<int> CommandLine::report_all_extras() const {
   for (const CLI::App* at = &innermost(app_); at != nullptr; at = at->get_parent()) {
     if (const std::optional<int> exit = report_extras(*at)) return exit;
   }

@@ -446,7 +446,9 @@ TEST(DdsTools, BadArgumentsExitTwoNamingTheProblem) {
   const std::string x = shell_quoted(dir / "x.jsonl");
   const std::string graph = shell_quoted(dir / "graph.svg");
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {sg("record"), "--out LOG.jsonl is required"},
+      {sg("record"), "--out is required"},
+      {sg("record --ot " + x), "did you mean '--out'"},
+      {sg("record --out ''"), "--out needs a file name"},
       {sg("record --out " + x + " --timeout 0"), "--timeout"},
       {sg("record --out " + x + " --timeout soon"), "--timeout"},
       {sg("record --out " + x + " --tiemout 3"), "did you mean '--timeout'"},
@@ -455,18 +457,27 @@ TEST(DdsTools, BadArgumentsExitTwoNamingTheProblem) {
       {sg("record --out " + x + " --dds-config /no/such.xml"), "/no/such.xml: no such file"},
       {sg("record --out /no/such/dir/x.jsonl" + loopback), "cannot open /no/such/dir/x.jsonl"},
       {sg("record --out " + x + " --timeout"), "--timeout needs a value"},
-      {sg("replay"), "the pose log to replay is required"},
+      {sg("replay"), "LOG.jsonl is required"},
       {sg("replay " + shell_quoted(dir / "missing.jsonl") + loopback), "missing.jsonl"},
       {sg("replay " + log + " --speed 0"), "--speed"},
       {sg("replay " + log + " --speed fast"), "--speed"},
-      {sg("replay " + log + " " + log), "one pose log at a time"},
+      {sg("replay " + log + " " + log), "unexpected argument '" + (dir / "log.jsonl").string() + "'"},
       {sg("replay " + log + " --sped 2"), "did you mean '--speed'"},
       {sg("replay " + log + " --dds-config " + shell_quoted(dir / "bad.xml")), "bad.xml"},
-      {sg("dot"), "--out FILE.svg, FILE.png or FILE.dot is required"},
+      {sg("dot"), "--out is required"},
+      {sg("dot --ou " + graph), "did you mean '--out'"},
       {sg("dot --out " + shell_quoted(dir / "graph.pdf") + ""), "must end in .svg, .png or .dot"},
       {sg("dot --out /no/such/dir/graph.svg"), "no directory /no/such/dir"},
       {sg("dot --out " + graph + " --timeout -1"), "--timeout"},
       {sg("dot --out " + graph + " --onc"), "did you mean '--once'"},
+      {sg("dot --out " + graph + " --dds-config /no/such.xml"), "/no/such.xml: no such file"},
+      {sg("echo --format yaml"), "--format: must be text or json"},
+      {sg("echo --at 1,abc"), "--at: must be a comma-separated list of finite times"},
+      {sg("echo --timeout 0"), "--timeout"},
+      {sg("echo --timeut 3"), "did you mean '--timeout'"},
+      {sg("echo --cell " + long_cell), "at most 63"},
+      {sg("echo --dds-config /no/such.xml"), "/no/such.xml: no such file"},
+      {sg("echo --timeout"), "--timeout needs a value"},
       {sim(scenario + " --out " + x + " --publish"), "--out and --publish exclude each other"},
       {sim(scenario), "--out LOG.jsonl or --publish is required"},
       {sim(scenario + " --publish --speed 0"), "--speed"},
@@ -492,6 +503,34 @@ TEST(DdsTools, BadArgumentsExitTwoNamingTheProblem) {
     const ProcessResult r = run(command);
     EXPECT_EQ(r.exit_code, 0) << command;
     EXPECT_TRUE(contains(r.out, "--dds-config") && contains(r.out, "--cell")) << command << "\n" << r.out;
+  }
+}
+
+// Every live subcommand answers --help with its own options (exit 0, on
+// stdout) and meets a misspelt option with the nearest one (exit 2).
+TEST(DdsTools, EverySubcommandHasHelpAndSuggestsTheNearestOption) {
+  struct Case {
+    std::string command;
+    std::vector<std::string> options;
+    std::string typo, suggestion;
+  };
+  const std::vector<Case> cases = {
+      {"echo", {"--cell", "--format", "--at", "--timeout", "--dds-config"}, "--fromat json", "--format"},
+      {"dot", {"--out", "--once", "--cell", "--timeout", "--dds-config"}, "--out x.svg --cel c", "--cell"},
+      {"record", {"--out", "--cell", "--timeout", "--dds-config"}, "--out x.jsonl --dds-confg x", "--dds-config"},
+      {"replay", {"LOG.jsonl", "--speed", "--cell", "--dds-config"}, "log.jsonl --spede 2", "--speed"},
+      {"status", {"--cell", "--format", "--once", "--timeout", "--dds-config"}, "--tmeout 1", "--timeout"},
+  };
+  for (const Case& c : cases) {
+    const ProcessResult help = run(sg(c.command + " --help"));
+    EXPECT_EQ(help.exit_code, 0) << c.command;
+    EXPECT_TRUE(contains(help.out, "sg " + c.command)) << help.out;
+    for (const std::string& option : c.options) EXPECT_TRUE(contains(help.out, option)) << c.command << ": " << option;
+    EXPECT_EQ(run(sg(c.command + " -h")).out, help.out) << c.command;
+    const ProcessResult typo = run_with_timeout(sg(c.command + " " + c.typo), 30s);
+    EXPECT_EQ(typo.exit_code, 2) << c.command << " " << c.typo;
+    EXPECT_TRUE(contains(typo.err, "sg " + c.command + ": unknown option")) << typo.err;
+    EXPECT_TRUE(contains(typo.err, "did you mean '" + c.suggestion + "'")) << typo.err;
   }
 }
 

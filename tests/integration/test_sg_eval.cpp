@@ -79,6 +79,32 @@ TEST(SgEval, HelpAndUsageErrors) {
   EXPECT_EQ(run(bin("sg") + " frobnicate").exit_code, 2);
 }
 
+TEST(SgEval, HelpNamesEveryOptionAndABadOneIsNamed) {
+  const ProcessResult help = run(bin("sg") + " eval --help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_TRUE(help.err.empty()) << help.err;
+  for (const char* option : {"--config", "--poses", "--period-ms", "--at", "--format", "--help"}) {
+    EXPECT_NE(help.out.find(option), std::string::npos) << option << " in:\n" << help.out;
+  }
+  EXPECT_NE(help.out.find("Exit 0 on success, 2 on bad arguments"), std::string::npos) << help.out;
+  // Each bad value names the tool and the option; a misspelt option beats
+  // the required --poses it leaves out.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--poses x --format xml", "sg eval: --format: must be text or json, not 'xml'"},
+      {"--poses x --at 1,abc", "sg eval: --at: "},
+      {"--poses x --period-ms 0", "sg eval: --period-ms: "},
+      {"--poses x --period-ms", "sg eval: --period-ms needs a value"},
+      {"--pose x --priod-ms 1", "sg eval: unknown option '--pose' (did you mean '--poses'?)"},
+      {"--poses x --fromat json", "did you mean '--format'"},
+      {"x.jsonl", "sg eval: unexpected argument 'x.jsonl'"},
+  };
+  for (const auto& [args, message] : cases) {
+    const ProcessResult r = run(bin("sg") + " eval " + args);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": expected '" << message << "' in:\n" << r.err;
+  }
+}
+
 TEST(SgEval, ChangesInTextAndJson) {
   TempDir dir;
   write_log(dir / "log.jsonl", stacking());

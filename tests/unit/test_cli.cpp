@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "sg/io/cli.hpp"
+#include "sg/io/command_line.hpp"
 
 namespace sg::cli {
 namespace {
@@ -62,6 +63,26 @@ TEST(Cli, TimesAreExactNanosecondsFromTheirText) {
   for (const char* bad : {"", "1,,2", "1,nan", "1e300", "abc", "1, 2"}) {
     EXPECT_FALSE(parse_time_list(bad)) << bad;
   }
+}
+
+// A misspelt option ("--pose x" for "--poses x") also leaves a required
+// option out: the misspelling is what CommandLine reports.
+TEST(CommandLine, AMisspeltOptionIsReportedBeforeTheRequiredOneItLeavesOut) {
+  std::string poses;
+  CommandLine line("sg-test", "a test");
+  line.app().add_option("--poses", poses, "the log")->required();
+  const char* typo[] = {"sg-test", "--pose", "x.jsonl"};
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(line.parse(3, typo), std::optional<int>(kExitBadInput));
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("sg-test: unknown option '--pose' (did you mean '--poses'?)"), std::string::npos) << err;
+
+  CommandLine bare("sg-test", "a test");
+  bare.app().add_option("--poses", poses, "the log")->required();
+  const char* none[] = {"sg-test"};
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(bare.parse(1, none), std::optional<int>(kExitBadInput));
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("sg-test: --poses is required"), std::string::npos);
 }
 
 }  // namespace

@@ -22,50 +22,31 @@
 #include <sstream>
 #include <string>
 #include <system_error>
+#include <variant>
 #include <vector>
 
 #include "sg/io/cli.hpp"
+#include "sg/io/command_line.hpp"
 #include "sg/dds/dds_edge.hpp"
 #include "sg/io/graph_format.hpp"
 #include "sg/dds/options.hpp"
 #include "sg/dds/pose_publisher.hpp"
-#include "sg/suggest.hpp"
+#include "sg/number_text.hpp"
 
 extern char** environ;
 
 namespace sg::tools {
 namespace {
 
-constexpr const char* kUsage = R"(usage: sg dot --out FILE.{svg,png,dot} [--once] [--cell NAME] [--timeout S]
-              [--dds-config FILE.xml]
-
-Subscribes to the scene graph of a cell (rt/sg/scene_graph, transient-local:
+constexpr const char* kDescription = R"(Subscribes to the scene graph of a cell (rt/sg/scene_graph, transient-local:
 the current graph arrives at once, also when sgd started long before) and
 renders it with Graphviz: one node per object, its id on top and its
 attributes listed below it, and one labelled arrow per relation, subject ->
 object. Renders again on every new snapshot; each file is written beside
 FILE and renamed over it, so a viewer never sees half a picture.
-
-  --out FILE          FILE.svg or FILE.png (rendered by Graphviz's 'dot'
-                      program), or FILE.dot (or .gv: the DOT text only)
-  --once              exit after the first picture
-  --cell NAME         the cell; snapshots of other cells are ignored;
-                      default: thesis_cell
-  --timeout S         exit after S seconds without a new snapshot (before
-                      the first: S seconds after the start); default: run
-                      until SIGINT or SIGTERM
-  --dds-config XML    a Cyclone DDS config (e.g. config/dds/loopback.xml);
-                      default: CYCLONEDDS_URI or Cyclone's own defaults
-
 Exit 0 after at least one picture, 1 if none was made (no snapshot came, or
 Graphviz failed), 2 on bad arguments or an output directory that does not
-exist.
-)";
-
-int usage_error(const std::string& message) {
-  std::cerr << "sg dot: " << message << "\n(run 'sg dot --help' for the options)\n";
-  return cli::kExitBadInput;
-}
+exist.)";
 
 enum class OutputKind { kDot, kSvg, kPng };
 
@@ -77,6 +58,60 @@ struct Options {
   std::optional<double> timeout_s;
   std::optional<std::filesystem::path> dds_config;
 };
+
+// The suffix of the name, in lower case (".svg").
+std::string lower_extension(const std::filesystem::path& out) {
+  std::string ext = out.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+// The picture's format from the name's suffix (any case), or nullopt.
+std::optional<OutputKind> output_kind(const std::filesystem::path& out) {
+  const std::string ext = lower_extension(out);
+  if (ext == ".svg") return OutputKind::kSvg;
+  if (ext == ".png") return OutputKind::kPng;
+  if (ext == ".dot" || ext == ".gv") return OutputKind::kDot;
+  return std::nullopt;
+}
+
+// "" if --out names a file that can be written in an existing directory,
+// else the reason.
+std::string check_out_place(const std::filesystem::path& out) {
+  const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return "--out " + out.string() + ": no directory " + dir.string();
+  if (std::filesystem::is_directory(out, ec)) return "--out " + out.string() + " is a directory";
+  return "";
+}
+
+// Options from argv; an exit code instead when the tool must stop here.
+std::variant<Options, int> parse_options(int argc, char** argv) {
+  Options o;
+  cli::CommandLine line("sg dot", kDescription);
+  CLI::App& app = line.app();
+  app.add_option("--out", o.out,
+                 "FILE.svg or FILE.png (rendered by Graphviz's 'dot'\n"
+                 "program), or FILE.dot (or .gv: the DOT text only)")
+      ->option_text("FILE REQUIRED")
+      ->required();
+  app.add_flag("--once", o.once, "exit after the first picture");
+  add_cell_option(app, o.cell)->description("the cell; snapshots of other cells are ignored;\ndefault: thesis_cell");
+  app.add_option("--timeout", o.timeout_s,
+                 "exit after S seconds without a new snapshot (before\n"
+                 "the first: S seconds after the start); default: run\n"
+                 "until SIGINT or SIGTERM")
+      ->option_text("S")
+      ->check(cli::positive_number());
+  add_dds_config_option(app, o.dds_config);
+  if (const auto exit = line.parse(argc, argv)) return *exit;
+  const std::optional<OutputKind> kind = output_kind(o.out);
+  if (!kind) return line.usage_error("--out " + o.out.string() + ": the name must end in .svg, .png or .dot (the format)");
+  o.kind = *kind;
+  if (const std::string why = check_out_place(o.out); !why.empty()) return line.usage_error(why);
+  return o;
+}
 
 struct Snapshot {
   std::uint64_t cycle = 0;
@@ -283,98 +318,48 @@ std::string render(const Options& opt, const std::string& dot_text) {
   return "";
 }
 
-}  // namespace
+// For .svg and .png: whether Graphviz's 'dot' runs (said on stderr if not).
+bool graphviz_runs(const Options& o) {
+  if (o.kind == OutputKind::kDot) return true;
+  const ProgramRun probe = run_program({"dot", "-V"});
+  if (probe.spawn_error == 0 && probe.exit_code == 0) return true;
+  std::cerr << "sg dot: Graphviz's 'dot' program is needed for " << lower_extension(o.out) << " and cannot be run ("
+            << (probe.spawn_error != 0 ? std::generic_category().message(probe.spawn_error) : probe.err)
+            << "); install Graphviz (Debian: apt-get install graphviz), or write --out FILE.dot\n";
+  return false;
+}
 
-int dot_main(int argc, char** argv) {
-  Options opt;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return cli::kExitOk;
-    }
-    if (a == "--once") {
-      opt.once = true;
-      continue;
-    }
-    const bool known = a == "--out" || a == "--cell" || a == "--timeout" || a == "--dds-config";
-    if (!known) {
-      if (!a.starts_with("-"))
-        return usage_error("unexpected argument '" + std::string(a) + "'; the picture is given with --out");
-      return usage_error("unknown option '" + std::string(a) + "'" +
-                         did_you_mean(a, {"--out", "--once", "--cell", "--timeout", "--dds-config", "--help"}));
-    }
-    if (i + 1 >= argc) return usage_error(std::string(a) + " needs a value");
-    const std::string_view v = argv[++i];
-    if (a == "--out") {
-      opt.out = std::string(v);
-    } else if (a == "--cell") {
-      if (const std::string why = check_cell_name(v); !why.empty()) return usage_error(why);
-      opt.cell = std::string(v);
-    } else if (a == "--timeout") {
-      opt.timeout_s = cli::parse_number(v);
-      if (!opt.timeout_s || *opt.timeout_s <= 0) {
-        return usage_error("--timeout needs a positive number of seconds, not '" + std::string(v) + "'");
-      }
-    } else if (a == "--dds-config") {
-      if (const std::string why = check_dds_config(std::string(v)); !why.empty()) return usage_error(why);
-      opt.dds_config = std::string(v);
-    }
-  }
-  if (opt.out.empty()) return usage_error("--out FILE.svg, FILE.png or FILE.dot is required");
-  std::string ext = opt.out.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext == ".svg") {
-    opt.kind = OutputKind::kSvg;
-  } else if (ext == ".png") {
-    opt.kind = OutputKind::kPng;
-  } else if (ext == ".dot" || ext == ".gv") {
-    opt.kind = OutputKind::kDot;
-  } else {
-    return usage_error("--out " + opt.out.string() + ": the name must end in .svg, .png or .dot (the format)");
-  }
-  {
-    const std::filesystem::path dir = opt.out.has_parent_path() ? opt.out.parent_path() : std::filesystem::path(".");
-    std::error_code ec;
-    if (!std::filesystem::is_directory(dir, ec)) {
-      return usage_error("--out " + opt.out.string() + ": no directory " + dir.string());
-    }
-    if (std::filesystem::is_directory(opt.out, ec)) return usage_error("--out " + opt.out.string() + " is a directory");
-  }
-  if (opt.kind != OutputKind::kDot) {
-    const ProgramRun probe = run_program({"dot", "-V"});
-    if (probe.spawn_error != 0 || probe.exit_code != 0) {
-      std::cerr << "sg dot: Graphviz's 'dot' program is needed for " << ext << " and cannot be run ("
-                << (probe.spawn_error != 0 ? std::generic_category().message(probe.spawn_error) : probe.err)
-                << "); install Graphviz (Debian: apt-get install graphviz), or write --out FILE.dot\n";
-      return cli::kExitFailure;
-    }
-  }
-
-  install_stop_handlers();
-  Expected<dds::Participant> participant = dds::Participant::create(opt.dds_config);
-  if (!participant) {
-    std::cerr << "sg dot: " << participant.error().message << '\n';
-    return opt.dds_config ? cli::kExitBadInput : cli::kExitFailure;
-  }
-  Expected<dds_entity_t> reader = participant->reader(dds::Topic::kSceneGraph);
-  if (!reader) {
-    std::cerr << "sg dot: " << reader.error().message << '\n';
-    return cli::kExitFailure;
-  }
-  const dds::Waiter waiter(*participant, {*reader});
-
-  using Clock = std::chrono::steady_clock;
-  const auto started = Clock::now();
-  auto last_snapshot = started;
-  const bool has_timeout = opt.timeout_s.has_value();
-  const auto timeout =
-      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt.timeout_s.value_or(0)));
+// What the rendering came to.
+struct Outcome {
   std::uint64_t renders = 0;
   std::optional<Snapshot> last_rendered;
-  std::set<std::string> other_cells;
+  std::set<std::string> other_cells;  // a few of the cells whose graphs were seen instead
+  bool failed = false;                // a picture could not be made (reported)
+};
 
+// The newest snapshot of the cell the reader holds, if any; only that one
+// matters.
+std::optional<Snapshot> newest_snapshot(const Options& o, dds_entity_t reader, Outcome& outcome) {
+  std::optional<Snapshot> newest;
+  dds::take_each<sg_msgs_msg_dds__SceneGraph_>(reader, [&](const sg_msgs_msg_dds__SceneGraph_& m) {
+    if (o.cell != m.cell) {
+      if (outcome.other_cells.size() < 8) outcome.other_cells.insert(m.cell);
+      return;
+    }
+    newest = Snapshot{m.cycle, dds::graph_stamp_ns(m.stamp), dds::to_triplets(m.triplets)};
+  });
+  return newest;
+}
+
+// Renders every new snapshot until stopped, after the first with --once, or
+// --timeout after the last.
+Outcome render_snapshots(const Options& o, const dds::Waiter& waiter, dds_entity_t reader) {
+  using Clock = std::chrono::steady_clock;
+  auto last_snapshot = Clock::now();
+  const bool has_timeout = o.timeout_s.has_value();
+  const auto timeout =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s.value_or(0)));
+  Outcome outcome;
   while (!stop_requested()) {
     const auto now = Clock::now();
     if (has_timeout && now - last_snapshot >= timeout) break;
@@ -384,44 +369,69 @@ int dot_main(int argc, char** argv) {
                                 std::chrono::milliseconds(1));
     }
     waiter.wait(wait);
-    // Only the newest snapshot matters: render that one.
-    std::optional<Snapshot> newest;
-    dds::take_each<sg_msgs_msg_dds__SceneGraph_>(*reader, [&](const sg_msgs_msg_dds__SceneGraph_& m) {
-      if (opt.cell != m.cell) {
-        if (other_cells.size() < 8) other_cells.insert(m.cell);
-        return;
-      }
-      newest = Snapshot{m.cycle, dds::graph_stamp_ns(m.stamp), dds::to_triplets(m.triplets)};
-    });
+    std::optional<Snapshot> newest = newest_snapshot(o, reader, outcome);
     if (!newest) continue;
     last_snapshot = Clock::now();
-    const std::string why = render(opt, to_dot(opt.cell, *newest));
+    const std::string why = render(o, to_dot(o.cell, *newest));
     if (!why.empty()) {
       if (stop_requested()) break;  // Ctrl-C reached Graphviz too
       std::cerr << "sg dot: " << why << '\n';
-      return cli::kExitFailure;
+      outcome.failed = true;
+      return outcome;
     }
-    ++renders;
-    last_rendered = std::move(newest);
-    if (opt.once) break;
+    ++outcome.renders;
+    outcome.last_rendered = std::move(newest);
+    if (o.once) break;
   }
+  return outcome;
+}
 
-  if (renders == 0) {
-    std::cerr << "sg dot: no scene graph of cell " << opt.cell << " came";
-    if (has_timeout && !stop_requested()) std::cerr << " within " << *opt.timeout_s << " s";
+// The summary on stderr, and the exit code.
+int report(const Options& o, const Outcome& outcome) {
+  if (outcome.renders == 0) {
+    std::cerr << "sg dot: no scene graph of cell " << o.cell << " came";
+    if (o.timeout_s && !stop_requested()) std::cerr << " within " << number_text(*o.timeout_s) << " s";
     std::cerr << "; is sgd running for this cell, with the same --dds-config?";
-    if (!other_cells.empty()) {
+    if (!outcome.other_cells.empty()) {
       std::string cells;
-      for (const std::string& c : other_cells) cells += (cells.empty() ? "" : ", ") + c;
+      for (const std::string& c : outcome.other_cells) cells += (cells.empty() ? "" : ", ") + c;
       std::cerr << " (graphs of other cells were seen: " << cells << ")";
     }
     std::cerr << '\n';
     return cli::kExitFailure;
   }
-  std::cerr << "sg dot: " << renders << (renders == 1 ? " picture" : " pictures") << " of cell " << opt.cell
-            << " written to " << opt.out.string() << " (last: cycle " << last_rendered->cycle << ", "
-            << last_rendered->triplets.size() << " triplets)\n";
+  std::cerr << "sg dot: " << outcome.renders << (outcome.renders == 1 ? " picture" : " pictures") << " of cell "
+            << o.cell << " written to " << o.out.string() << " (last: cycle " << outcome.last_rendered->cycle << ", "
+            << outcome.last_rendered->triplets.size() << " triplets)\n";
   return cli::kExitOk;
+}
+
+// Renders the cell's graph as it changes; see kDescription.
+int run(const Options& o) {
+  if (!graphviz_runs(o)) return cli::kExitFailure;
+  install_stop_handlers();
+  Expected<dds::Participant> participant = dds::Participant::create(o.dds_config);
+  if (!participant) {
+    std::cerr << "sg dot: " << participant.error().message << '\n';
+    return o.dds_config ? cli::kExitBadInput : cli::kExitFailure;
+  }
+  Expected<dds_entity_t> reader = participant->reader(dds::Topic::kSceneGraph);
+  if (!reader) {
+    std::cerr << "sg dot: " << reader.error().message << '\n';
+    return cli::kExitFailure;
+  }
+  const dds::Waiter waiter(*participant, {*reader});
+  const Outcome outcome = render_snapshots(o, waiter, *reader);
+  if (outcome.failed) return cli::kExitFailure;
+  return report(o, outcome);
+}
+
+}  // namespace
+
+int dot_main(int argc, char** argv) {
+  auto options = parse_options(argc, argv);
+  if (const int* exit = std::get_if<int>(&options)) return *exit;
+  return run(std::get<Options>(options));
 }
 
 }  // namespace sg::tools

@@ -4,47 +4,74 @@
 // Events are numbered without gaps; on a gap it heals from the snapshot and
 // prints the whole graph again.
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
-#include <optional>
-#include <algorithm>
 #include <map>
+#include <optional>
 #include <set>
+#include <string>
 #include <tuple>
+#include <variant>
+#include <vector>
 
 #include "sg/io/cli.hpp"
+#include "sg/io/command_line.hpp"
 #include "sg/dds/dds_edge.hpp"
 #include "sg/io/graph_format.hpp"
 #include "sg/dds/options.hpp"
 #include "sg/dds/pose_publisher.hpp"
-#include "sg/suggest.hpp"
 
 namespace sg::tools {
 namespace {
 
-constexpr const char* kUsage = R"(usage: sg echo [--cell NAME] [--format text|json] [--at T1,T2,...] [--timeout S]
-               [--dds-config FILE.xml]
-
-Prints the live scene graph of a cell as sgd publishes it: first the current
+constexpr const char* kDescription = R"(Prints the live scene graph of a cell as sgd publishes it: first the current
 graph (text: a 't=...' line and one '(s, rel, o)' line per triplet; json:
 {"t": ..., "cycle": ..., "triplets": [...]}), then one record per change
 (text: 't=... + (s, rel, o)' / 't=... - (...)' lines; json: {"t": ...,
 "cycle": ..., "added": [...], "removed": [...]}), as sg eval prints them.
 Times are the pose source's, as the graph topics carry them (seconds as
 doubles): to the microsecond.
+Exit status 1: DDS failed.)";
 
-  --cell NAME         the cell; default: thesis_cell
-  --format text|json  default: text
-  --at T1,T2,...      instead of the changes, print the whole graph as it stood
-                      at each of these times of the pose source (seconds, as
-                      sg eval --at takes them), each once the stream has
-                      passed it; exit
-                      when all are printed (or at the timeout, with the last
-                      graph for the times not reached)
-  --timeout S         exit when nothing arrived for S seconds (default: run
-                      until SIGINT or SIGTERM)
-  --dds-config XML    a Cyclone DDS config; default: CYCLONEDDS_URI or Cyclone's own
-)";
+struct Options {
+  std::string cell = "thesis_cell";
+  io::Format format = io::Format::kText;
+  std::optional<double> timeout;
+  std::optional<std::filesystem::path> dds_config;
+  std::vector<std::int64_t> at;  // sorted
+  bool has_at = false;
+};
+
+// Options from argv; an exit code instead when the tool must stop here.
+std::variant<Options, int> parse_options(int argc, char** argv) {
+  Options o;
+  std::string at_text;
+  cli::CommandLine line("sg echo", kDescription);
+  CLI::App& app = line.app();
+  add_cell_option(app, o.cell);
+  cli::add_format_option(app, o.format);
+  const CLI::Option* at = cli::add_time_list_option(
+      app, "--at", at_text,
+      "instead of the changes, print the whole graph as it stood\n"
+      "at each of these times of the pose source (seconds, as\n"
+      "sg eval --at takes them), each once the stream has\n"
+      "passed it; exit when all are printed (or at the timeout,\n"
+      "with the last graph for the times not reached)");
+  app.add_option("--timeout", o.timeout,
+                 "exit when nothing arrived for S seconds (default: run\n"
+                 "until SIGINT or SIGTERM)")
+      ->option_text("S")
+      ->check(cli::positive_number());
+  add_dds_config_option(app, o.dds_config);
+  if (const auto exit = line.parse(argc, argv)) return *exit;
+  if (at->count() > 0) {
+    o.at = cli::parse_time_list(at_text).value();  // time_list() checked it
+    std::sort(o.at.begin(), o.at.end());
+    o.has_at = true;
+  }
+  return o;
+}
 
 struct Event {
   std::uint64_t run_id = 0;
@@ -95,53 +122,136 @@ class LiveGraph {
   std::map<std::string, std::size_t> ranks_;
 };
 
-int usage_error(const std::string& m) {
-  std::cerr << "sg echo: " << m << "\n(run 'sg echo --help' for the options)\n";
-  return cli::kExitBadInput;
-}
+// Follows the graph of one cell from its snapshots and events and prints
+// it: the events in order, healed from a snapshot on a gap or a new run.
+class Echo {
+ public:
+  explicit Echo(const Options& o) : o_(o) {}
 
-}  // namespace
-
-int echo_main(int argc, char** argv) {
-  std::string cell = "thesis_cell";
-  io::Format format = io::Format::kText;
-  std::optional<double> timeout;
-  std::optional<std::filesystem::path> dds_config;
-  std::vector<std::int64_t> at;
-  bool has_at = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return cli::kExitOk;
+  // Takes what the readers hold and prints what follows from it. false:
+  // done (every --at time printed, or --timeout passed).
+  bool update(dds_entity_t graph_reader, dds_entity_t event_reader) {
+    dds::take_each<sg_msgs_msg_dds__SceneGraph_>(graph_reader,
+                                                 [&](const sg_msgs_msg_dds__SceneGraph_& m) { take_snapshot(m); });
+    dds::take_each<sg_msgs_msg_dds__SceneGraphEvent_>(
+        event_reader, [&](const sg_msgs_msg_dds__SceneGraphEvent_& m) { take_event(m); });
+    if (!started_) {
+      if (latest_) print_snapshot(*latest_);
+      return true;
     }
-    if (i + 1 >= argc) return usage_error(std::string(a) + " needs a value");
-    const std::string v = argv[++i];
-    if (a == "--cell") {
-      if (const std::string why = check_cell_name(v); !why.empty()) return usage_error(why);
-      cell = v;
-    } else if (a == "--format") {
-      if (v != "text" && v != "json") return usage_error("--format is text or json, not '" + v + "'");
-      format = v == "json" ? io::Format::kJson : io::Format::kText;
-    } else if (a == "--timeout") {
-      timeout = cli::parse_number(v);
-      if (!timeout || *timeout <= 0) return usage_error("--timeout needs a positive number of seconds");
-    } else if (a == "--dds-config") {
-      if (const std::string why = check_dds_config(v); !why.empty()) return usage_error(why);
-      dds_config = v;
-    } else if (a == "--at") {
-      const auto list = cli::parse_time_list(v);
-      if (!list) return usage_error("--at needs comma-separated times in seconds, e.g. --at 1,11.5");
-      at = *list;
-      std::sort(at.begin(), at.end());
-      has_at = true;
-    } else {
-      return usage_error("unknown option '" + std::string(a) + "'" +
-                         did_you_mean(a, {"--cell", "--format", "--at", "--timeout", "--dds-config", "--help"}));
+    print_events();
+    heal_gap();
+    if (o_.has_at && started_ && next_at_ == o_.at.size()) return false;  // every requested time printed
+    return !(o_.timeout && std::chrono::duration<double>(std::chrono::steady_clock::now() - last_activity_).count() >
+                               *o_.timeout);
+  }
+
+  // With --at: the times not reached, with the last graph.
+  void finish() {
+    if (o_.has_at) print_until(std::nullopt);
+  }
+
+ private:
+  void take_snapshot(const sg_msgs_msg_dds__SceneGraph_& m) {
+    if (o_.cell != m.cell) return;
+    latest_ = Snapshot{m.run_id, m.cycle, m.event_number, dds::graph_stamp_ns(m.stamp), dds::to_triplets(m.triplets)};
+    if (started_ && m.run_id != following_) {
+      // A restarted sgd (a new run) numbers its events from 1 again, and
+      // its numbers may coincide with the old run's: start over from its
+      // snapshot, keeping only the new run's events.
+      printed_up_to_ = 0;
+      for (auto it = pending_.begin(); it != pending_.end();) {
+        it = it->second.run_id == m.run_id ? std::next(it) : pending_.erase(it);
+      }
+      started_ = false;
     }
   }
 
-  Expected<dds::Participant> participant = dds::Participant::create(dds_config);
+  void take_event(const sg_msgs_msg_dds__SceneGraphEvent_& m) {
+    if (o_.cell != m.cell) return;
+    if (started_ && m.run_id != following_) {
+      // Another run's event: the old run's late ones are dropped; the new
+      // run's wait until its snapshot says a new run began.
+      if (!latest_ || latest_->run_id != m.run_id) return;
+    }
+    pending_[m.event_number] =
+        Event{m.run_id, m.cycle, dds::graph_stamp_ns(m.stamp), dds::to_triplets(m.added), dds::to_triplets(m.removed)};
+  }
+
+  // With --at: the graph at every requested time the stream has now passed
+  // (nullopt: every time left).
+  void print_until(std::optional<std::int64_t> stamp_ns) {
+    for (; next_at_ < o_.at.size() && (!stamp_ns || o_.at[next_at_] < *stamp_ns); ++next_at_) {
+      io::write_graph(std::cout, o_.format, o_.at[next_at_], graph_.sorted());
+    }
+    std::cout.flush();
+  }
+
+  void print_snapshot(const Snapshot& s) {
+    if (o_.has_at) {
+      if (started_) print_until(s.stamp_ns);
+      graph_.reset(s.triplets);
+    } else {
+      io::write_graph(std::cout, o_.format, s.stamp_ns, s.triplets, s.cycle);
+    }
+    std::cout.flush();
+    printed_up_to_ = s.event_number;
+    following_ = s.run_id;
+    started_ = true;
+    pending_.erase(pending_.begin(), pending_.upper_bound(printed_up_to_));
+    last_activity_ = std::chrono::steady_clock::now();
+  }
+
+  // The pending events that follow the last one printed, in order.
+  void print_events() {
+    while (!pending_.empty() && pending_.begin()->first <= printed_up_to_) pending_.erase(pending_.begin());
+    while (!pending_.empty() && pending_.begin()->first == printed_up_to_ + 1) {
+      const Event& e = pending_.begin()->second;
+      if (o_.has_at) {
+        print_until(e.stamp_ns);
+        graph_.apply(e.added, e.removed);
+      } else {
+        io::write_changes(std::cout, o_.format, e.stamp_ns, e.cycle, e.added, e.removed);
+        std::cout.flush();
+      }
+      ++printed_up_to_;
+      pending_.erase(pending_.begin());
+      last_activity_ = std::chrono::steady_clock::now();
+      gap_since_.reset();
+    }
+  }
+
+  // A gap (events lost, or a reset in sgd): heal from the snapshot once it
+  // covers the missing events; if it never does, after a second anyway.
+  void heal_gap() {
+    const bool gap = (!pending_.empty()) || (latest_ && latest_->event_number > printed_up_to_);
+    if (!gap) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (!gap_since_) gap_since_ = now;
+    const bool covered = latest_ && latest_->event_number > printed_up_to_ &&
+                         (pending_.empty() || latest_->event_number + 1 >= pending_.begin()->first);
+    if ((covered && std::chrono::steady_clock::now() - *gap_since_ > std::chrono::milliseconds(200)) ||
+        std::chrono::steady_clock::now() - *gap_since_ > std::chrono::seconds(1)) {
+      if (latest_) print_snapshot(*latest_);
+      gap_since_.reset();
+    }
+  }
+
+  const Options& o_;
+  std::optional<Snapshot> latest_;   // newest snapshot received
+  std::uint64_t printed_up_to_ = 0;  // the last event number the output reflects
+  std::uint64_t following_ = 0;      // the run of sgd the output follows (SceneGraph_.run_id)
+  bool started_ = false;
+  std::map<std::uint64_t, Event> pending_;
+  std::chrono::steady_clock::time_point last_activity_ = std::chrono::steady_clock::now();
+  std::optional<std::chrono::steady_clock::time_point> gap_since_;
+  LiveGraph graph_;
+  std::size_t next_at_ = 0;
+};
+
+// Prints the cell's graph until stopped, --timeout or (with --at) every time printed.
+int run(const Options& o) {
+  Expected<dds::Participant> participant = dds::Participant::create(o.dds_config);
   if (!participant) {
     std::cerr << "sg echo: " << participant.error().message << '\n';
     return cli::kExitFailure;
@@ -153,109 +263,22 @@ int echo_main(int argc, char** argv) {
     return cli::kExitFailure;
   }
   install_stop_handlers();
-
   const dds::Waiter waiter(*participant, {*graph_reader, *event_reader});
-  std::optional<Snapshot> latest;   // newest snapshot received
-  std::uint64_t printed_up_to = 0;  // the last event number the output reflects
-  std::uint64_t following = 0;      // the run of sgd the output follows (SceneGraph_.run_id)
-  bool started = false;
-  std::map<std::uint64_t, Event> pending;
-  auto last_activity = std::chrono::steady_clock::now();
-  std::optional<std::chrono::steady_clock::time_point> gap_since;
-
-  LiveGraph graph;
-  std::size_t next_at = 0;
-  // With --at: the graph at every requested time the stream has now passed.
-  // (nullopt: every time left)
-  auto print_until = [&](std::optional<std::int64_t> stamp_ns) {
-    for (; next_at < at.size() && (!stamp_ns || at[next_at] < *stamp_ns); ++next_at) {
-      io::write_graph(std::cout, format, at[next_at], graph.sorted());
-    }
-    std::cout.flush();
-  };
-
-  auto print_snapshot = [&](const Snapshot& s) {
-    if (has_at) {
-      if (started) print_until(s.stamp_ns);
-      graph.reset(s.triplets);
-    } else {
-      io::write_graph(std::cout, format, s.stamp_ns, s.triplets, s.cycle);
-    }
-    std::cout.flush();
-    printed_up_to = s.event_number;
-    following = s.run_id;
-    started = true;
-    pending.erase(pending.begin(), pending.upper_bound(printed_up_to));
-    last_activity = std::chrono::steady_clock::now();
-  };
-
+  Echo echo(o);
   while (!stop_requested()) {
     waiter.wait(std::chrono::milliseconds(50));
-    dds::take_each<sg_msgs_msg_dds__SceneGraph_>(*graph_reader, [&](const sg_msgs_msg_dds__SceneGraph_& m) {
-      if (cell != m.cell) return;
-      latest = Snapshot{m.run_id, m.cycle, m.event_number, dds::graph_stamp_ns(m.stamp), dds::to_triplets(m.triplets)};
-      if (started && m.run_id != following) {
-        // A restarted sgd (a new run) numbers its events from 1 again, and
-        // its numbers may coincide with the old run's: start over from its
-        // snapshot, keeping only the new run's events.
-        printed_up_to = 0;
-        for (auto it = pending.begin(); it != pending.end();) {
-          it = it->second.run_id == m.run_id ? std::next(it) : pending.erase(it);
-        }
-        started = false;
-      }
-    });
-    dds::take_each<sg_msgs_msg_dds__SceneGraphEvent_>(*event_reader, [&](const sg_msgs_msg_dds__SceneGraphEvent_& m) {
-      if (cell != m.cell) return;
-      if (started && m.run_id != following) {
-        // Another run's event: the old run's late ones are dropped; the new
-        // run's wait until its snapshot says a new run began.
-        if (!latest || latest->run_id != m.run_id) return;
-      }
-      pending[m.event_number] =
-          Event{m.run_id, m.cycle, dds::graph_stamp_ns(m.stamp), dds::to_triplets(m.added), dds::to_triplets(m.removed)};
-    });
-
-    if (!started) {
-      if (latest) print_snapshot(*latest);
-      continue;
-    }
-    while (!pending.empty() && pending.begin()->first <= printed_up_to) pending.erase(pending.begin());
-    while (!pending.empty() && pending.begin()->first == printed_up_to + 1) {
-      const Event& e = pending.begin()->second;
-      if (has_at) {
-        print_until(e.stamp_ns);
-        graph.apply(e.added, e.removed);
-      } else {
-        io::write_changes(std::cout, format, e.stamp_ns, e.cycle, e.added, e.removed);
-        std::cout.flush();
-      }
-      ++printed_up_to;
-      pending.erase(pending.begin());
-      last_activity = std::chrono::steady_clock::now();
-      gap_since.reset();
-    }
-    // A gap (events lost, or a reset in sgd): heal from the snapshot once it
-    // covers the missing events; if it never does, after a second anyway.
-    const bool gap = (!pending.empty()) || (latest && latest->event_number > printed_up_to);
-    if (gap) {
-      if (!gap_since) gap_since = std::chrono::steady_clock::now();
-      const bool covered = latest && latest->event_number > printed_up_to &&
-                           (pending.empty() || latest->event_number + 1 >= pending.begin()->first);
-      if ((covered && std::chrono::steady_clock::now() - *gap_since > std::chrono::milliseconds(200)) ||
-          std::chrono::steady_clock::now() - *gap_since > std::chrono::seconds(1)) {
-        if (latest) print_snapshot(*latest);
-        gap_since.reset();
-      }
-    }
-    if (has_at && started && next_at == at.size()) break;  // every requested time printed
-    if (timeout &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - last_activity).count() > *timeout) {
-      break;
-    }
+    if (!echo.update(*graph_reader, *event_reader)) break;
   }
-  if (has_at) print_until(std::nullopt);
+  echo.finish();
   return cli::kExitOk;
+}
+
+}  // namespace
+
+int echo_main(int argc, char** argv) {
+  auto options = parse_options(argc, argv);
+  if (const int* exit = std::get_if<int>(&options)) return *exit;
+  return run(std::get<Options>(options));
 }
 
 }  // namespace sg::tools

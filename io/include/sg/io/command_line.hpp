@@ -46,6 +46,8 @@ class CommandLine {
  private:
   // The first argument of `at` that nothing declared, reported.
   [[nodiscard]] std::optional<int> report_extras(const CLI::App& at) const;
+  // The first undeclared argument of the subcommand parsed and its parents.
+  [[nodiscard]] std::optional<int> report_all_extras() const;
 
   std::string tool_;
   CLI::App app_;
