@@ -1,10 +1,13 @@
 #include "sg/io/command_line.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <iostream>
 #include <string_view>
 #include <utility>
 
+#include "sg/number_text.hpp"
 #include "sg/suggest.hpp"
 
 namespace sg::cli {
@@ -76,6 +79,12 @@ CommandLine::CommandLine(std::string tool, std::string description)
 }
 
 std::optional<int> CommandLine::parse(int argc, const char* const* argv) {
+  const auto extras = [this]() -> std::optional<int> {
+    for (const CLI::App* at = &innermost(app_); at != nullptr; at = at->get_parent()) {
+      if (const std::optional<int> exit = report_extras(*at)) return exit;
+    }
+    return std::nullopt;
+  };
   try {
     app_.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -85,12 +94,12 @@ std::optional<int> CommandLine::parse(int argc, const char* const* argv) {
     std::cout << app_.help("", CLI::AppFormatMode::All);
     return kExitOk;
   } catch (const CLI::ParseError& e) {
+    // An unknown argument first: "--conect" explains the "--connect is
+    // required" that follows from it.
+    if (const std::optional<int> exit = extras()) return exit;
     return usage_error(reworded(e));
   }
-  for (const CLI::App* at = &innermost(app_); at != nullptr; at = at->get_parent()) {
-    if (const std::optional<int> exit = report_extras(*at)) return exit;
-  }
-  return std::nullopt;
+  return extras();
 }
 
 std::optional<int> CommandLine::report_extras(const CLI::App& at) const {
@@ -166,6 +175,62 @@ CLI::Option* add_format_option(CLI::App& app, io::Format& format) {
 CLI::Option* add_time_list_option(CLI::App& app, const std::string& name, std::string& text,
                                   const std::string& help) {
   return app.add_option(name, text, help)->check(time_list())->option_text("T1,T2,...");
+}
+
+
+// --- Ranges -----------------------------------------------------------------
+
+namespace {
+
+CLI::Validator range_validator(double lo, double hi, bool hi_open) {
+  const std::string range = "[" + number_text(lo) + ", " + number_text(hi) + (hi_open ? ")" : "]");
+  return CLI::Validator(
+      [lo, hi, hi_open, range](const std::string& text) {
+        double x = 0;
+        const bool in = finite_text(text, x) && x >= lo && (hi_open ? x < hi : x <= hi);
+        return in ? std::string() : "must be a number in " + range + ", not '" + text + "'";
+      },
+      "NUMBER in " + range);
+}
+
+}  // namespace
+
+CLI::Validator number_in(double lo, double hi) { return range_validator(lo, hi, false); }
+
+CLI::Validator number_in_half_open(double lo, double hi) { return range_validator(lo, hi, true); }
+
+std::optional<std::uint64_t> parse_count(std::string_view text) {
+  std::uint64_t v = 0;
+  if (text.empty() || text.front() < '0' || text.front() > '9') return std::nullopt;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return v;
+}
+
+CLI::Validator count_in(std::uint64_t lo, std::uint64_t hi) {
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  return CLI::Validator(
+      [lo, hi, range](const std::string& text) {
+        const std::optional<std::uint64_t> n = parse_count(text);
+        return n && *n >= lo && *n <= hi ? std::string()
+                                         : "must be a whole number in " + range + ", not '" + text + "'";
+      },
+      "N in " + range);
+}
+
+
+// --- Choices ----------------------------------------------------------------
+
+CLI::Validator one_of(std::vector<std::string> names) {
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  return CLI::Validator(
+      [names = std::move(names), list](const std::string& text) {
+        if (std::find(names.begin(), names.end(), text) != names.end()) return std::string();
+        const std::vector<std::string_view> views(names.begin(), names.end());
+        return "must be one of " + list + ", not '" + text + "'" + did_you_mean(text, views);
+      },
+      list);
 }
 
 }  // namespace sg::cli

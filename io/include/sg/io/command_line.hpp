@@ -16,6 +16,8 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "sg/io/cli.hpp"
@@ -66,5 +68,62 @@ CLI::Option* add_format_option(CLI::App& app, io::Format& format);
 // checked by time_list(), read exactly with parse_time_list() after parse().
 CLI::Option* add_time_list_option(CLI::App& app, const std::string& name, std::string& text,
                                   const std::string& help);
+
+
+// --- Ranges (sg-perf, sg-sim, sg-bridge-tcp, sg-latency) ---------------------
+
+// A finite number in [lo, hi]: "must be a number in [0, 1], not '1.5'".
+CLI::Validator number_in(double lo, double hi);
+// A finite number in [lo, hi): "must be a number in [0, 1), not '1'".
+CLI::Validator number_in_half_open(double lo, double hi);
+
+// A whole number written in decimal digits only (no sign, point, exponent or
+// base prefix: CLI11's own conversion would read 010 as octal and -1 as
+// 2^64 - 1), or nullopt.
+std::optional<std::uint64_t> parse_count(std::string_view text);
+// Such a number in [lo, hi]: "must be a whole number in [1, 200000], not '0'".
+CLI::Validator count_in(std::uint64_t lo, std::uint64_t hi);
+
+// An option NAME N into `value`, checked by count_in(lo, hi) and read with
+// parse_count(); `hi` must fit in T.
+template <typename T>
+CLI::Option* add_count_option(CLI::App& app, const std::string& name, T& value, std::uint64_t lo, std::uint64_t hi,
+                              const std::string& help) {
+  return app
+      .add_option_function<std::string>(
+          name, [&value](const std::string& v) { value = static_cast<T>(parse_count(v).value_or(0)); }, help)
+      ->check(count_in(lo, hi))
+      ->option_text("N");
+}
+
+
+// --- Choices (sg-perf, sg-sim, sg-bridge-tcp) ---------------------------------
+
+// One of `names`: "must be one of newline, length, not 'lenght' (did you
+// mean 'length'?)".
+CLI::Validator one_of(std::vector<std::string> names);
+
+// An option NAME a|b|... whose words map to values of `value`'s type.
+template <typename T>
+CLI::Option* add_choice_option(CLI::App& app, const std::string& name, T& value,
+                               std::vector<std::pair<std::string, T>> choices, const std::string& help) {
+  std::vector<std::string> names;
+  std::string text;
+  for (const auto& [word, v] : choices) {
+    names.push_back(word);
+    text += (text.empty() ? "" : "|") + word;
+  }
+  return app
+      .add_option_function<std::string>(
+          name,
+          [&value, choices = std::move(choices)](const std::string& w) {
+            for (const auto& [word, v] : choices) {
+              if (word == w) value = v;
+            }
+          },
+          help)
+      ->check(one_of(std::move(names)))
+      ->option_text(text);
+}
 
 }  // namespace sg::cli
