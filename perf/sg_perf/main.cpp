@@ -12,25 +12,12 @@
 #include "report.hpp"
 #include "sweep.hpp"
 
-static int run_tool(int argc, char** argv) {
-  using namespace sg::perf;
-  std::variant<Options, UsageError> parsed = parse_options(argc, argv);
-  if (const auto* e = std::get_if<UsageError>(&parsed)) {
-    std::cerr << "sg-perf: " << e->message << "\n";
-    return kExitBadInput;
-  }
-  const Options& options = std::get<Options>(parsed);
-  if (options.help) {
-    std::cout << usage_text();
-    return kExitOk;
-  }
-  if (!this_build().optimized) {
-    std::cerr << "sg-perf: built without optimisation (CMAKE_BUILD_TYPE " << this_build().type
-              << "): configure with -DCMAKE_BUILD_TYPE=RelWithDebInfo for figures that mean something\n";
-  }
-  if (options.sweep == SweepKind::kObjects) return run_object_sweep(options);
-  if (options.sweep == SweepKind::kMoving) return run_moving_sweep(options);
+namespace {
 
+using namespace sg::perf;
+
+// One run: its figures on stdout, what went wrong around it on stderr.
+int run_one(const Options& options) {
   sg::Expected<RunResult> result = run_benchmark(options.run);
   if (!result) {
     std::cerr << "sg-perf: " << result.error().message << "\n";
@@ -55,5 +42,23 @@ static int run_tool(int argc, char** argv) {
   }
   return kExitOk;
 }
+
+int run(const Options& options) {
+  if (!this_build().optimized) {
+    std::cerr << "sg-perf: built without optimisation (CMAKE_BUILD_TYPE " << this_build().type
+              << "): configure with -DCMAKE_BUILD_TYPE=RelWithDebInfo for figures that mean something\n";
+  }
+  if (options.sweep == SweepKind::kObjects) return run_object_sweep(options);
+  if (options.sweep == SweepKind::kMoving) return run_moving_sweep(options);
+  return run_one(options);
+}
+
+int run_tool(int argc, char** argv) {
+  std::variant<Options, int> parsed = parse_options(argc, argv);
+  if (const int* exit = std::get_if<int>(&parsed)) return *exit;
+  return run(std::get<Options>(parsed));
+}
+
+}  // namespace
 
 int main(int argc, char** argv) { return sg::cli::guarded_main("sg-perf", run_tool, argc, argv); }

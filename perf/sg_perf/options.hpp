@@ -56,19 +56,14 @@ struct Options {
   std::filesystem::path out_dir = "sg-perf-sweep";
   double sweep_budget_s = 8;          // wall time aimed at per sweep run
   double naive_cut_s = 2;             // naive runs whose cycle would exceed this are cut
-  bool help = false;
-  std::set<std::string, std::less<>> given;  // the flags on the command line
+  std::set<std::string, std::less<>> given;  // the options on the command line ("--objects")
   [[nodiscard]] bool was_given(std::string_view flag) const { return given.contains(flag); }
 };
 
-struct UsageError {
-  std::string message;
-};
-
-// Parses argv; a UsageError names the flag and what was expected.
-std::variant<Options, UsageError> parse_options(int argc, const char* const* argv);
-
-const char* usage_text() noexcept;
+// Options from argv (CLI11, sg/io/command_line.hpp); an exit code instead
+// when sg-perf must stop here: 0 after --help, 2 after a bad argument
+// (reported on stderr, naming the option).
+std::variant<Options, int> parse_options(int argc, const char* const* argv);
 
 const char* to_string(EvaluationMode mode) noexcept;
 const char* to_string(rt::Policy policy) noexcept;

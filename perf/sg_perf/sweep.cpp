@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "report.hpp"
+#include "sg/number_text.hpp"
 
 namespace sg::perf {
 namespace {
@@ -47,15 +48,10 @@ std::vector<std::string> common_flags(const RunOptions& r) {
   std::vector<std::string> a = {
       "--seed", std::to_string(s.seed), "--rt", to_string(r.realtime.policy), "--cpu",
       std::to_string(r.realtime.cpu), "--priority", std::to_string(r.realtime.priority), "--cones",
-      std::to_string(s.cone_fraction), "--per-gripper", std::to_string(s.objects_per_gripper), "--frame",
+      number_text(s.cone_fraction, 17), "--per-gripper", std::to_string(s.objects_per_gripper), "--frame",
       s.frame == FrameContent::kFull ? "full" : "delta"};
   const auto number = [&a](const char* flag, double v) {
-    if (v > 0) {
-      std::ostringstream t;
-      t.precision(17);
-      t << v;
-      a.insert(a.end(), {flag, t.str()});
-    }
+    if (v > 0) a.insert(a.end(), {flag, number_text(v, 17)});
   };
   number("--noise-pos", s.noise_pos_m);
   number("--noise-rot", s.noise_rot_rad);
@@ -75,11 +71,8 @@ std::string run_name(const Plan& p) {
 // the log directory; killed past the plan's timeout.
 Outcome run_child(const Plan& plan, const RunOptions& base, const std::filesystem::path& log_dir) {
   Outcome out{plan, "ok", {}, 0};
-  std::ostringstream moving;
-  moving.precision(17);
-  moving << plan.moving;
   std::vector<std::string> args = {"sg-perf",   "--objects",   std::to_string(plan.objects),
-                                   "--moving",  moving.str(),  "--cycles",
+                                   "--moving",  number_text(plan.moving, 17),  "--cycles",
                                    std::to_string(plan.cycles), "--warmup", std::to_string(plan.warmup),
                                    "--period-us", std::to_string(plan.period_us), "--mode",
                                    to_string(plan.mode), "--format", "json"};

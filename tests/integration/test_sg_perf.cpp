@@ -89,18 +89,37 @@ TEST(SgPerf, TextFormatAndHelp) {
   EXPECT_NE(text.out.find("wake-up us:"), std::string::npos) << text.out;
   const ProcessResult help = sg_perf("--help");
   EXPECT_EQ(help.exit_code, 0);
-  EXPECT_NE(help.out.find("--sweep"), std::string::npos);
-  EXPECT_NE(help.out.find("--moving"), std::string::npos);
+  for (const char* option : {"--objects", "--moving", "--cycles", "--warmup", "--period-us", "--mode", "--load",
+                             "--format", "--samples", "--print-graph", "--rt", "--cpu", "--priority", "--seed",
+                             "--noise-pos", "--noise-rot", "--cones", "--per-gripper", "--close-to", "--immediate",
+                             "--frame", "--sweep", "--sweep-moving", "--out-dir", "--budget-s", "--naive-cut-s"}) {
+    EXPECT_NE(help.out.find(option), std::string::npos) << option << " not in:\n" << help.out;
+  }
 }
 
 TEST(SgPerf, BadArgumentsExit2) {
   for (const char* args : {"--mode fast", "--objects 0", "--objects many", "--moving 1.5", "--cycles 0",
                            "--period-us -5", "--format xml", "--rt maybe", "--frobnicate", "--objects",
-                           "--priority 100", "--frame some"}) {
+                           "--priority 100", "--frame some", "--cpu 1.5", "--cpu -2", "--seed -1", "--seed 1e3",
+                           "--noise-pos 0.2", "--budget-s 0.01"}) {
     const ProcessResult r = sg_perf(args);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
-    EXPECT_FALSE(r.err.empty()) << args;
+    // The tool and the option, by name.
+    const std::string option = std::string(args).substr(0, std::string(args).find(' '));
+    EXPECT_NE(r.err.find("sg-perf: "), std::string::npos) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(option), std::string::npos) << args << ": " << r.err;
   }
+  const ProcessResult typo = sg_perf("--objcets 5");
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_NE(typo.err.find("did you mean '--objects'"), std::string::npos) << typo.err;
+  const ProcessResult no_value = sg_perf("--cycles");
+  EXPECT_EQ(no_value.exit_code, 2);
+  EXPECT_NE(no_value.err.find("--cycles needs a value"), std::string::npos) << no_value.err;
+  const ProcessResult both = sg_perf("--sweep --sweep-moving");
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_NE(both.err.find("--sweep excludes --sweep-moving"), std::string::npos) << both.err;
+  const ProcessResult range = sg_perf("--moving 1.5");
+  EXPECT_NE(range.err.find("--moving: must be a number in [0, 1], not '1.5'"), std::string::npos) << range.err;
 }
 
 }  // namespace
