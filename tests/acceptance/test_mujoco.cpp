@@ -110,7 +110,7 @@ TEST(Mujoco, AnUnknownBackendIsRefusedWithASuggestion) {
                               shell_quoted(scenario_path("thesis_test1_stacking.toml")) +
                               " --out /dev/null --backend mujocco");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("unknown backend 'mujocco'; did you mean 'mujoco'?"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--backend: must be one of kinematic, mujoco, not 'mujocco' (did you mean 'mujoco'?)"), std::string::npos) << r.err;
 }
 
 TEST(Mujoco, TheSameSeedGivesTheSameLog) {
