@@ -20,7 +20,7 @@ target_link_libraries(sg_dds_tool_tests PRIVATE sg_dds sg_io sg_warnings GTest::
 target_compile_definitions(sg_dds_tool_tests PRIVATE
   SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
   SG_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-add_dependencies(sg_dds_tool_tests sg sg-sim sgd sg_plugins)
+add_dependencies(sg_dds_tool_tests sg sg-sim sgd sg-latency sg_plugins)
 gtest_discover_tests(sg_dds_tool_tests PROPERTIES TIMEOUT 120)
 
 # sg-perf, the benchmark harness, as a smoke test: every field, zero

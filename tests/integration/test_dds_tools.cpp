@@ -503,5 +503,30 @@ TEST(DdsTools, BadArgumentsExitTwoNamingTheProblem) {
   }
 }
 
+// sg-latency's command line: its options in --help, bad ones exit 2 naming
+// the option, before any DDS.
+TEST(DdsTools, LatencyCommandLine) {
+  const std::string latency = bin("sg-latency");
+  const ProcessResult help = run(latency + " --help");
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* option : {"--cell", "--rounds", "--format", "--dds-config"}) {
+    EXPECT_TRUE(contains(help.out, option)) << option << " not in:\n" << help.out;
+  }
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"", "--cell is required"},
+      {"--cell c --rounds 0", "--rounds"},
+      {"--cell c --rounds many", "--rounds"},
+      {"--cell c --format xml", "--format: must be text or json"},
+      {"--cell c --rouds 3", "did you mean '--rounds'"},
+      {"--cell", "--cell needs a value"},
+      {"--cell c --dds-config /no/such.xml", "/no/such.xml: no such file"},
+  };
+  for (const auto& [args, message] : cases) {
+    const ProcessResult r = run_with_timeout(latency + " " + args, 30s);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, "sg-latency: ") && contains(r.err, message)) << args << "\n" << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace sg::test
