@@ -395,10 +395,33 @@ TEST(BridgeTcp, BadCommandLinesAndMapsExitTwo) {
   TempDir dir;
   const std::string map = small_map(dir).string();
   const std::string b = bin("sg-bridge-tcp");
-  EXPECT_EQ(run(b + " --help").exit_code, 0);
+  const ProcessResult help = run(b + " --help");
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* option : {"--connect", "--map", "--framing", "--max-frame-bytes", "--timeout", "--retry-initial",
+                             "--retry-max", "--jitter", "--status-interval", "--config", "--cell", "--dds-config",
+                             "--reader-wait"}) {
+    EXPECT_TRUE(contains(help.out, option)) << option << " not in:\n" << help.out;
+  }
   ProcessResult r = run(b + " --map " + shell_quoted(map));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(contains(r.err, "--connect HOST:PORT is required")) << r.err;
+  EXPECT_TRUE(contains(r.err, "--connect is required")) << r.err;
+  r = run(b + " --connect 127.0.0.1:5005");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "--map is required")) << r.err;
+  r = run(b + " --connect 127.0.0.1:5005 --map");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "sg-bridge-tcp: --map needs a value")) << r.err;
+  for (const char* bad : {"--max-frame-bytes 15", "--max-frame-bytes 1.5", "--timeout -1", "--timeout 86401",
+                          "--retry-initial 0.0001", "--retry-max 0", "--jitter 1", "--status-interval x",
+                          "--reader-wait nan"}) {
+    r = run(b + " --connect 127.0.0.1:5005 --map " + shell_quoted(map) + " " + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    const std::string option = std::string(bad).substr(0, std::string(bad).find(' '));
+    EXPECT_TRUE(contains(r.err, "sg-bridge-tcp: " + option + ": must be")) << bad << "\n" << r.err;
+  }
+  r = run(b + " --connect 127.0.0.1:5005 --map " + shell_quoted(map) + " --retry-initial 2 --retry-max 1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "--retry-max (1.000 s) is below --retry-initial (2.000 s)")) << r.err;
   r = run(b + " --connect localhost --map " + shell_quoted(map));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(contains(r.err, "expected HOST:PORT")) << r.err;
@@ -431,7 +454,7 @@ TEST(BridgeTcp, BadCommandLinesAndMapsExitTwo) {
                            shell_quoted(kThesisCell) + " --reader-wait 0 --dds-config /nonexistent.xml",
                        10s);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(contains(r.err, "--dds-config /nonexistent.xml: no such file")) << r.err;
+  EXPECT_TRUE(contains(r.err, "--dds-config: /nonexistent.xml: no such file")) << r.err;
 }
 
 TEST(BridgeTcp, ThePyRepServerScriptCompiles) {

@@ -13,9 +13,12 @@
 #include <random>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "sg/io/cli.hpp"
+#include "sg/io/command_line.hpp"
 #include "sg/number_text.hpp"
 #include "sg/io/pose_log.hpp"
 #include "sg/dds/options.hpp"
@@ -23,7 +26,6 @@
 #include "sg/bridge/frame.hpp"
 #include "sg/bridge/map.hpp"
 #include "sg/cell_config.hpp"
-#include "sg/suggest.hpp"
 #include "tcp_client.hpp"
 
 namespace {
@@ -36,50 +38,18 @@ using sg::bridge::Framing;
 
 constexpr const char* kTool = "sg-bridge-tcp";
 
-constexpr std::string_view kUsage = R"(usage: sg-bridge-tcp --connect HOST:PORT --map MAP.toml [options]
-
-Connects as a TCP client to a server that streams frames of numbers (per
+constexpr const char* kDescription = R"(Connects as a TCP client to a server that streams frames of numbers (per
 object x y z, rotations about x y z, and for grippers a state; docs/BRIDGE.md)
 and publishes each good frame as poses on rt/sg/poses (DDS), stamped with its
 time field read exactly to the nanosecond (Unix epoch times too), or without
 one with the time since the bridge started. Bad, oversized and truncated
 frames are reported and skipped; a lost connection is retried with
-exponential back-off. It connects only to the address given.
-
-  --connect HOST:PORT   the server (IPv6: [ADDR]:PORT)
-  --map MAP.toml        what the numbers are: objects in frame order, types,
-                        Euler convention, units, time field, gripper state
-  --framing F           newline (default): one frame a line; length: a 4-byte
-                        big-endian payload length, then the payload
-  --max-frame-bytes N   the largest payload taken (default: the map's
-                        max_frame_bytes, else 65536); longer frames are skipped
-  --timeout S           no byte for S seconds means the connection is lost
-                        (default 5; 0: never); also the connect time-out
-  --retry-initial S     the first wait before reconnecting (default 0.5)
-  --retry-max S         the longest wait (default 10); each failed attempt
-                        doubles the wait, a connection that delivered a good
-                        frame resets it
-  --jitter F            each wait times a random factor in [1-F, 1+F]
-                        (0 <= F < 1; default 0: waits as stated)
-  --status-interval S   a status line every S seconds (default 5; 0: only on
-                        changes of state)
-  --config CELL.toml    check the map's types against this cell (default: no
-                        check here; sgd refuses unknown types)
-  --cell NAME           the cell key of the samples (default: thesis_cell)
-  --dds-config XML      a Cyclone DDS config (e.g. config/dds/loopback.xml);
-                        default: CYCLONEDDS_URI or Cyclone's own defaults
-  --reader-wait S       before connecting, wait up to S s for a subscriber of
-                        rt/sg/poses (default 2)
-  -h, --help            this text
-
+exponential back-off. It connects only to the address given. A status line
+on stderr every --status-interval seconds.
 Exit status: 0 stopped by SIGINT or SIGTERM; 1 DDS failed; 2 a bad command
-line, map, cell config or DDS config file (the message names file and line).
-)";
+line, map, cell config or DDS config file (the message names file and line).)";
 
-int usage_error(const std::string& message) {
-  std::cerr << kTool << ": " << message << "\n(run 'sg-bridge-tcp --help' for the options)\n";
-  return sg::cli::kExitBadInput;
-}
+constexpr double kMaxSeconds = 86400;  // the longest time any option takes
 
 struct Options {
   std::optional<sg::bridge::Endpoint> endpoint;
@@ -96,86 +66,91 @@ struct Options {
   sg::tools::PosePublisherOptions publisher;
 };
 
-// Returns an exit code to stop with, or nullopt to go on.
-std::optional<int> parse_options(int argc, char** argv, Options& o) {
-  const std::vector<std::string_view> known = {
-      "--connect",     "--map",           "--framing",   "--max-frame-bytes", "--timeout",
-      "--retry-initial", "--retry-max",   "--jitter",    "--status-interval", "--config",
-      "--cell",        "--dds-config",    "--reader-wait", "--help"};
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return sg::cli::kExitOk;
-    }
-    if (std::find(known.begin(), known.end(), a) == known.end()) {
-      return usage_error("unknown option '" + std::string(a) + "'" + sg::did_you_mean(a, known));
-    }
-    if (i + 1 >= argc) return usage_error(std::string(a) + " needs a value");
-    const std::string_view v = argv[++i];
-    auto seconds = [&](double& out, bool zero_ok) -> bool {
-      const std::optional<double> s = sg::cli::parse_number(v);
-      if (!s || *s < 0 || (!zero_ok && *s == 0) || *s > 86400) return false;
-      out = *s;
-      return true;
-    };
-    if (a == "--connect") {
-      std::string why;
-      o.endpoint = sg::bridge::parse_endpoint(v, why);
-      if (!o.endpoint) return usage_error("--connect '" + std::string(v) + "': " + why);
-    } else if (a == "--map") {
-      o.map = std::string(v);
-    } else if (a == "--config") {
-      o.config = std::string(v);
-    } else if (a == "--framing") {
-      if (v == "newline") {
-        o.framing = Framing::kNewline;
-      } else if (v == "length") {
-        o.framing = Framing::kLength;
-      } else {
-        return usage_error("--framing must be newline or length, not '" + std::string(v) + "'" +
-                           sg::did_you_mean(v, {"newline", "length"}));
-      }
-    } else if (a == "--max-frame-bytes") {
-      const std::optional<double> n = sg::cli::parse_number(v);
-      if (!n || *n < 16 || *n > static_cast<double>(sg::bridge::kMaxFrameBytesLimit) || std::floor(*n) != *n) {
-        return usage_error("--max-frame-bytes must be an integer from 16 to " +
-                           std::to_string(sg::bridge::kMaxFrameBytesLimit) + ", not '" + std::string(v) + "'");
-      }
-      o.max_frame_bytes = static_cast<std::size_t>(*n);
-    } else if (a == "--timeout") {
-      if (!seconds(o.timeout_s, true)) return usage_error("--timeout needs seconds >= 0, not '" + std::string(v) + "'");
-    } else if (a == "--retry-initial") {
-      if (!seconds(o.retry_initial_s, false) || o.retry_initial_s < 0.001) {
-        return usage_error("--retry-initial needs seconds >= 0.001, not '" + std::string(v) + "'");
-      }
-    } else if (a == "--retry-max") {
-      if (!seconds(o.retry_max_s, false)) return usage_error("--retry-max needs seconds > 0, not '" + std::string(v) + "'");
-    } else if (a == "--jitter") {
-      const std::optional<double> j = sg::cli::parse_number(v);
-      if (!j || *j < 0 || *j >= 1) return usage_error("--jitter needs a fraction 0 <= F < 1, not '" + std::string(v) + "'");
-      o.jitter = *j;
-    } else if (a == "--status-interval") {
-      if (!seconds(o.status_interval_s, true)) {
-        return usage_error("--status-interval needs seconds >= 0, not '" + std::string(v) + "'");
-      }
-    } else if (a == "--reader-wait") {
-      if (!seconds(o.reader_wait_s, true)) return usage_error("--reader-wait needs seconds >= 0, not '" + std::string(v) + "'");
-    } else if (a == "--cell") {
-      if (const std::string why = sg::tools::check_cell_name(v); !why.empty()) return usage_error(why);
-      o.publisher.cell = std::string(v);
-    } else if (a == "--dds-config") {
-      if (const std::string why = sg::tools::check_dds_config(std::string(v)); !why.empty()) return usage_error(why);
-      o.publisher.dds_config = std::string(v);
-    }
-  }
-  if (!o.endpoint) return usage_error("--connect HOST:PORT is required");
-  if (o.map.empty()) return usage_error("--map MAP.toml is required");
+// --connect HOST:PORT into `endpoint`, checked by parse_endpoint().
+CLI::Option* add_connect_option(CLI::App& app, std::optional<sg::bridge::Endpoint>& endpoint) {
+  static const CLI::Validator kEndpoint(
+      [](const std::string& v) {
+        std::string why;
+        return sg::bridge::parse_endpoint(v, why) ? std::string() : "'" + v + "': " + why;
+      },
+      "HOST:PORT");
+  return app
+      .add_option_function<std::string>(
+          "--connect",
+          [&endpoint](const std::string& v) {
+            std::string why;
+            endpoint = sg::bridge::parse_endpoint(v, why);
+          },
+          "the server (IPv6: [ADDR]:PORT)")
+      ->check(kEndpoint)
+      ->option_text("HOST:PORT");
+}
+
+// What is read, from where, and how it is framed.
+void add_stream_options(CLI::App& app, Options& o) {
+  add_connect_option(app, o.endpoint)->required();
+  app.add_option("--map", o.map,
+                 "what the numbers are: objects in frame order, types, Euler convention,\n"
+                 "units, time field, gripper state")
+      ->option_text("MAP.toml")
+      ->required();
+  sg::cli::add_choice_option(app, "--framing", o.framing, {{"newline", Framing::kNewline}, {"length", Framing::kLength}},
+                             "newline (default): one frame a line; length: a 4-byte big-endian payload\n"
+                             "length, then the payload");
+  app.add_option_function<std::string>(
+         "--max-frame-bytes", [&o](const std::string& v) { o.max_frame_bytes = sg::cli::parse_count(v); },
+         "the largest payload taken (default: the map's max_frame_bytes, else\n"
+         "65536); longer frames are skipped")
+      ->check(sg::cli::count_in(16, sg::bridge::kMaxFrameBytesLimit))
+      ->option_text("N");
+  app.add_option("--config", o.config,
+                 "check the map's types against this cell (default: no check here; sgd\n"
+                 "refuses unknown types)")
+      ->option_text("CELL.toml");
+}
+
+// Time-outs, back-off and status.
+void add_timing_options(CLI::App& app, Options& o) {
+  const auto seconds = [&app](const std::string& name, double& value, double lo, const std::string& help) {
+    return app.add_option(name, value, help)->option_text("S")->check(sg::cli::number_in(lo, kMaxSeconds));
+  };
+  seconds("--timeout", o.timeout_s, 0,
+          "no byte for S seconds means the connection is lost (default 5; 0: never);\n"
+          "also the connect time-out");
+  seconds("--retry-initial", o.retry_initial_s, 0.001, "the first wait before reconnecting (default 0.5)");
+  seconds("--retry-max", o.retry_max_s, 0,
+          "the longest wait (default 10); each failed attempt doubles the wait, a\n"
+          "connection that delivered a good frame resets it")
+      ->check(sg::cli::positive_number());
+  app.add_option("--jitter", o.jitter,
+                 "each wait times a random factor in [1-F, 1+F] (0 <= F < 1; default 0:\n"
+                 "waits as stated)")
+      ->option_text("F")
+      ->check(sg::cli::number_in_half_open(0, 1));
+  seconds("--status-interval", o.status_interval_s, 0,
+          "a status line every S seconds (default 5; 0: only on changes of state)");
+  seconds("--reader-wait", o.reader_wait_s, 0,
+          "before connecting, wait up to S s for a subscriber of rt/sg/poses (default 2)");
+}
+
+// Options from argv; an exit code instead when the tool must stop here.
+std::variant<Options, int> parse_options(int argc, char** argv) {
+  Options o;
+  o.publisher.tool = kTool;
+  sg::cli::CommandLine line(kTool, kDescription);
+  CLI::App& app = line.app();
+  add_stream_options(app, o);
+  add_timing_options(app, o);
+  sg::tools::add_cell_option(app, o.publisher.cell)->description("the cell key of the samples (default: thesis_cell)");
+  sg::tools::add_dds_config_option(app, o.publisher.dds_config)
+      ->description("a Cyclone DDS config (e.g. config/dds/loopback.xml); default:\n"
+                    "CYCLONEDDS_URI or Cyclone's own defaults");
+  if (const auto exit = line.parse(argc, argv)) return *exit;
   if (o.retry_max_s < o.retry_initial_s) {
-    return usage_error("--retry-max (" + sg::fixed_text(o.retry_max_s, 3) + " s) is below --retry-initial (" +
-                       sg::fixed_text(o.retry_initial_s, 3) + " s)");
+    return line.usage_error("--retry-max (" + sg::fixed_text(o.retry_max_s, 3) + " s) is below --retry-initial (" +
+                            sg::fixed_text(o.retry_initial_s, 3) + " s)");
   }
-  return std::nullopt;
+  return o;
 }
 
 // Why frames were skipped, counted.
@@ -443,39 +418,48 @@ class Bridge {
   bool dds_failed_ = false;
 };
 
-}  // namespace
 
-static int run_tool(int argc, char** argv) {
-  Options options;
-  options.publisher.tool = kTool;
-  if (const std::optional<int> exit = parse_options(argc, argv, options)) return *exit;
-
+// The map, checked against --config's cell if given; nullopt (reported).
+std::optional<sg::bridge::Map> load_map(const Options& o) {
   std::optional<sg::CellConfig> cell;
-  if (options.config) {
-    sg::Expected<sg::CellConfig> c = sg::load_cell_config(*options.config);
+  if (o.config) {
+    sg::Expected<sg::CellConfig> c = sg::load_cell_config(*o.config);
     if (!c) {
       std::cerr << kTool << ": " << c.error().message << '\n';
-      return sg::cli::kExitBadInput;
+      return std::nullopt;
     }
     cell = std::move(c.value());
   }
-  sg::Expected<sg::bridge::Map> map = sg::bridge::load_map(options.map, cell ? &*cell : nullptr);
+  sg::Expected<sg::bridge::Map> map = sg::bridge::load_map(o.map, cell ? &*cell : nullptr);
   if (!map) {
     std::cerr << kTool << ": " << map.error().message << '\n';
-    return sg::cli::kExitBadInput;
+    return std::nullopt;
   }
+  return std::move(map.value());
+}
 
+int run(Options o) {
+  std::optional<sg::bridge::Map> map = load_map(o);
+  if (!map) return sg::cli::kExitBadInput;
   sg::tools::install_stop_handlers();
-  options.publisher.reader_wait = std::chrono::milliseconds(static_cast<long>(options.reader_wait_s * 1000));
-  options.publisher.ack_wait = 300ms;  // a live stream: the last frame matters little, a quick stop more
-  sg::Expected<sg::tools::PosePublisher> publisher = sg::tools::PosePublisher::create(options.publisher);
+  o.publisher.reader_wait = std::chrono::milliseconds(static_cast<long>(o.reader_wait_s * 1000));
+  o.publisher.ack_wait = 300ms;  // a live stream: the last frame matters little, a quick stop more
+  sg::Expected<sg::tools::PosePublisher> publisher = sg::tools::PosePublisher::create(o.publisher);
   if (!publisher) {
     std::cerr << kTool << ": " << publisher.error().message << '\n';
     return sg::cli::kExitFailure;
   }
-  if (options.reader_wait_s > 0) publisher->wait_for_readers();
-  Bridge bridge(std::move(options), std::move(map.value()), std::move(publisher.value()));
+  if (o.reader_wait_s > 0) publisher->wait_for_readers();
+  Bridge bridge(std::move(o), std::move(*map), std::move(publisher.value()));
   return bridge.run();
 }
+
+int run_tool(int argc, char** argv) {
+  auto options = parse_options(argc, argv);
+  if (int* exit = std::get_if<int>(&options)) return *exit;
+  return run(std::move(std::get<Options>(options)));
+}
+
+}  // namespace
 
 int main(int argc, char** argv) { return sg::cli::guarded_main("sg-bridge-tcp", run_tool, argc, argv); }
