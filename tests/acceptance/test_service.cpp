@@ -197,7 +197,20 @@ TEST(Service, SigtermEndsItWithinOneSecond) {
 }
 
 TEST(Service, BadArgumentsAndConfigsExitTwo) {
-  EXPECT_EQ(run(bin("sgd") + " --help").exit_code, 0);
+  const ProcessResult help = run(bin("sgd") + " --help");
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* option : {"--config", "--cell", "--dds-config"}) {
+    EXPECT_NE(help.out.find(option), std::string::npos) << option << " not in:\n" << help.out;
+  }
+  const ProcessResult no_value = run(bin("sgd") + " --config");
+  EXPECT_EQ(no_value.exit_code, 2);
+  EXPECT_NE(no_value.err.find("sgd: --config needs a value"), std::string::npos) << no_value.err;
+  const ProcessResult long_cell = run(bin("sgd") + " --cell " + std::string(64, 'c'));
+  EXPECT_EQ(long_cell.exit_code, 2);
+  EXPECT_NE(long_cell.err.find("at most 63"), std::string::npos) << long_cell.err;
+  const ProcessResult stray = run(bin("sgd") + " cell.toml");
+  EXPECT_EQ(stray.exit_code, 2);
+  EXPECT_NE(stray.err.find("unexpected argument 'cell.toml'"), std::string::npos) << stray.err;
   const ProcessResult typo = run(bin("sgd") + " --confg x");
   EXPECT_EQ(typo.exit_code, 2);
   EXPECT_NE(typo.err.find("did you mean '--config'"), std::string::npos) << typo.err;
