@@ -166,7 +166,7 @@ std::optional<sg::sim::Scenario> load_scenario(const Options& o) {
     std::cerr << scenario.error().message << '\n';
     return std::nullopt;
   }
-  sg::sim::Scenario& sc = scenario.value();
+  sg::sim::Scenario sc = std::move(scenario.value());
   if (o.rate_hz) sc.rate_hz = *o.rate_hz;
   if (o.noise_pos) sc.noise_pos = *o.noise_pos;
   if (o.noise_rot) sc.noise_rot = *o.noise_rot;
@@ -178,7 +178,7 @@ std::optional<sg::sim::Scenario> load_scenario(const Options& o) {
     sc.cell = *o.config;
     sc.cell_line = 0;
   }
-  return std::move(sc);
+  return sc;
 }
 
 // The scenario's cell config, or nullopt (reported, with where it was named).
