@@ -44,7 +44,7 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
   Options o;
   sg::cli::CommandLine line("sg-latency", kDescription);
   CLI::App& app = line.app();
-  sg::tools::add_cell_option(app, o.cell)->required()->description("the cell of the running sgd");
+  sg::tools::add_cell_option(app, o.cell)->required()->description("the cell of the running sgd; required");
   app.add_option("--rounds", o.rounds, "measured rounds, after 20 of warm-up (default: 1000)")
       ->option_text("N")
       ->check(CLI::PositiveNumber);

@@ -98,7 +98,7 @@ void add_output_options(CLI::App& app, Options& o) {
 
 // What is played: the scenario, its backend, cell and rate.
 void add_play_options(CLI::App& app, Options& o) {
-  app.add_option("--scenario", o.scenario, "the scenario (TOML)")->option_text("FILE.toml")->required();
+  app.add_option("--scenario", o.scenario, "the scenario (TOML); required")->option_text("FILE.toml")->required();
   app.add_option("--backend", o.backend,
                  "kinematic (default): scripted motion, a grasped object follows the gripper\n"
                  "rigidly, a released one drops onto what is below it; mujoco: the same\n"

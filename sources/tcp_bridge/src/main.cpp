@@ -81,7 +81,7 @@ CLI::Option* add_connect_option(CLI::App& app, std::optional<sg::bridge::Endpoin
             std::string why;
             endpoint = sg::bridge::parse_endpoint(v, why);
           },
-          "the server (IPv6: [ADDR]:PORT)")
+          "the server (IPv6: [ADDR]:PORT); required")
       ->check(kEndpoint)
       ->option_text("HOST:PORT");
 }
@@ -91,7 +91,7 @@ void add_stream_options(CLI::App& app, Options& o) {
   add_connect_option(app, o.endpoint)->required();
   app.add_option("--map", o.map,
                  "what the numbers are: objects in frame order, types, Euler convention,\n"
-                 "units, time field, gripper state")
+                 "units, time field, gripper state; required")
       ->option_text("MAP.toml")
       ->required();
   sg::cli::add_choice_option(app, "--framing", o.framing, {{"newline", Framing::kNewline}, {"length", Framing::kLength}},
