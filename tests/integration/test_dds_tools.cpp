@@ -478,11 +478,19 @@ TEST(DdsTools, BadArgumentsExitTwoNamingTheProblem) {
       {sg("echo --cell " + long_cell), "at most 63"},
       {sg("echo --dds-config /no/such.xml"), "/no/such.xml: no such file"},
       {sg("echo --timeout"), "--timeout needs a value"},
-      {sim(scenario + " --out " + x + " --publish"), "--out and --publish exclude each other"},
+      {sim(scenario + " --out " + x + " --publish"), "--out excludes --publish"},
       {sim(scenario), "--out LOG.jsonl or --publish is required"},
       {sim(scenario + " --publish --speed 0"), "--speed"},
-      {sim(scenario + " --out " + x + " --speed 2"), "--speed applies only with --publish"},
-      {sim(scenario + " --out " + x + " --cell a"), "--cell applies only with --publish"},
+      {sim(scenario + " --out " + x + " --speed 2"), "--speed requires --publish"},
+      {sim(scenario + " --out " + x + " --cell a"), "--cell requires --publish"},
+      {sim(scenario + " --out " + x + " --dds-config " + shell_quoted(kLoopback)), "--dds-config requires --publish"},
+      {sim(" --out " + x), "--scenario is required"},
+      {sim(" --scenari " + shell_quoted(kLateArrival) + " --out " + x), "did you mean '--scenario'"},
+      {sim(scenario + " --out " + x + " --sped 2"), "did you mean '--speed'"},
+      {sim(scenario + " --out"), "--out needs a value"},
+      {sim(scenario + " --out " + x + " --dropout 1"), "--dropout: must be a number in [0, 1), not '1'"},
+      {sim(scenario + " --out " + x + " --seed -1"), "--seed: must be a whole number"},
+      {sim(scenario + " --out " + x + " --rate-hz 0"), "--rate-hz: must be a finite number > 0"},
       {sim(scenario + " --publish --cell " + long_cell), "at most 63"},
       {sim(scenario + " --publish --dds-config /no/such.xml"), "/no/such.xml: no such file"},
       {sim(scenario + " --publish --dds-config " + shell_quoted(dir / "bad.xml")), "bad.xml"},
@@ -531,6 +539,31 @@ TEST(DdsTools, EverySubcommandHasHelpAndSuggestsTheNearestOption) {
     EXPECT_EQ(typo.exit_code, 2) << c.command << " " << c.typo;
     EXPECT_TRUE(contains(typo.err, "sg " + c.command + ": unknown option")) << typo.err;
     EXPECT_TRUE(contains(typo.err, "did you mean '" + c.suggestion + "'")) << typo.err;
+  }
+}
+
+// sg-latency's command line: its options in --help, bad ones exit 2 naming
+// the option, before any DDS.
+TEST(DdsTools, LatencyCommandLine) {
+  const std::string latency = bin("sg-latency");
+  const ProcessResult help = run(latency + " --help");
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* option : {"--cell", "--rounds", "--format", "--dds-config"}) {
+    EXPECT_TRUE(contains(help.out, option)) << option << " not in:\n" << help.out;
+  }
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"", "--cell is required"},
+      {"--cell c --rounds 0", "--rounds"},
+      {"--cell c --rounds many", "--rounds"},
+      {"--cell c --format xml", "--format: must be text or json"},
+      {"--cell c --rouds 3", "did you mean '--rounds'"},
+      {"--cell", "--cell needs a value"},
+      {"--cell c --dds-config /no/such.xml", "/no/such.xml: no such file"},
+  };
+  for (const auto& [args, message] : cases) {
+    const ProcessResult r = run_with_timeout(latency + " " + args, 30s);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, "sg-latency: ") && contains(r.err, message)) << args << "\n" << r.err;
   }
 }
 
