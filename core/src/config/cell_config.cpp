@@ -9,6 +9,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "sg/number_text.hpp"
 #include "sg/suggest.hpp"
 
 namespace sg {
@@ -75,16 +76,15 @@ class Reader {
                    const char* unit) const {
     const double v = number(n, field);
     if (v < lo || v > hi) {
-      std::ostringstream s;
-      s << "expected a value in [" << lo << ", " << hi << "] " << unit << ", got " << v;
-      fail(n, field, s.str());
+      fail(n, field, "expected a value in [" + number_text(lo) + ", " + number_text(hi) + "] " + unit + ", got " +
+                         number_text(v));
     }
     return v;
   }
 
   double positive(const toml::node& n, const std::string& field, const char* unit) const {
     const double v = number(n, field);
-    if (!(v > 0)) fail(n, field, std::string("expected a positive number of ") + unit + ", got " + format(v));
+    if (!(v > 0)) fail(n, field, std::string("expected a positive number of ") + unit + ", got " + number_text(v));
     return v;
   }
 
@@ -93,16 +93,10 @@ class Reader {
   double length(const toml::node& n, const std::string& field) const {
     const double v = positive(n, field, "metres");
     if (v > kMaxLength_m) {
-      fail(n, field, "expected at most " + format(kMaxLength_m) + " metres, got " + format(v) +
+      fail(n, field, "expected at most " + number_text(kMaxLength_m) + " metres, got " + number_text(v) +
                          " (lengths are in metres: 5 cm is 0.05)");
     }
     return v;
-  }
-
-  static std::string format(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
   }
 
   static constexpr double kMaxLength_m = 100.0;
@@ -183,8 +177,8 @@ void read_cell(const Reader& r, const toml::table& t, CellConfig& c) {
     const toml::node* stale = t.get("stale_after_ms");
     const std::string field = stale != nullptr ? "cell.stale_after_ms" : "cell.period_ms";
     r.fail(stale != nullptr ? *stale : *t.get("period_ms"), field,
-           "stale_after_ms " + Reader::format(c.stale_after_s * 1000.0) + " is not longer than period_ms " +
-               Reader::format(c.period_s * 1000.0) +
+           "stale_after_ms " + number_text(c.stale_after_s * 1000.0) + " is not longer than period_ms " +
+               number_text(c.period_s * 1000.0) +
                "; an object whose pose comes every cycle would be reported stale, so stale_after_ms must be > "
                "period_ms");
   }

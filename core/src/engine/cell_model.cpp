@@ -10,9 +10,9 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <sstream>
 #include <tuple>
 
+#include "sg/number_text.hpp"
 #include "sg/suggest.hpp"
 
 namespace sg {
@@ -40,12 +40,6 @@ struct BuildError {
 };
 
 [[noreturn]] void fail(const SourcePos& pos, const std::string& what) { throw BuildError{pos.str() + ": " + what}; }
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 // The relations known so far, for sg_host.relation_id during create().
 struct RegistryHost {
@@ -90,16 +84,16 @@ std::vector<sg_param_value> resolve_params(const PluginConfig& p, const sg_plugi
     }
     for (const double v : {c.create, c.destroy}) {
       if (v < spec.min || v > spec.max) {
-        fail(c.pos, field + ": " + fmt(v) + " is outside [" + fmt(spec.min) + ", " + fmt(spec.max) + "]" +
+        fail(c.pos, field + ": " + number_text(v) + " is outside [" + number_text(spec.min) + ", " + number_text(spec.max) + "]" +
                         (spec.help ? std::string(" (") + spec.help + ")" : ""));
       }
     }
     if (spec.kind == SG_PARAM_UPPER && c.create > c.destroy) {
-      fail(c.pos, field + ": create " + fmt(c.create) + " is looser than destroy " + fmt(c.destroy) +
+      fail(c.pos, field + ": create " + number_text(c.create) + " is looser than destroy " + number_text(c.destroy) +
                       "; the value must stay at or below the threshold to hold, so create must be <= destroy");
     }
     if (spec.kind == SG_PARAM_LOWER && c.create < c.destroy) {
-      fail(c.pos, field + ": create " + fmt(c.create) + " is looser than destroy " + fmt(c.destroy) +
+      fail(c.pos, field + ": create " + number_text(c.create) + " is looser than destroy " + number_text(c.destroy) +
                       "; the value must reach the threshold to hold, so create must be >= destroy");
     }
     values[i] = {c.create, c.destroy};
@@ -186,7 +180,7 @@ Expected<CellModel> CellModel::build(const CellConfig& config,
       const LoadedPlugin& plugin = m.plugins_[r.plugin];
       r.reach = plugin.descriptor().reach(plugin.instance(), r.plugin_relation);
       if (!std::isfinite(r.reach) || r.reach < 0) {
-        fail(config.plugins[r.plugin].pos, "plugin '" + r.name + "': reach() gave " + fmt(r.reach) +
+        fail(config.plugins[r.plugin].pos, "plugin '" + r.name + "': reach() gave " + number_text(r.reach) +
                                                "; a finite distance >= 0 was expected");
       }
     }
@@ -218,11 +212,11 @@ Expected<CellModel> CellModel::build(const CellConfig& config,
           if (band >= three_sigma) continue;
           const char* unit = metres ? " m" : " deg";
           m.warnings_.push_back(
-              param.pos.str() + ": plugin '" + p.name + "'." + param.key + ": the hysteresis band " + fmt(band) + unit +
-              " (create " + fmt(param.create) + ", destroy " + fmt(param.destroy) + ") is narrower than 3 sigma = " +
-              fmt(three_sigma) + unit + " of " + (metres ? "a distance" : "an angle") +
-              " between two poses with the declared noise (sigma " + fmt(sigma) + unit + " per axis, x sqrt(2)" +
-              (filtered ? ", x " + fmt(gain) + " after the pose filter" : std::string(", no pose filter")) +
+              param.pos.str() + ": plugin '" + p.name + "'." + param.key + ": the hysteresis band " + number_text(band) + unit +
+              " (create " + number_text(param.create) + ", destroy " + number_text(param.destroy) + ") is narrower than 3 sigma = " +
+              number_text(three_sigma) + unit + " of " + (metres ? "a distance" : "an angle") +
+              " between two poses with the declared noise (sigma " + number_text(sigma) + unit + " per axis, x sqrt(2)" +
+              (filtered ? ", x " + number_text(gain) + " after the pose filter" : std::string(", no pose filter")) +
               "): noise alone will cross it; widen the band, filter, or give the relation a dwell");
         }
       }

@@ -17,7 +17,6 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
-#include <sstream>
 #include <utility>
 
 #include "sg/number_text.hpp"
@@ -44,12 +43,9 @@ constexpr double kHandMass = 50.0;    // kg
 // standing on a cube rocks; the spheres give it a support polygon.
 constexpr int kRimSpheres = 8;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(12);
-  s << v;
-  return s.str();
-}
+// 12 significant digits: the model text is read back by MuJoCo, and a value
+// must survive the trip.
+std::string num(double v) { return sg::number_text(v, 12); }
 
 std::string vec(double a, double b, double c) { return num(a) + " " + num(b) + " " + num(c); }
 

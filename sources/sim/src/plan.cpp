@@ -2,13 +2,13 @@
 // types, every gripper's segments, the events in time order; the noise and
 // the pose-log object both write.
 
+#include "sg/number_text.hpp"
 #include "sg/suggest.hpp"
 #include "sg/sim/plan.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <utility>
 
 namespace sg::sim {
@@ -17,12 +17,6 @@ namespace {
 
 // More frames than this is a typo in a duration or a rate, not a scenario.
 constexpr double kMaxFrames = 1e9;
-
-std::string plain(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 // round(k · 1e9 / rate_hz) in integers, exactly: a double rate is m · 2^e
 // for integers m (odd) and e. k <= kMaxFrames, so k · 1e9 < 2^60.
@@ -113,15 +107,15 @@ Expected<Plan> Plan::create(Scenario scenario, std::vector<TypeGeometry> types) 
   Checker check(sc.source.string());
 
   if (!(std::isfinite(sc.rate_hz) && sc.rate_hz > 0)) {
-    check.error(1, "the frame rate is " + plain(sc.rate_hz) + " Hz; expected a finite rate > 0");
+    check.error(1, "the frame rate is " + sg::number_text(sc.rate_hz) + " Hz; expected a finite rate > 0");
   }
   if (!(std::isfinite(sc.grasp_radius) && sc.grasp_radius > 0)) {
-    check.error(1, "the grasp radius is " + plain(sc.grasp_radius) + " m; expected a finite radius > 0");
+    check.error(1, "the grasp radius is " + sg::number_text(sc.grasp_radius) + " m; expected a finite radius > 0");
   }
   if (!(std::isfinite(sc.noise_pos) && sc.noise_pos >= 0) ||
       !(std::isfinite(sc.noise_rot) && sc.noise_rot >= 0)) {
-    check.error(1, "noise sigmas must be finite and >= 0 (got " + plain(sc.noise_pos) + " m, " +
-                       plain(sc.noise_rot) + " rad)");
+    check.error(1, "noise sigmas must be finite and >= 0 (got " + sg::number_text(sc.noise_pos) + " m, " +
+                       sg::number_text(sc.noise_rot) + " rad)");
   }
   if (!std::isfinite(sc.table_z)) check.error(1, "table_z must be finite");
 
@@ -231,11 +225,11 @@ Expected<Plan> Plan::create(Scenario scenario, std::vector<TypeGeometry> types) 
     const auto gi = static_cast<std::size_t>(g);
     GripperTrack& track = tracks[gi];
     if (start + kTimeEpsilon < track.busy_until) {
-      check.error(step.line, "this step starts at t = " + plain(start) + " s while " + sc.objects[gi].id +
+      check.error(step.line, "this step starts at t = " + sg::number_text(start) + " s while " + sc.objects[gi].id +
                                  " is still busy with the step at line " + std::to_string(track.busy_line) +
-                                 " until t = " + plain(track.busy_until) +
+                                 " until t = " + sg::number_text(track.busy_until) +
                                  " s; expected a gripper's steps in time order (start it at >= " +
-                                 plain(track.busy_until) + ")");
+                                 sg::number_text(track.busy_until) + ")");
       continue;
     }
     track.busy_until = end;
@@ -279,8 +273,8 @@ Expected<Plan> Plan::create(Scenario scenario, std::vector<TypeGeometry> types) 
     const ScenarioObject& o = sc.objects[i];
     if (!o.appear_given || o.appear_at <= 0) continue;
     if (o.appear_at > s.end_time_ + kTimeEpsilon) {
-      check.error(o.appear_line, "'" + o.id + "' appears at t = " + plain(o.appear_at) +
-                                     " s, after the scenario's end (t = " + plain(s.end_time_) +
+      check.error(o.appear_line, "'" + o.id + "' appears at t = " + sg::number_text(o.appear_at) +
+                                     " s, after the scenario's end (t = " + sg::number_text(s.end_time_) +
                                      " s); expected appear_at <= the end of the last step");
       continue;
     }
@@ -290,9 +284,9 @@ Expected<Plan> Plan::create(Scenario scenario, std::vector<TypeGeometry> types) 
   if (std::isfinite(sc.rate_hz) && sc.rate_hz > 0) {
     const double frames = s.end_time_ * sc.rate_hz;
     if (!(frames < kMaxFrames)) {
-      check.error(last_step_line, "the scenario lasts " + plain(s.end_time_) + " s: at " + plain(sc.rate_hz) +
-                                      " Hz that is " + plain(frames) + " frames; expected fewer than " +
-                                      plain(kMaxFrames));
+      check.error(last_step_line, "the scenario lasts " + sg::number_text(s.end_time_) + " s: at " + sg::number_text(sc.rate_hz) +
+                                      " Hz that is " + sg::number_text(frames) + " frames; expected fewer than " +
+                                      sg::number_text(kMaxFrames));
     } else {
       s.frame_count_ = static_cast<std::uint64_t>(std::floor(frames + 1e-6)) + 1;
     }

@@ -13,9 +13,9 @@
 #include <limits>
 #include <numbers>
 #include <random>
-#include <sstream>
 #include <utility>
 
+#include "sg/number_text.hpp"
 #include "shape_footprint.hpp"
 
 namespace sg::sim {
@@ -25,20 +25,6 @@ namespace {
 // A released object resting within this of a support top is "on" it; used to
 // find what rides on a grasped object.
 constexpr double kRestTolerance = 1e-3;
-
-std::string fmt(double v, int precision = 3) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(precision);
-  s << v;
-  return s.str();
-}
-
-std::string plain(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 struct Body {
   bool is_gripper = false;
@@ -129,10 +115,10 @@ struct Player::Impl {
       }
     }
     if (nearest < 0 || nearest_distance > scenario().grasp_radius) {
-      std::string m = "t=" + fmt(t) + " s: " + id(g) + " closes on nothing";
+      std::string m = "t=" + sg::fixed_text(t, 3) + " s: " + id(g) + " closes on nothing";
       if (nearest >= 0) {
         m += " (nearest free object: " + id(static_cast<std::size_t>(nearest)) + ", " +
-             fmt(nearest_distance) + " m from the tool point; grasp radius " + plain(scenario().grasp_radius) +
+             sg::fixed_text(nearest_distance, 3) + " m from the tool point; grasp radius " + sg::number_text(scenario().grasp_radius) +
              " m)";
       }
       notes.push_back(m);
@@ -159,7 +145,7 @@ struct Player::Impl {
       }
     }
     if (!riders.empty()) {
-      std::string m = "t=" + fmt(t) + " s: " + id(g) + " grasps " + id(target) + " with ";
+      std::string m = "t=" + sg::fixed_text(t, 3) + " s: " + id(g) + " grasps " + id(target) + " with ";
       for (std::size_t i = 0; i < riders.size(); ++i) m += (i ? ", " : "") + riders[i];
       m += " resting on it: carried along";
       notes.push_back(m);

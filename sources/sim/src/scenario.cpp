@@ -18,6 +18,7 @@
 
 #include <toml++/toml.h>
 
+#include "sg/number_text.hpp"
 #include "sg/pose.hpp"
 
 namespace sg::sim {
@@ -55,12 +56,6 @@ std::string type_name(const toml::node& n) {
   const std::string name = s.str();
   const bool vowel = !name.empty() && std::string_view("aeiou").find(name[0]) != std::string_view::npos;
   return (vowel ? "an " : "a ") + name;
-}
-
-std::string number_text(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
 }
 
 std::string join(const std::vector<std::string_view>& words) {
