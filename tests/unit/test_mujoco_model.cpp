@@ -27,9 +27,9 @@ using sg::io::LogFrame;
 using sg::io::LogObject;
 using sg::sim::MujocoPlayer;
 using sg::sim::Plan;
-using sg::sim::TypeGeometry;
+using sg::ObjectShape;
 
-std::vector<TypeGeometry> cell_types() {
+std::vector<ObjectShape> cell_types() {
   return {{"cube", SG_SHAPE_BOX, {0.05, 0.05, 0.05}, false},
           {"cone", SG_SHAPE_CONE, {0.025, 0.05, 0}, false},
           {"plate", SG_SHAPE_BOX, {0.1, 0.06, 0.02}, false},
@@ -187,11 +187,11 @@ TEST(MujocoModel, MassesComeFromTheDensityOrTheObjectsOwnMass) {
 }
 
 TEST(MujocoModel, AConesCentreOfMassIsAQuarterHeightAboveItsBase) {
-  const TypeGeometry cone{"cone", SG_SHAPE_CONE, {0.025, 0.05, 0}, false};
+  const ObjectShape cone{"cone", SG_SHAPE_CONE, {0.025, 0.05, 0}, false};
   const sg::sim::MassProperties mp = sg::sim::mass_properties(cone, 0.1);
   EXPECT_DOUBLE_EQ(mp.com.z(), -0.0125);  // base at -h/2 about the bounding-box centre
   EXPECT_NEAR(mp.inertia.z(), 0.3 * 0.1 * 0.025 * 0.025, 1e-15);
-  const TypeGeometry box{"b", SG_SHAPE_BOX, {0.1, 0.06, 0.02}, false};
+  const ObjectShape box{"b", SG_SHAPE_BOX, {0.1, 0.06, 0.02}, false};
   const sg::sim::MassProperties bp = sg::sim::mass_properties(box, 1.2);
   EXPECT_NEAR(bp.inertia.x(), 1.2 * (0.06 * 0.06 + 0.02 * 0.02) / 12, 1e-15);
   EXPECT_NEAR(bp.inertia.z(), 1.2 * (0.1 * 0.1 + 0.06 * 0.06) / 12, 1e-15);

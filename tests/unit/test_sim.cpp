@@ -22,10 +22,10 @@ namespace {
 using sg::io::LogFrame;
 using sg::io::LogObject;
 using sg::sim::Player;
-using sg::sim::TypeGeometry;
+using sg::ObjectShape;
 
 // The thesis cell's types (config/thesis_cell.toml).
-std::vector<TypeGeometry> thesis_types() {
+std::vector<ObjectShape> thesis_types() {
   return {{"cube", SG_SHAPE_BOX, {0.05, 0.05, 0.05}, false},
           {"cone", SG_SHAPE_CONE, {0.025, 0.05, 0}, false},
           {"gripper", SG_SHAPE_POINT, {0, 0, 0}, true}};
@@ -389,7 +389,7 @@ action = "open"
 
 TEST(SimPlayer, VerticalExtentOfATiltedCone) {
   // A cone tipped 90 degrees lies with its axis horizontal: it spans +-r.
-  const TypeGeometry cone{"cone", SG_SHAPE_CONE, {0.025, 0.05, 0}, false};
+  const ObjectShape cone{"cone", SG_SHAPE_CONE, {0.025, 0.05, 0}, false};
   const auto e =
       sg::sim::vertical_extent(cone, Eigen::Vector3d(0, 0, 1), sg::sim::quaternion_from_rpy_deg(90, 0, 0));
   EXPECT_NEAR(e.z_min, 1 - 0.025, 1e-12);
@@ -398,7 +398,7 @@ TEST(SimPlayer, VerticalExtentOfATiltedCone) {
       sg::sim::vertical_extent(cone, Eigen::Vector3d(0, 0, 1), Eigen::Quaterniond::Identity());
   EXPECT_NEAR(upright.z_min, 1 - 0.025, 1e-12);
   EXPECT_NEAR(upright.z_max, 1 + 0.025, 1e-12);
-  const TypeGeometry cube{"cube", SG_SHAPE_BOX, {0.05, 0.05, 0.05}, false};
+  const ObjectShape cube{"cube", SG_SHAPE_BOX, {0.05, 0.05, 0.05}, false};
   const auto tilted =
       sg::sim::vertical_extent(cube, Eigen::Vector3d::Zero(), sg::sim::quaternion_from_rpy_deg(45, 0, 0));
   EXPECT_NEAR(tilted.z_max, 0.025 * std::sqrt(2.0), 1e-12);

@@ -34,11 +34,16 @@ struct NoiseConfig {
   [[nodiscard]] bool declared() const noexcept { return position_m > 0 || rotation_rad > 0; }
 };
 
-struct TypeConfig {
+// An object type's name and geometry: the one shape type of the config
+// (TypeConfig), the model (ObjectType) and sg-sim's planner.
+struct ObjectShape {
   std::string name;
   sg_shape shape = SG_SHAPE_BOX;
-  std::array<double, 3> dims{};  // as sg_object_view.dims
+  std::array<double, 3> dims{};  // as sg_object_view.dims (see sg/plugin.h)
   bool is_gripper = false;
+};
+
+struct TypeConfig : ObjectShape {
   std::optional<NoiseConfig> noise;  // this type's own; else the cell's [noise]
   SourcePos pos;
 };

@@ -24,11 +24,7 @@ namespace sg {
 
 inline constexpr std::size_t kMaxRelations = 64;  // relation sets are 64-bit masks
 
-struct ObjectType {
-  std::string name;
-  sg_shape shape = SG_SHAPE_BOX;
-  std::array<double, 3> dims{};
-  bool is_gripper = false;
+struct ObjectType : ObjectShape {
   // The declared measurement noise of its poses (its own, or the cell's
   // [noise]), sigma per axis; 0: not declared, and its poses are not
   // filtered on that count.

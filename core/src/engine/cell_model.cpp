@@ -115,7 +115,7 @@ Expected<CellModel> CellModel::build(const CellConfig& config,
   try {
     for (const TypeConfig& t : config.types) {
       const NoiseConfig& noise = t.noise ? *t.noise : config.noise;
-      m.types_.push_back(ObjectType{t.name, t.shape, t.dims, t.is_gripper, noise.position_m, noise.rotation_rad});
+      m.types_.push_back(ObjectType{t, noise.position_m, noise.rotation_rad});
     }
     std::vector<std::filesystem::path> dirs = config.plugin_dirs;
     dirs.insert(dirs.end(), default_plugin_dirs.begin(), default_plugin_dirs.end());

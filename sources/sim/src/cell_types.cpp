@@ -2,10 +2,10 @@
 
 namespace sg::sim {
 
-std::vector<TypeGeometry> type_geometry_of(const CellConfig& cell) {
-  std::vector<TypeGeometry> out;
+std::vector<ObjectShape> type_geometry_of(const CellConfig& cell) {
+  std::vector<ObjectShape> out;
   out.reserve(cell.types.size());
-  for (const TypeConfig& t : cell.types) out.push_back({t.name, t.shape, t.dims, t.is_gripper});
+  for (const TypeConfig& t : cell.types) out.push_back(t);  // its ObjectShape
   return out;
 }
 

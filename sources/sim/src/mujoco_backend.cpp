@@ -69,7 +69,7 @@ std::string wxyz(const Eigen::Quaterniond& q) {
   return num(q.w()) + " " + num(q.x()) + " " + num(q.y()) + " " + num(q.z());
 }
 
-double half_width(const TypeGeometry& g) {
+double half_width(const ObjectShape& g) {
   switch (g.shape) {
     case SG_SHAPE_BOX:
       return 0.5 * std::max(g.dims[0], g.dims[1]);
@@ -83,10 +83,10 @@ double half_width(const TypeGeometry& g) {
   return 0;
 }
 
-std::string mesh_name(const TypeGeometry& g) { return "sg_cone_" + g.name; }
+std::string mesh_name(const ObjectShape& g) { return "sg_cone_" + g.name; }
 
 // The collision geoms of one object of this geometry, in its body frame.
-std::string shape_geoms(const TypeGeometry& g, double friction) {
+std::string shape_geoms(const ObjectShape& g, double friction) {
   const std::string common = " friction=\"" + num(friction) + " 0.005 0.0001\"";
   std::string out;
   auto rim = [&](double radius, double z) {
@@ -125,7 +125,7 @@ std::string shape_geoms(const TypeGeometry& g, double friction) {
 // A cone's convex hull: the apex and a 32-gon base, about the bounding-box
 // centre (base at -h/2, apex at +h/2; MuJoCo keeps that placement when it
 // re-centres the mesh on its centroid).
-std::string cone_mesh(const TypeGeometry& g) {
+std::string cone_mesh(const ObjectShape& g) {
   constexpr int kBaseVertices = 32;
   const double r = g.dims[0];
   const double h = g.dims[1];
@@ -149,7 +149,7 @@ std::string finger_joint_name(const std::string& gripper, bool left) {
 // Hand body name: the gripper's id (its tool point).
 std::string gripper_body(const ScenarioObject& o, double opening) {
   const MassProperties hand{kHandMass, Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(kHandMass * 0.001)};
-  const TypeGeometry pad{"pad", SG_SHAPE_BOX, {2 * kPadHalfX, 2 * kPadHalfThickness, 2 * kPadHalfZ}, false};
+  const ObjectShape pad{"pad", SG_SHAPE_BOX, {2 * kPadHalfX, 2 * kPadHalfThickness, 2 * kPadHalfZ}, false};
   const MassProperties pad_mass = mass_properties(pad, kFingerMass);
   std::string out = "    <body name=\"" + xml_escaped(o.id) + "\" pos=\"" +
                     vec(o.position.x(), o.position.y(), o.position.z()) + "\" quat=\"" + wxyz(o.orientation) +
@@ -174,7 +174,7 @@ std::string gripper_body(const ScenarioObject& o, double opening) {
 
 }  // namespace
 
-double solid_volume(const TypeGeometry& g) {
+double solid_volume(const ObjectShape& g) {
   switch (g.shape) {
     case SG_SHAPE_BOX:
       return g.dims[0] * g.dims[1] * g.dims[2];
@@ -190,7 +190,7 @@ double solid_volume(const TypeGeometry& g) {
   return 0;
 }
 
-MassProperties mass_properties(const TypeGeometry& g, double mass) {
+MassProperties mass_properties(const ObjectShape& g, double mass) {
   MassProperties mp;
   mp.mass = mass;
   const double a = g.dims[0], b = g.dims[1], c = g.dims[2];
@@ -244,7 +244,7 @@ Expected<std::string> mujoco_mjcf(const Plan& plan) {
   for (std::size_t i = 0; i < sc.objects.size(); ++i) {
     const ScenarioObject& o = sc.objects[i];
     const PlannedObject& planned = plan.objects()[i];
-    const TypeGeometry& g = plan.geometry(i);
+    const ObjectShape& g = plan.geometry(i);
     if (planned.is_gripper) {
       bodies += gripper_body(o, opening);
       for (const bool left : {true, false}) {

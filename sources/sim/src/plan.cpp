@@ -99,7 +99,7 @@ std::string list(const std::vector<std::string_view>& words) {
 
 }  // namespace
 
-Expected<Plan> Plan::create(Scenario scenario, std::vector<TypeGeometry> types) {
+Expected<Plan> Plan::create(Scenario scenario, std::vector<ObjectShape> types) {
   Plan s;
   s.scenario_ = std::move(scenario);
   s.types_ = std::move(types);
@@ -121,7 +121,7 @@ Expected<Plan> Plan::create(Scenario scenario, std::vector<TypeGeometry> types) 
 
   // Objects and their types.
   std::vector<std::string_view> type_names;
-  for (const TypeGeometry& t : s.types_) type_names.push_back(t.name);
+  for (const ObjectShape& t : s.types_) type_names.push_back(t.name);
   std::vector<std::string_view> gripper_ids;
   std::vector<std::string_view> object_ids;
   s.objects_.resize(sc.objects.size());
@@ -130,7 +130,7 @@ Expected<Plan> Plan::create(Scenario scenario, std::vector<TypeGeometry> types) 
     PlannedObject& body = s.objects_[i];
     object_ids.push_back(o.id);
     const auto type =
-        std::find_if(s.types_.begin(), s.types_.end(), [&](const TypeGeometry& t) { return t.name == o.type; });
+        std::find_if(s.types_.begin(), s.types_.end(), [&](const ObjectShape& t) { return t.name == o.type; });
     if (type == s.types_.end()) {
       std::string m = "unknown type '" + o.type + "' for object '" + o.id + "'";
       const std::string near = nearest_name(o.type, type_names);

@@ -59,7 +59,7 @@ struct Player::Impl {
 
   const Scenario& scenario() const { return plan.scenario(); }
   const std::string& id(std::size_t b) const { return scenario().objects[b].id; }
-  const TypeGeometry& geometry(std::size_t b) const { return plan.geometry(b); }
+  const ObjectShape& geometry(std::size_t b) const { return plan.geometry(b); }
 
   void gripper_pose(std::size_t g, double t, Eigen::Vector3d& p, Eigen::Quaterniond& q) const {
     plan.tool_pose(g, t, p, q);
@@ -205,7 +205,7 @@ struct Player::Impl {
   }
 };
 
-Expected<Player> Player::create(Scenario scenario, std::vector<TypeGeometry> types) {
+Expected<Player> Player::create(Scenario scenario, std::vector<ObjectShape> types) {
   Expected<Plan> plan = Plan::create(std::move(scenario), std::move(types));
   if (!plan) return plan.error();
   return create(std::move(plan).value());

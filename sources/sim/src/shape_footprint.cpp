@@ -40,7 +40,7 @@ double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Ve
 
 }  // namespace
 
-VerticalExtent vertical_extent(const TypeGeometry& g, const Eigen::Vector3d& c, const Eigen::Quaterniond& q) {
+VerticalExtent vertical_extent(const ObjectShape& g, const Eigen::Vector3d& c, const Eigen::Quaterniond& q) {
   const Eigen::Matrix3d r = q.normalized().toRotationMatrix();
   const Eigen::Vector3d axis = r.col(2);
   switch (g.shape) {
@@ -67,7 +67,7 @@ VerticalExtent vertical_extent(const TypeGeometry& g, const Eigen::Vector3d& c, 
   return {c.z(), c.z()};
 }
 
-Footprint footprint(const TypeGeometry& g, const Eigen::Vector3d& c, const Eigen::Quaterniond& q) {
+Footprint footprint(const ObjectShape& g, const Eigen::Vector3d& c, const Eigen::Quaterniond& q) {
   Footprint f;
   const VerticalExtent e = vertical_extent(g, c, q);
   f.z_min = e.z_min;

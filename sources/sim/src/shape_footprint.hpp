@@ -19,7 +19,7 @@ struct Footprint {
 
 // Vertical extent exact; outline exact for boxes, an inscribed 64-gon for
 // circles (0.12 % of the radius inside the true outline).
-Footprint footprint(const TypeGeometry& geometry, const Eigen::Vector3d& position,
+Footprint footprint(const ObjectShape& geometry, const Eigen::Vector3d& position,
                     const Eigen::Quaterniond& orientation);
 
 // True if the two outlines share an area (touching edges do not count).

@@ -49,8 +49,8 @@ struct MassProperties {
   Eigen::Vector3d inertia = Eigen::Vector3d::Zero();
 };
 // Volume in m^3 (0 for a point).
-double solid_volume(const TypeGeometry& geometry);
-MassProperties mass_properties(const TypeGeometry& geometry, double mass);
+double solid_volume(const ObjectShape& geometry);
+MassProperties mass_properties(const ObjectShape& geometry, double mass);
 
 // How far each pad's inner face stands from the tool point when open: the
 // widest non-gripper object's half width plus kFingerClearance, at least

@@ -16,20 +16,12 @@
 
 #include <Eigen/Geometry>
 
+#include "sg/cell_config.hpp"
 #include "sg/io/pose_log.hpp"
 #include "sg/expected.hpp"
-#include "sg/plugin.h"
 #include "sg/sim/scenario.hpp"
 
 namespace sg::sim {
-
-// The geometry of one object type (a copy of the cell config's).
-struct TypeGeometry {
-  std::string name;
-  sg_shape shape = SG_SHAPE_BOX;
-  std::array<double, 3> dims{};  // as sg_object_view.dims (see sg/plugin.h)
-  bool is_gripper = false;
-};
 
 // Events and frames closer than this are simultaneous: durations that sum to
 // 2.0 in decimal may land on 2.0000000000000004 in binary.
@@ -73,12 +65,12 @@ class Plan {
   // close of a closed gripper...) and plans every gripper's motion. The
   // scenario's rate, noise and seed are used as they are: apply command-line
   // overrides to it first. Errors are "file:line: ...", one a line.
-  static Expected<Plan> create(Scenario scenario, std::vector<TypeGeometry> types);
+  static Expected<Plan> create(Scenario scenario, std::vector<ObjectShape> types);
 
   [[nodiscard]] const Scenario& scenario() const noexcept { return scenario_; }
-  [[nodiscard]] const std::vector<TypeGeometry>& types() const noexcept { return types_; }
+  [[nodiscard]] const std::vector<ObjectShape>& types() const noexcept { return types_; }
   [[nodiscard]] const std::vector<PlannedObject>& objects() const noexcept { return objects_; }
-  [[nodiscard]] const TypeGeometry& geometry(std::size_t object) const { return types_[objects_[object].type]; }
+  [[nodiscard]] const ObjectShape& geometry(std::size_t object) const { return types_[objects_[object].type]; }
   // Sorted by time; at equal times appearances first, then file order.
   [[nodiscard]] const std::vector<PlanEvent>& events() const noexcept { return events_; }
   [[nodiscard]] const std::vector<StepTime>& timeline() const noexcept { return timeline_; }
@@ -102,7 +94,7 @@ class Plan {
 
  private:
   Scenario scenario_;
-  std::vector<TypeGeometry> types_;
+  std::vector<ObjectShape> types_;
   std::vector<PlannedObject> objects_;  // scenario.objects order
   std::vector<PlanEvent> events_;
   std::vector<StepTime> timeline_;

@@ -33,7 +33,7 @@
 namespace sg::sim {
 
 // The types of a loaded cell config.
-std::vector<TypeGeometry> type_geometry_of(const CellConfig& cell);
+std::vector<ObjectShape> type_geometry_of(const CellConfig& cell);
 
 // Lowest and highest point of an object of this geometry at this pose
 // (exact for every shape), in world z.
@@ -41,7 +41,7 @@ struct VerticalExtent {
   double z_min = 0;
   double z_max = 0;
 };
-VerticalExtent vertical_extent(const TypeGeometry& geometry, const Eigen::Vector3d& position,
+VerticalExtent vertical_extent(const ObjectShape& geometry, const Eigen::Vector3d& position,
                                const Eigen::Quaterniond& orientation);
 
 // The kinematic backend (sg-sim --backend kinematic, the default).
@@ -52,7 +52,7 @@ class Player final : public FrameSource {
   // close of a closed gripper...) and plans every gripper's motion. The
   // scenario's rate, noise and seed are used as they are: apply command-line
   // overrides to it first. Errors are "file:line: ...", one a line.
-  static Expected<Player> create(Scenario scenario, std::vector<TypeGeometry> types);
+  static Expected<Player> create(Scenario scenario, std::vector<ObjectShape> types);
   // The same, from a plan already made (Plan::create does the checks).
   static Player create(Plan plan);
 
