@@ -7,11 +7,17 @@ target_include_directories(sg_plugin_api INTERFACE
 # Installed as sg::plugin_api by cmake/install.cmake (find_package(sg)).
 set_target_properties(sg_plugin_api PROPERTIES EXPORT_NAME plugin_api)
 
+# The reader layer over toml++ that every TOML reader uses (the cell config,
+# sg-sim's scenario, sg-bridge-tcp's map): sg/config/toml_reader.hpp.
+add_library(sg_toml_reader STATIC src/config/toml_reader.cpp src/config/suggest.cpp)
+add_library(sg::toml_reader ALIAS sg_toml_reader)
+target_include_directories(sg_toml_reader PUBLIC include)
+target_link_libraries(sg_toml_reader PUBLIC tomlplusplus::tomlplusplus PRIVATE sg_warnings)
+
 # The engine. FCL stays private: no public header includes it.
 add_library(sg_core STATIC
   src/config/cell_config.cpp
   src/config/csv_tables.cpp
-  src/config/suggest.cpp
   src/plugin/plugin_loader.cpp
   src/engine/cell_model.cpp
   src/engine/pose.cpp
@@ -27,5 +33,5 @@ add_library(sg_core STATIC
 add_library(sg::core ALIAS sg_core)
 target_include_directories(sg_core PUBLIC include PRIVATE src)
 target_link_libraries(sg_core
-  PUBLIC sg_plugin_api
-  PRIVATE sg_warnings fcl Eigen3::Eigen tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS} Threads::Threads)
+  PUBLIC sg_plugin_api sg_toml_reader
+  PRIVATE sg_warnings fcl Eigen3::Eigen ${CMAKE_DL_LIBS} Threads::Threads)

@@ -15,7 +15,7 @@ add_library(sg_sim STATIC
 target_include_directories(sg_sim PUBLIC include PRIVATE src)
 target_link_libraries(sg_sim
   PUBLIC sg_io sg::core Eigen3::Eigen mujoco::mujoco
-  PRIVATE sg_warnings tomlplusplus::tomlplusplus)
+  PRIVATE sg_warnings sg::toml_reader)
 
 add_executable(sg-sim src/main.cpp)
 target_link_libraries(sg-sim PRIVATE sg_sim sg_io sg::core sg_warnings

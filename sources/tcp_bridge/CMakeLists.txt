@@ -9,7 +9,7 @@ add_library(sg_bridge STATIC
 )
 target_include_directories(sg_bridge PUBLIC include)
 # sg_io: the exact reading of the time field (io/include/sg/io/time_text.hpp).
-target_link_libraries(sg_bridge PUBLIC sg::core PRIVATE sg_io sg_warnings tomlplusplus::tomlplusplus)
+target_link_libraries(sg_bridge PUBLIC sg::core PRIVATE sg_io sg_warnings sg::toml_reader)
 
 add_executable(sg-bridge-tcp src/main.cpp src/tcp_client.cpp)
 target_link_libraries(sg-bridge-tcp PRIVATE sg_bridge sg_dds sg_io sg::core sg_warnings)

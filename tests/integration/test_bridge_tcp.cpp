@@ -418,7 +418,7 @@ TEST(BridgeTcp, BadCommandLinesAndMapsExitTwo) {
   std::ofstream(bad) << "[stream]\nangle_units = \"deg\"\n[[object]]\nid = \"cube_1\"\ntype = \"cubee\"\n";
   r = run(b + " --connect 127.0.0.1:5005 --map " + shell_quoted(bad));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(contains(r.err, bad.string() + ":2: unknown key 'angle_units' in [stream] (did you mean 'angle_unit'?)"))
+  EXPECT_TRUE(contains(r.err, bad.string() + ":2: stream.angle_units: unknown key (did you mean 'angle_unit'?)"))
       << r.err;
   // The type is checked only against a cell.
   EXPECT_FALSE(contains(r.err, "cubee")) << r.err;

@@ -150,9 +150,9 @@ TEST(BridgeMap, ErrorsNameTheLineAndSuggest) {
   EXPECT_NE(e.find("map.toml:2: "), std::string::npos) << e;
   EXPECT_NE(e.find("did you mean 'coppeliasim'"), std::string::npos) << e;
   e = parse_error("[[object]]\nid = \"a\"\ntyp = \"cube\"\n");
-  EXPECT_NE(e.find("map.toml:3: unknown key 'typ'"), std::string::npos) << e;
+  EXPECT_NE(e.find("map.toml:3: object[0].typ: unknown key"), std::string::npos) << e;
   EXPECT_NE(e.find("did you mean 'type'"), std::string::npos) << e;
-  EXPECT_NE(e.find("map.toml:1: [[object]] 'a' needs type"), std::string::npos) << e;
+  EXPECT_NE(e.find("map.toml:1: object[0].type: missing: a type of the cell"), std::string::npos) << e;
   e = parse_error("[[object]]\nid = \"a\"\ntype = \"cube\"\n[[object]]\nid = \"a\"\ntype = \"cube\"\n");
   EXPECT_NE(e.find("map.toml:5: object 'a' is listed twice (first on line 1)"), std::string::npos) << e;
   e = parse_error("[[object]]\nid = \"g\"\ntype = \"gripper\"\ngripper_state = \"opening\"\n");
@@ -160,7 +160,7 @@ TEST(BridgeMap, ErrorsNameTheLineAndSuggest) {
   e = parse_error("[stream]\nmax_frame_bytes = 3\n[[object]]\nid = \"a\"\ntype = \"cube\"\n");
   EXPECT_NE(e.find("map.toml:2: stream.max_frame_bytes"), std::string::npos) << e;
   e = parse_error("[stream\n");
-  EXPECT_NE(e.find("map.toml:1: TOML syntax error"), std::string::npos) << e;
+  EXPECT_NE(e.find("map.toml:1:8: TOML syntax error"), std::string::npos) << e;
   e = parse_error("[stream]\n");
   EXPECT_NE(e.find("lists no object"), std::string::npos) << e;
 }

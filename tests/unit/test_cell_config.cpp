@@ -102,8 +102,8 @@ TEST(CellConfig, FieldErrorsSayWhatWasExpected) {
       {"period_ms = 10.0", "period_ms = \"fast\"", "expected a number"},
       {"period_ms = 10.0", "period_ms = -1.0", "expected a value in"},
       {"objects = 64", "objects = 0", "capacity.objects"},
-      {"triplets = 1024", "triplets = 2.5", "expected a whole number"},
-      {"edge_m = 0.05", "edge_m = -0.05", "positive"},
+      {"triplets = 1024", "triplets = 2.5", "expected an integer"},
+      {"edge_m = 0.05", "edge_m = -0.05", "expected a value > 0"},
       {"shape = \"cone\"", "shape = \"cnoe\"", "did you mean 'cone'"},
       {"radius_m = 0.025\n", "", "types.cone.radius_m: missing"},
       {"angle_deg = 0.5", "angle_deg = nan", "finite"},
@@ -213,7 +213,7 @@ TEST(CellConfig, TheThesisTablesInCsvGiveTheSameModel) {
 // Each case edits the thesis cell (`from` -> `to`; an empty `from` appends
 // `to`) and expects the error to start with "FILE:LINE: FIELD: " — LINE being
 // the line of `at` in the edited text — and to contain `says`. An empty field
-// expects "FILE:LINE: " only (TOML's own syntax errors).
+// expects "FILE:LINE:" only (TOML's own syntax errors: "FILE:LINE:COL: ...").
 struct ErrorCase {
   std::string from, to, at, field, says;
 };
@@ -230,8 +230,8 @@ void expect_errors(std::span<const ErrorCase> cases) {
     }
     ASSERT_NE(text.find(c.at), std::string::npos) << c.at;
     const std::string e = model_error(text);
-    const std::string prefix = test_cell_file() + ":" + std::to_string(line_of(text, c.at)) + ": " +
-                               (c.field.empty() ? std::string() : c.field + ": ");
+    const std::string prefix = test_cell_file() + ":" + std::to_string(line_of(text, c.at)) +
+                               (c.field.empty() ? std::string(":") : ": " + c.field + ": ");
     EXPECT_EQ(e.rfind(prefix, 0), 0u) << c.to << "\n  got:      " << e << "\n  expected: " << prefix << "...";
     EXPECT_NE(e.find(c.says), std::string::npos) << c.to << "\n  got: " << e << "\n  expected it to say: " << c.says;
   }
@@ -243,8 +243,8 @@ TEST(CellConfigErrors, WrongTomlType) {
       {"period_ms = 10.0", "period_ms = \"fast\"", "period_ms", "cell.period_ms", "expected a number, got a string"},
       {"distance_m = 0.001", "distance_m = [0.001]", "distance_m = [", "change_detection.distance_m",
        "expected a number, got an array"},
-      {"objects = 64", "objects = \"64\"", "objects =", "capacity.objects", "expected a whole number, got a string"},
-      {"priority = 80", "priority = 80.5", "priority =", "realtime.priority", "expected a whole number, got a number"},
+      {"objects = 64", "objects = \"64\"", "objects =", "capacity.objects", "expected an integer, got a string"},
+      {"priority = 80", "priority = 80.5", "priority =", "realtime.priority", "expected an integer, got a floating-point number"},
       {"cpu = 1 ", "cpu = \"1\" ", "cpu =", "realtime.cpu", "expected -1 (not pinned) or a CPU number in [0, 1023], got a string"},
       {"lock_memory = true", "lock_memory = 1", "lock_memory", "realtime.lock_memory", "expected true or false, got an integer"},
       {"shape = \"cube\"", "shape = 3", "shape = 3", "types.cube.shape", "expected a string, got an integer"},
@@ -282,17 +282,17 @@ TEST(CellConfigErrors, OutOfRange) {
       {"angle_deg = 0.5", "angle_deg = 95.0", "angle_deg", "change_detection.angle_deg", "[0, 90] degrees, got 95"},
       {"angle_deg = 0.5", "angle_deg = nan", "angle_deg", "change_detection.angle_deg", "expected a finite number"},
       {"angle_deg = 0.5", "angle_deg = inf", "angle_deg", "change_detection.angle_deg", "expected a finite number"},
-      {"objects = 64", "objects = 0", "objects", "capacity.objects", "expected a whole number in [1, 100000], got 0"},
+      {"objects = 64", "objects = 0", "objects", "capacity.objects", "expected an integer in [1, 100000], got 0"},
       {"objects = 64", "objects = 5000000", "objects", "capacity.objects", "in [1, 100000], got 5000000"},
       {"triplets = 1024", "triplets = 50000000", "triplets", "capacity.triplets", "in [1, 1000000], got 50000000"},
-      {"priority = 80", "priority = 0", "priority", "realtime.priority", "expected a whole number in [1, 99], got 0"},
+      {"priority = 80", "priority = 0", "priority", "realtime.priority", "expected an integer in [1, 99], got 0"},
       {"cpu = 1 ", "cpu = -2 ", "cpu =", "realtime.cpu", "got -2"},
       {"policy = \"try\"", "policy = \"tyr\"", "policy", "realtime.policy", "(did you mean 'try'?)"},
-      {"edge_m = 0.05", "edge_m = 0.0", "edge_m", "types.cube.edge_m", "expected a positive number of metres, got 0"},
+      {"edge_m = 0.05", "edge_m = 0.0", "edge_m", "types.cube.edge_m", "expected a value > 0 metres, got 0"},
       {"edge_m = 0.05", "edge_m = 500.0", "edge_m", "types.cube.edge_m", "expected at most 100 metres, got 500"},
-      {"radius_m = 0.025", "radius_m = -0.025", "radius_m", "types.cone.radius_m", "positive number of metres, got -0.025"},
+      {"radius_m = 0.025", "radius_m = -0.025", "radius_m", "types.cone.radius_m", "expected a value > 0 metres, got -0.025"},
       {"", "[types.tray]\nshape = \"box\"\nsize_m = [0.2, 0.15, 0.0]\n", "size_m", "types.tray.size_m[2]",
-       "expected a positive number of metres, got 0"},
+       "expected a value > 0 metres, got 0"},
       {"shape = \"cone\"", "shape = \"cnoe\"", "cnoe", "types.cone.shape", "unknown shape 'cnoe' (did you mean 'cone'?)"},
       {"contact_gap_m = { create = 0.005, destroy = 0.01 }", "contact_gap_m = { create = 0.005, destroy = 5.0 }",
        "contact_gap_m", "plugin 'on_top_of'.contact_gap_m", "5 is outside [0, 0.1]"},

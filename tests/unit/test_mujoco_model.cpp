@@ -400,13 +400,13 @@ TEST(MujocoModel, MujocoKeysAreCheckedLikeEveryOther) {
     return s ? std::string() : s.error().message;
   };
   EXPECT_NE(error_of("[mujoco]\ntimestp = 0.001\n[[object]]\nid = \"a\"\ntype = \"cube\"\np = [0, 0, 0]\n")
-                .find("test.toml:2: unknown key 'timestp' in [mujoco]; did you mean 'timestep'?"),
+                .find("test.toml:2: mujoco.timestp: unknown key (did you mean 'timestep'?)"),
             std::string::npos);
   EXPECT_NE(error_of("[mujoco]\ntimestep = 0.5\n[[object]]\nid = \"a\"\ntype = \"cube\"\np = [0, 0, 0]\n")
-                .find("test.toml:2: 'timestep' must be in (0, 0.01] seconds, got 0.5"),
+                .find("test.toml:2: mujoco.timestep: expected a value in (0, 0.01] seconds, got 0.5"),
             std::string::npos);
   EXPECT_NE(error_of("[[object]]\nid = \"a\"\ntype = \"cube\"\np = [0, 0, 0]\nmass = -1\n")
-                .find("test.toml:5: 'mass' must be > 0 kg, got -1"),
+                .find("test.toml:5: object[0].mass: expected a value > 0 kg, got -1"),
             std::string::npos);
   const sg::Expected<sg::sim::Scenario> ok = sg::sim::parse_scenario(
       "[mujoco]\nphysics_only = true\ngrip_force = 5\n[[object]]\nid = \"a\"\ntype = \"cube\"\np = [0, 0, 0]\n"

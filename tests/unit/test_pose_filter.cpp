@@ -261,7 +261,7 @@ TEST(PoseFilter, NoiseAndFilterConfigAreReadAndCheckedWithTheirLine) {
                         Case{"[noise]\npositon_m = 0.001\n", "noise.positon_m: unknown key (did you mean 'position_m'?)"},
                         Case{"[noise]\nrotation_deg = nan\n", "noise.rotation_deg: expected a finite number"},
                         Case{"[filter]\nenabled = 1\n", "filter.enabled: expected true or false"},
-                        Case{"[filter]\nmin_cutoff_hz = 0\n", "filter.min_cutoff_hz: expected a positive number"},
+                        Case{"[filter]\nmin_cutoff_hz = 0\n", "filter.min_cutoff_hz: expected a value > 0 Hz"},
                         Case{"[filter]\noutlier_gate_deg = 200\n", "filter.outlier_gate_deg: expected a value in [0, 180]"},
                         Case{"[filter]\nbeta = \"fast\"\n", "filter.beta: expected a number"}}) {
     const Expected<CellModel> bad = build_model(thesis + "\n" + c.patch);

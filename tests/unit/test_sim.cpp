@@ -679,7 +679,7 @@ TEST(SimErrors, UnknownActionReportsItsLine) {
 [[step]]
 action = "grab"
 )");
-  EXPECT_EQ(e.rfind("test.toml:15: unknown action 'grab'", 0), 0u) << e;
+  EXPECT_EQ(e.rfind("test.toml:15: step[0].action: unknown action 'grab'", 0), 0u) << e;
   EXPECT_NE(e.find("move, close, open, wait"), std::string::npos) << e;
 }
 
@@ -709,7 +709,7 @@ duration = 1
 action = "move"
 p = [0.0, 0.0, 0.1]
 )");
-  EXPECT_EQ(e.rfind("test.toml:18: 'move' step has no 'duration'", 0), 0u) << e;
+  EXPECT_EQ(e.rfind("test.toml:18: step[1].duration: missing: a 'move' step needs it", 0), 0u) << e;
 }
 
 TEST(SimErrors, NanReportsItsLine) {
@@ -719,10 +719,10 @@ action = "move"
 p = [0.0, nan, 0.1]
 duration = 1
 )");
-  EXPECT_EQ(e.rfind("test.toml:16: 'p'[1] is nan; expected a finite number", 0), 0u) << e;
+  EXPECT_EQ(e.rfind("test.toml:16: step[0].p[1]: expected a finite number, got nan", 0), 0u) << e;
   const std::string d =
       error_of(std::string(kOneCubeHeader) + "\n[[step]]\naction = \"wait\"\nduration = nan\n");
-  EXPECT_EQ(d.rfind("test.toml:16: 'duration' is nan", 0), 0u) << d;
+  EXPECT_EQ(d.rfind("test.toml:16: step[0].duration: expected a finite number, got nan", 0), 0u) << d;
 }
 
 TEST(SimErrors, UnknownKeySuggestsTheNearestKnownKey) {
@@ -733,7 +733,7 @@ duraton = 1
 )");
   // Both problems are reported, in line order: the missing duration at the
   // step's header, the typo at its own line.
-  EXPECT_NE(e.find("\ntest.toml:16: unknown key 'duraton' in [[step]]; did you mean 'duration'?"),
+  EXPECT_NE(e.find("\ntest.toml:16: step[0].duraton: unknown key (did you mean 'duration'?)"),
             std::string::npos)
       << e;
   const std::string o = error_of(R"([[object]]
@@ -741,19 +741,19 @@ id = "cube_1"
 type = "cube"
 position = [0, 0, 0.025]
 )");
-  EXPECT_NE(o.find("test.toml:4: unknown key 'position' in [[object]]"), std::string::npos) << o;
+  EXPECT_NE(o.find("test.toml:4: object[0].position: unknown key"), std::string::npos) << o;
   const std::string top = error_of(std::string(kOneCubeHeader) + "\n[[steps]]\naction = \"wait\"\n");
-  EXPECT_NE(top.find("test.toml:14: unknown key 'steps'"), std::string::npos) << top;
+  EXPECT_NE(top.find("test.toml:14: steps: unknown key"), std::string::npos) << top;
   EXPECT_NE(top.find("did you mean 'step'?"), std::string::npos) << top;
 }
 
 TEST(SimErrors, InvalidValuesAreRefusedWithTheirLine) {
   const std::string h(kOneCubeHeader);
   EXPECT_EQ(error_of(h + "\n[[step]]\naction = \"wait\"\nduration = -1\n")
-                .rfind("test.toml:16: 'duration' must be >= 0", 0),
+                .rfind("test.toml:16: step[0].duration: expected a value >= 0 seconds, got -1", 0),
             0u);
   EXPECT_EQ(error_of("[scenario]\nrate_hz = 0\n" + h.substr(h.find("[[object]]")))
-                .rfind("test.toml:2: 'rate_hz' must be > 0", 0),
+                .rfind("test.toml:2: scenario.rate_hz: expected a value > 0 Hz, got 0", 0),
             0u);
   const std::string q = error_of(h + "\n[[step]]\naction = \"move\"\nq = [0, 0, 0, 0]\nduration = 1\n");
   EXPECT_EQ(q.rfind("test.toml:16: 'q' has zero norm", 0), 0u) << q;
@@ -762,7 +762,8 @@ TEST(SimErrors, InvalidValuesAreRefusedWithTheirLine) {
   const std::string twice = error_of(h + "\n[[step]]\naction = \"open\"\n");
   EXPECT_EQ(twice.rfind("test.toml:14: open of gripper_1, which is already open", 0), 0u) << twice;
   const std::string syntax = error_of(h + "\n[[step]]\naction = \"wait\n");
-  EXPECT_EQ(syntax.rfind("test.toml:15: TOML syntax error", 0), 0u) << syntax;
+  EXPECT_EQ(syntax.rfind("test.toml:15:", 0), 0u) << syntax;
+  EXPECT_NE(syntax.find(": TOML syntax error: "), std::string::npos) << syntax;
   const std::string instant = error_of(h + "\n[[step]]\naction = \"close\"\nduration = 1\n");
   EXPECT_EQ(instant.rfind("test.toml:16: 'duration' does not apply to a 'close' step", 0), 0u) << instant;
 }

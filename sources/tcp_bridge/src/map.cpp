@@ -1,19 +1,14 @@
-// Map TOML -> Map. Every problem becomes a "file:line: ..." line; parsing
-// goes on after an error so that one run reports them all.
+// Map TOML -> Map, on the reader layer (sg/config/toml_reader.hpp). Every
+// problem becomes a "file:line: ..." line; parsing goes on after an error so
+// that one run reports them all.
 
 #include "sg/bridge/map.hpp"
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
-#include <fstream>
 #include <numbers>
-#include <sstream>
-#include <system_error>
 #include <utility>
 
-#include <toml++/toml.h>
-
+#include "sg/config/toml_reader.hpp"
 #include "sg/pose.hpp"
 #include "sg/suggest.hpp"
 
@@ -49,6 +44,12 @@ std::string Map::field_name(std::uint32_t index) const {
 
 namespace {
 
+using config::index_of;
+using config::join;
+using config::line_of;
+using config::Range;
+using config::TomlReader;
+
 const std::vector<std::string_view> kTopKeys = {"stream", "object"};
 const std::vector<std::string_view> kStreamKeys = {"euler", "length_unit", "angle_unit", "time", "max_frame_bytes"};
 const std::vector<std::string_view> kObjectKeys = {"id", "type", "gripper_state", "closed_below"};
@@ -57,193 +58,139 @@ const std::vector<std::string_view> kAngleUnits = {"rad", "deg"};
 const std::vector<std::string_view> kTimeFields = {"none", "s", "ms"};
 const std::vector<std::string_view> kEncodings = {"none", "closed_flag", "open_flag", "opening"};
 
-std::string join(std::span<const std::string_view> words) {
-  std::string out;
-  for (const std::string_view w : words) {
-    if (!out.empty()) out += ", ";
-    out += w;
-  }
-  return out;
-}
-
-std::uint32_t line_of(const toml::node& n) { return n.source().begin.line; }
-
 class Parser {
  public:
-  Parser(std::string file, const CellConfig* cell) : file_(std::move(file)), cell_(cell) {}
+  Parser(TomlReader& reader, const CellConfig* cell) : r_(reader), cell_(cell) {}
 
-  void error(std::uint32_t line, const std::string& message) {
-    errors_.emplace_back(line, file_ + ":" + std::to_string(line) + ": " + message);
-  }
-  [[nodiscard]] bool failed() const { return !errors_.empty(); }
-  [[nodiscard]] std::string message() {
-    std::stable_sort(errors_.begin(), errors_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    std::string out;
-    for (const auto& e : errors_) {
-      if (!out.empty()) out += '\n';
-      out += e.second;
+  void parse_document(const toml::table& root, Map& map) {
+    r_.check_keys(root, "", kTopKeys);
+    if (const toml::node* s = root.get("stream")) {
+      if (const toml::table* t = r_.table(*s, "stream")) parse_stream(*t, map);
     }
-    return out;
-  }
-
-  void check_keys(const toml::table& table, std::string_view where, const std::vector<std::string_view>& known) {
-    for (auto&& [key, value] : table) {
-      if (std::find(known.begin(), known.end(), key.str()) != known.end()) continue;
-      const std::uint32_t line = key.source().begin.line ? key.source().begin.line : line_of(value);
-      error(line, "unknown key '" + std::string(key.str()) + "' in " + std::string(where) +
-                      did_you_mean(key.str(), known) + " (expected one of: " + join(known) + ")");
+    const toml::node* objects = root.get("object");
+    if (objects == nullptr) {
+      r_.error(1, "object", "missing: the map lists no object; expected one [[object]] table per object, in frame order");
+      return;
+    }
+    if (const toml::array* list = r_.tables(*objects, "object")) {
+      for (std::size_t i = 0; i < list->size(); ++i) parse_object(*(*list)[i].as_table(), index_of("object", i), map);
     }
   }
 
-  // A string among `choices`, or an error.
-  std::optional<std::string> choice(const toml::table& t, std::string_view key, std::string_view where,
-                                    std::span<const std::string_view> choices) {
+ private:
+  // t[key], one of `choices`, if written and valid.
+  std::optional<std::string> choice(const toml::table& t, std::string_view prefix, std::string_view key,
+                                    std::string_view noun, std::span<const std::string_view> choices) {
     const toml::node* n = t.get(key);
     if (n == nullptr) return std::nullopt;
-    std::optional<std::string> v = n->value<std::string>();
-    if (!v) {
-      error(line_of(*n), std::string(where) + "." + std::string(key) + " must be a string, one of: " + join(choices));
-      return std::nullopt;
-    }
-    if (std::find(choices.begin(), choices.end(), *v) == choices.end()) {
-      error(line_of(*n), std::string(where) + "." + std::string(key) + " = \"" + *v + "\" is not known" +
-                             did_you_mean(*v, choices) + "; expected one of: " + join(choices));
-      return std::nullopt;
-    }
-    return v;
+    return r_.choice(*n, config::field_of(prefix, key), noun, choices);
   }
 
   void parse_stream(const toml::table& t, Map& map) {
-    check_keys(t, "[stream]", kStreamKeys);
-    if (auto e = choice(t, "euler", "stream", euler_convention_names())) {
+    r_.check_keys(t, "stream", kStreamKeys);
+    if (auto e = choice(t, "stream", "euler", "convention", euler_convention_names())) {
       map.euler_name = *e;
       map.euler = *euler_convention_named(*e);
     }
-    if (auto u = choice(t, "length_unit", "stream", kLengthUnits)) map.metres_per_unit = *u == "mm" ? 0.001 : 1.0;
-    if (auto u = choice(t, "angle_unit", "stream", kAngleUnits)) {
+    if (auto u = choice(t, "stream", "length_unit", "unit", kLengthUnits)) map.metres_per_unit = *u == "mm" ? 0.001 : 1.0;
+    if (auto u = choice(t, "stream", "angle_unit", "unit", kAngleUnits)) {
       map.radians_per_unit = *u == "deg" ? std::numbers::pi / 180.0 : 1.0;
     }
-    if (auto f = choice(t, "time", "stream", kTimeFields)) {
+    if (auto f = choice(t, "stream", "time", "time field", kTimeFields)) {
       map.time = *f == "s" ? TimeField::kSeconds : *f == "ms" ? TimeField::kMilliseconds : TimeField::kNone;
     }
     if (const toml::node* n = t.get("max_frame_bytes")) {
-      const std::optional<std::int64_t> v = n->value<std::int64_t>();
-      if (!v || *v < 16 || static_cast<std::uint64_t>(*v) > kMaxFrameBytesLimit) {
-        error(line_of(*n), "stream.max_frame_bytes must be an integer from 16 to " +
-                               std::to_string(kMaxFrameBytesLimit) + " (bytes of one frame's payload)");
-      } else {
-        map.max_frame_bytes = static_cast<std::size_t>(*v);
+      const Range bytes = Range::closed(16, static_cast<double>(kMaxFrameBytesLimit));
+      if (auto v = r_.integer(*n, "stream.max_frame_bytes", bytes, "bytes")) map.max_frame_bytes = static_cast<std::size_t>(*v);
+    }
+  }
+
+  // The id: a string of 1 to kMaxIdLength characters, listed once.
+  void parse_id(const toml::table& t, const std::string& at, const Map& map, MapObject& o) {
+    const toml::node* n = r_.required(t, at, "id", "the object's name, e.g. id = \"cube_1\"");
+    std::optional<std::string> id = n != nullptr ? r_.string(*n, at + ".id") : std::nullopt;
+    if (!id) return;
+    if (id->empty() || id->size() > kMaxIdLength) {
+      r_.error(*n, "", "[[object]] id must have 1 to " + std::to_string(kMaxIdLength) + " characters");
+      return;
+    }
+    o.id = std::move(*id);
+    for (const MapObject& other : map.objects) {
+      if (other.id == o.id) {
+        r_.error(*n, "", "object '" + o.id + "' is listed twice (first on line " + std::to_string(other.line) +
+                             "); each object has one place in the frame");
       }
     }
   }
 
-  void parse_object(const toml::table& t, Map& map) {
-    MapObject o;
-    o.line = line_of(t);
-    check_keys(t, "[[object]]", kObjectKeys);
-    const std::optional<std::string> id = t["id"].value<std::string>();
-    if (!id) {
-      error(o.line, t.contains("id") ? "[[object]] id must be a string (e.g. \"cube_1\")"
-                                     : "[[object]] has no 'id'; expected id = \"NAME\" (e.g. \"cube_1\")");
-    } else if (id->empty() || id->size() > kMaxIdLength) {
-      error(line_of(*t.get("id")), "[[object]] id must have 1 to " + std::to_string(kMaxIdLength) + " characters");
-    } else {
-      o.id = *id;
-      for (const MapObject& other : map.objects) {
-        if (other.id == o.id) {
-          error(line_of(*t.get("id")), "object '" + o.id + "' is listed twice (first on line " +
-                                           std::to_string(other.line) + "); each object has one place in the frame");
-        }
-      }
+  // The type, checked against the cell if there is one.
+  const TypeConfig* parse_type(const toml::table& t, const std::string& at, MapObject& o) {
+    const toml::node* n = r_.required(t, at, "type", "a type of the cell, e.g. type = \"cube\" or \"gripper\"");
+    std::optional<std::string> type = n != nullptr ? r_.string(*n, at + ".type") : std::nullopt;
+    if (!type) return nullptr;
+    if (type->empty()) {
+      r_.error(*n, "", "object '" + o.id + "': the type is empty; expected a type of the cell (e.g. \"cube\", \"gripper\")");
+      return nullptr;
     }
-    const std::optional<std::string> type = t["type"].value<std::string>();
-    const TypeConfig* cell_type = nullptr;
-    if (!type || type->empty()) {
-      error(o.line, "[[object]] " + (o.id.empty() ? std::string() : "'" + o.id + "' ") +
-                        "needs type = \"TYPE\", a type of the cell (e.g. \"cube\", \"gripper\")");
-    } else {
-      o.type = *type;
-      if (cell_ != nullptr) {
-        cell_type = cell_->find_type(o.type);
-        if (cell_type == nullptr) {
-          std::vector<std::string_view> names;
-          for (const TypeConfig& c : cell_->types) names.push_back(c.name);
-          error(line_of(*t.get("type")), "object '" + o.id + "': unknown type '" + o.type + "'" +
-                                             did_you_mean(o.type, names) + "; the cell " +
-                                             cell_->source.string() + " has: " + join(names));
-        }
-      }
+    o.type = std::move(*type);
+    if (cell_ == nullptr) return nullptr;
+    const TypeConfig* cell_type = cell_->find_type(o.type);
+    if (cell_type == nullptr) {
+      std::vector<std::string_view> names;
+      for (const TypeConfig& c : cell_->types) names.push_back(c.name);
+      r_.error(*n, "", "object '" + o.id + "': unknown type '" + o.type + "'" + did_you_mean(o.type, names) +
+                           "; the cell " + cell_->source.string() + " has: " + join(names));
     }
+    return cell_type;
+  }
+
+  // How the gripper state is sent, and closed_below for an opening.
+  void parse_gripper(const toml::table& t, const std::string& at, MapObject& o) {
     o.gripper = o.type == "gripper" ? GripperEncoding::kClosedFlag : GripperEncoding::kNone;
-    if (auto g = choice(t, "gripper_state", "object", kEncodings)) {
+    if (auto g = choice(t, at, "gripper_state", "encoding", kEncodings)) {
       o.gripper = *g == "closed_flag" ? GripperEncoding::kClosedFlag
                   : *g == "open_flag" ? GripperEncoding::kOpenFlag
                   : *g == "opening"   ? GripperEncoding::kOpening
                                       : GripperEncoding::kNone;
     }
     if (const toml::node* n = t.get("closed_below")) {
-      const std::optional<double> v = n->value<double>();
       if (o.gripper != GripperEncoding::kOpening) {
-        error(line_of(*n), "object '" + o.id + "': closed_below applies only with gripper_state = \"opening\"");
-      } else if (!v || !(*v > 0) || !std::isfinite(*v)) {
-        error(line_of(*n), "object '" + o.id + "': closed_below must be a number > 0 (closed when the opening "
-                                               "sent is below it, in the units it is sent in)");
-      } else {
+        r_.error(*n, "", "object '" + o.id + "': closed_below applies only with gripper_state = \"opening\"");
+      } else if (auto v = r_.number(*n, at + ".closed_below", Range::above(0), "(in the units the opening is sent in)")) {
         o.closed_below = *v;
       }
     } else if (o.gripper == GripperEncoding::kOpening) {
-      error(o.line, "object '" + o.id + "': gripper_state = \"opening\" needs closed_below = OPENING (closed when "
-                                        "the opening sent is below it)");
+      r_.error(o.line, "", "object '" + o.id + "': gripper_state = \"opening\" needs closed_below = OPENING (closed when "
+                                               "the opening sent is below it)");
     }
+  }
+
+  void parse_object(const toml::table& t, const std::string& at, Map& map) {
+    MapObject o;
+    o.line = line_of(t);
+    r_.check_keys(t, at, kObjectKeys);
+    parse_id(t, at, map, o);
+    const TypeConfig* cell_type = parse_type(t, at, o);
+    parse_gripper(t, at, o);
     if (cell_type != nullptr && !cell_type->is_gripper && o.gripper != GripperEncoding::kNone) {
-      error(o.line, "object '" + o.id + "': type '" + o.type + "' is no gripper in " + cell_->source.string() +
-                        ", so it sends no gripper state; set gripper_state = \"none\"");
+      r_.error(o.line, "", "object '" + o.id + "': type '" + o.type + "' is no gripper in " + cell_->source.string() +
+                               ", so it sends no gripper state; set gripper_state = \"none\"");
     }
     map.objects.push_back(std::move(o));
   }
 
-  void parse_document(const toml::table& root, Map& map) {
-    check_keys(root, "the map", kTopKeys);
-    if (const toml::node* s = root.get("stream")) {
-      if (const toml::table* t = s->as_table()) {
-        parse_stream(*t, map);
-      } else {
-        error(line_of(*s), "'stream' must be a table ([stream])");
-      }
-    }
-    const toml::node* objects = root.get("object");
-    if (objects == nullptr) {
-      error(1, "the map lists no object; expected one [[object]] table per object, in frame order");
-      return;
-    }
-    const toml::array* list = objects->as_array();
-    if (list == nullptr || !list->is_array_of_tables()) {
-      error(line_of(*objects), "'object' must be an array of tables ([[object]])");
-      return;
-    }
-    for (const toml::node& n : *list) parse_object(*n.as_table(), map);
-  }
-
- private:
-  std::string file_;
+  TomlReader& r_;
   const CellConfig* cell_;
-  std::vector<std::pair<std::uint32_t, std::string>> errors_;
 };
 
 }  // namespace
 
 Expected<Map> parse_map(std::string_view text, const std::filesystem::path& source_name, const CellConfig* cell) {
-  const std::string file = source_name.string();
-  Parser parser(file, cell);
+  TomlReader reader(source_name, config::ErrorPolicy::kCollect);
   Map map;
   map.source = source_name;
-  try {
-    const toml::table root = toml::parse(text, std::string_view(file));
-    parser.parse_document(root, map);
-  } catch (const toml::parse_error& e) {
-    parser.error(e.source().begin.line, "TOML syntax error: " + std::string(e.description()));
-  }
-  if (parser.failed()) return Error{parser.message()};
+  if (const std::optional<toml::table> root = reader.parse(text)) Parser(reader, cell).parse_document(*root, map);
+  if (reader.failed()) return Error{reader.message()};
   std::uint32_t next = map.time != TimeField::kNone ? 1 : 0;
   for (MapObject& o : map.objects) {
     o.first = next;
@@ -254,17 +201,9 @@ Expected<Map> parse_map(std::string_view text, const std::filesystem::path& sour
 }
 
 Expected<Map> load_map(const std::filesystem::path& file, const CellConfig* cell) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) return Error{file.string() + ": is a directory; expected a map (TOML)"};
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    return Error{file.string() + ": cannot open the map (" + std::generic_category().message(errno) +
-                 "); expected a readable TOML file"};
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return Error{file.string() + ": cannot read the map (" + std::generic_category().message(errno) + ")"};
-  return parse_map(text.str(), file, cell);
+  const Expected<std::string> text = config::read_toml_file(file, "the map");
+  if (!text) return text.error();
+  return parse_map(*text, file, cell);
 }
 
 }  // namespace sg::bridge
