@@ -13,6 +13,7 @@ add_executable(sg_unit_tests
   test_time_text.cpp
   test_cli.cpp
   test_cell_config.cpp
+  test_toml_reader.cpp
   test_plugins.cpp
   test_plugin_loader.cpp
   test_sim.cpp
