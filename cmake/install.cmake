@@ -6,6 +6,7 @@
 #   P/share/sg/                 thesis_cell.toml, tables/, scenarios/, dds/*.xml,
 #                               examples/plugins/inside/ (the plugin SDK's example)
 #   P/include/sg/plugin.h       the plugin C ABI
+#   P/include/sg/plugin_sdk.hpp the C++ plugin SDK (header-only, on plugin.h)
 #   P/lib/cmake/sg/             sgConfig.cmake, sgConfigVersion.cmake, sgTargets.cmake,
 #                               sg_add_plugin.cmake: find_package(sg) -> sg::plugin_api
 #   P/lib/systemd/system/       sgd@.service (ExecStart = P/bin/sgd)
@@ -76,11 +77,12 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/scenarios DESTINATION ${SG_INSTAL
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/dds DESTINATION ${SG_INSTALL_DATADIR} COMPONENT runtime
         FILES_MATCHING PATTERN "*.xml")
 
-# --- sdk: the plugin ABI header, the CMake package, the example ---------------
-# Only the C ABI: the engine's C++ headers describe a static library with
+# --- sdk: the plugin ABI header, the SDK header, the CMake package, the example
+# Only the C ABI and its header-only C++ SDK (<sg/plugin_sdk.hpp>, on the C
+# ABI alone): the engine's C++ headers describe a static library with
 # private dependencies (FCL, toml++) that is not installed, so they would
 # promise what the install cannot keep.
-install(FILES ${PROJECT_SOURCE_DIR}/core/include/sg/plugin.h
+install(FILES ${PROJECT_SOURCE_DIR}/core/include/sg/plugin.h ${PROJECT_SOURCE_DIR}/core/include/sg/plugin_sdk.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sg COMPONENT sdk)
 install(TARGETS sg_plugin_api EXPORT sgTargets COMPONENT sdk)
 install(EXPORT sgTargets NAMESPACE sg:: FILE sgTargets.cmake DESTINATION ${SG_INSTALL_CMAKEDIR} COMPONENT sdk)

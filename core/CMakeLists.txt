@@ -1,9 +1,10 @@
-# The plugin ABI: a C header, nothing to link.
+# The plugin ABI: a C header and the header-only C++ SDK on it, nothing to link.
 add_library(sg_plugin_api INTERFACE)
 add_library(sg::plugin_api ALIAS sg_plugin_api)
 target_include_directories(sg_plugin_api INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(sg_plugin_api INTERFACE cxx_std_20)  # <sg/plugin_sdk.hpp>; C stays C11
 # Installed as sg::plugin_api by cmake/install.cmake (find_package(sg)).
 set_target_properties(sg_plugin_api PROPERTIES EXPORT_NAME plugin_api)
 

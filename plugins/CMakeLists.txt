@@ -1,7 +1,8 @@
 # The plugins shipped with sg (the vocabulary of docs/SEMANTICS.md). Each builds <name>.so into
-# ${SG_PLUGIN_OUTPUT_DIR} through sg_add_plugin.
+# ${SG_PLUGIN_OUTPUT_DIR} through sg_add_plugin, on the installed SDK header <sg/plugin_sdk.hpp>
+# (sg::plugin_api) as a plugin out of tree does.
 
-# Helpers every plugin compiles in (header-only, not part of the ABI).
+# Geometry only holding needs (header-only, not part of the ABI, not installed).
 add_library(sg_plugin_support INTERFACE)
 target_include_directories(sg_plugin_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 

@@ -1,1 +1,1 @@
-sg_add_plugin(close_to SOURCES close_to.cpp LIBRARIES sg_plugin_support)
+sg_add_plugin(close_to SOURCES close_to.cpp)

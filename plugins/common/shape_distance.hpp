@@ -2,7 +2,7 @@
 // surface, from the object's view alone (shape, dimensions, pose): negative
 // inside, zero on the surface, positive outside. Exact for every shape the
 // host knows (box, cylinder, cone, sphere); a tool point has no inside.
-// Header-only and internal to plugins/, like plugin_support.hpp. REAL-TIME:
+// Header-only and internal to plugins/ (not installed, unlike <sg/plugin_sdk.hpp>). REAL-TIME:
 // a few dozen flops, no allocation.
 #ifndef SG_PLUGINS_SHAPE_DISTANCE_HPP
 #define SG_PLUGINS_SHAPE_DISTANCE_HPP

@@ -1,1 +1,1 @@
-sg_add_plugin(gripper_state SOURCES gripper_state.cpp LIBRARIES sg_plugin_support)
+sg_add_plugin(gripper_state SOURCES gripper_state.cpp)

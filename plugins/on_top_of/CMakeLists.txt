@@ -1,1 +1,1 @@
-sg_add_plugin(on_top_of SOURCES on_top_of.cpp LIBRARIES sg_plugin_support)
+sg_add_plugin(on_top_of SOURCES on_top_of.cpp)

@@ -1,1 +1,1 @@
-sg_add_plugin(orientation SOURCES orientation.cpp LIBRARIES sg_plugin_support)
+sg_add_plugin(orientation SOURCES orientation.cpp)

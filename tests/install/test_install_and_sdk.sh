@@ -77,6 +77,7 @@ for f in share/sg/thesis_cell.toml \
   share/sg/examples/plugins/inside/CMakeLists.txt \
   share/sg/examples/plugins/inside/inside.cpp \
   include/sg/plugin.h \
+  include/sg/plugin_sdk.hpp \
   lib/systemd/system/sgd@.service \
   lib/sysusers.d/sg.conf \
   share/doc/sg/DEPLOYMENT.md \

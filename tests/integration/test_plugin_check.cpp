@@ -70,7 +70,7 @@ TEST(PluginCheck, ABuiltInPluginPassesInsideTheThesisCell) {
 TEST(PluginCheck, TheTextReportNamesEveryCheck) {
   const ProcessResult r = run(bin("sg") + " plugin-check " + shell_quoted(kPlugins / "on_top_of.so") + " --calls 1000");
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  for (const char* says : {"abi        version 1", "contact_gap_m (upper) create 0.005 destroy 0.01",
+  for (const char* says : {"abi        version 2 (host 2)", "contact_gap_m (upper) create 0.005 destroy 0.01",
                            "PASS allocations: 0 per call", "PASS determinism", "PASS crash", "p50", "max"}) {
     EXPECT_NE(r.out.find(says), std::string::npos) << says << "\n" << r.out;
   }
@@ -110,6 +110,7 @@ TEST_P(BadPlugin, FailsWithTheRightReason) {
 INSTANTIATE_TEST_SUITE_P(
     PluginCheck, BadPlugin,
     ::testing::Values(BadCase{"fake_wrong_abi.so", "load", "ABI mismatch: "},
+                      BadCase{"fake_abi1.so", "load", "plugin ABI version 1, this sg needs version 2: rebuild it"},
                       BadCase{"fake_small_struct.so", "load", "descriptor of 8 bytes"},
                       BadCase{"fake_no_entry.so", "load", "symbol missing"},
                       BadCase{"fake_null_evaluate.so", "load", "evaluate function is missing"},
@@ -144,6 +145,42 @@ TEST(PluginCheck, BadParametersGetTheLoadersMessage) {
   EXPECT_NE(k["detail"].get<std::string>().find("level: 11 is outside [0, 10]"), std::string::npos) << k.dump();
   const Checked ok = check(kFakes / "fake_good.so", "--params '{ level = { create = 3.0, destroy = 4.0 } }'");
   EXPECT_EQ(ok.exit_code, 0) << ok.report.dump(2);
+}
+
+TEST(PluginCheck, APluginWithoutReachOrDestroyPasses) {
+  const Checked c = check(kFakes / "fake_minimal.so");
+  EXPECT_EQ(c.exit_code, 0) << c.report.dump(2) << c.err;
+}
+
+TEST(PluginCheck, HelpListsTheOptionsAndExits0) {
+  const ProcessResult r = run(bin("sg") + " plugin-check --help");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  for (const char* says : {"PATH.so", "--params", "--config", "--plugin", "--calls", "--seed", "--format",
+                           "Exit status: 0 every check passed, 1 a check failed, 2 a bad command line."}) {
+    EXPECT_NE(r.out.find(says), std::string::npos) << says << "\n" << r.out;
+  }
+}
+
+TEST(PluginCheck, ABadCommandLineNamesTheToolAndTheOption) {
+  const std::string good = bin("sg") + " plugin-check " + shell_quoted(kFakes / "fake_good.so");
+  struct Case {
+    std::string args;
+    const char* says;
+  } cases[] = {
+      {" --calls 0", "--calls"},
+      {" --format xml", "--format"},
+      {" --params 'level = 1'", "--params: a TOML inline table is expected"},
+      {" --params '{ level = 1 }' --config x.toml", "--params"},
+      {" --plugin fake_good", "--plugin"},
+      {" --bogus", "unknown option '--bogus'"},
+      {" second.so", "unexpected argument 'second.so'"},
+  };
+  for (const Case& c : cases) {
+    const ProcessResult r = run(good + c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args;
+    EXPECT_EQ(r.err.rfind("sg plugin-check: ", 0), 0u) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << ": " << r.err;
+  }
 }
 
 TEST(PluginCheck, ABadCommandLineExits2) {

@@ -7,6 +7,8 @@ set(SG_FAKE_PLUGINS
   fake_good
   fake_bands   # the engine's own rules: exclusive attributes, net changes
   fake_wrong_abi
+  fake_abi1    # built against ABI 1: refused with how to rebuild it
+  fake_minimal # no reach, no destroy (both optional)
   fake_small_struct
   fake_no_entry
   fake_bad_params

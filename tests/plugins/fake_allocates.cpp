@@ -10,7 +10,7 @@ namespace {
 void* volatile g_sink = nullptr;  // volatile: the allocation cannot be elided
 
 // REAL-TIME (breaks the rule on purpose).
-int32_t evaluate_allocating(void* /*instance*/, uint32_t /*relation*/, uint32_t /*mode*/,
+int32_t evaluate_allocating(const void* /*instance*/, sg_relation_index /*relation_index*/, sg_mode /*mode*/,
                             const sg_object_view* subject, const sg_object_view* /*object*/,
                             const sg_host* /*host*/) noexcept {
   g_sink = std::malloc(32);

@@ -15,7 +15,7 @@ constexpr sg_param_spec kParams[] = {
 
 // NOT real-time.
 int32_t create_rejecting(const sg_param_value* /*values*/, uint32_t /*value_count*/,
-                         const sg_host* /*host*/, void** instance, char* err,
+                         const sg_create_host* /*host*/, void** instance, char* err,
                          size_t err_size) noexcept {
   if (instance != nullptr) *instance = nullptr;
   if (err != nullptr && err_size > 0) {

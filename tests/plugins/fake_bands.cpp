@@ -24,7 +24,7 @@ struct FakeBands {
 };
 
 // NOT real-time.
-int32_t create(const sg_param_value* values, uint32_t value_count, const sg_host* /*host*/,
+int32_t create(const sg_param_value* values, uint32_t value_count, const sg_create_host* /*host*/,
                void** instance, char* err, size_t err_size) noexcept {
   if (instance == nullptr) return SG_ERR_STATE;
   *instance = nullptr;
@@ -39,7 +39,7 @@ int32_t create(const sg_param_value* values, uint32_t value_count, const sg_host
 }
 
 // REAL-TIME.
-int32_t evaluate(void* instance, uint32_t relation, uint32_t mode, const sg_object_view* subject,
+int32_t evaluate(const void* instance, sg_relation_index relation, sg_mode mode, const sg_object_view* subject,
                  const sg_object_view* /*object*/, const sg_host* /*host*/) noexcept {
   if (instance == nullptr || subject == nullptr || relation >= kRelationCount) return SG_ERR_STATE;
   const auto& self = *static_cast<const FakeBands*>(instance);
@@ -53,7 +53,7 @@ int32_t evaluate(void* instance, uint32_t relation, uint32_t mode, const sg_obje
 }
 
 // NOT real-time.
-double reach(void* /*instance*/, uint32_t /*relation*/) noexcept { return 0.0; }
+double reach(const void* /*instance*/, sg_relation_index /*relation_index*/) noexcept { return 0.0; }
 
 // NOT real-time.
 void destroy(void* instance) noexcept { delete static_cast<FakeBands*>(instance); }

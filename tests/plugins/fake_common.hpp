@@ -11,7 +11,7 @@ namespace fake {
 
 // NOT real-time.
 inline int32_t create_ok(const sg_param_value* /*values*/, uint32_t /*value_count*/,
-                         const sg_host* /*host*/, void** instance, char* /*err*/,
+                         const sg_create_host* /*host*/, void** instance, char* /*err*/,
                          size_t /*err_size*/) noexcept {
   static int no_state = 0;
   if (instance == nullptr) return SG_ERR_STATE;
@@ -20,14 +20,14 @@ inline int32_t create_ok(const sg_param_value* /*values*/, uint32_t /*value_coun
 }
 
 // REAL-TIME.
-inline int32_t evaluate_never(void* /*instance*/, uint32_t /*relation*/, uint32_t /*mode*/,
+inline int32_t evaluate_never(const void* /*instance*/, sg_relation_index /*relation_index*/, sg_mode /*mode*/,
                               const sg_object_view* /*subject*/, const sg_object_view* /*object*/,
                               const sg_host* /*host*/) noexcept {
   return SG_DOES_NOT_HOLD;
 }
 
 // NOT real-time.
-inline double reach_none(void* /*instance*/, uint32_t /*relation*/) noexcept { return 0.0; }
+inline double reach_none(const void* /*instance*/, sg_relation_index /*relation_index*/) noexcept { return 0.0; }
 
 // NOT real-time.
 inline void destroy_none(void* /*instance*/) noexcept {}

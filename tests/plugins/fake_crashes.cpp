@@ -9,7 +9,7 @@ namespace {
 int* volatile g_nowhere = nullptr;  // volatile: the compiler cannot prove it null
 
 // REAL-TIME (crashes on purpose).
-int32_t evaluate_crashing(void* /*instance*/, uint32_t /*relation*/, uint32_t /*mode*/,
+int32_t evaluate_crashing(const void* /*instance*/, sg_relation_index /*relation_index*/, sg_mode /*mode*/,
                           const sg_object_view* subject, const sg_object_view* object,
                           const sg_host* /*host*/) noexcept {
   if (subject == nullptr || object == nullptr) return SG_ERR_STATE;

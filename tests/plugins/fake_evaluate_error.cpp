@@ -6,7 +6,7 @@
 namespace {
 
 // REAL-TIME.
-int32_t evaluate_refusing_spheres(void* /*instance*/, uint32_t /*relation*/, uint32_t /*mode*/,
+int32_t evaluate_refusing_spheres(const void* /*instance*/, sg_relation_index /*relation_index*/, sg_mode /*mode*/,
                                   const sg_object_view* subject, const sg_object_view* /*object*/,
                                   const sg_host* /*host*/) noexcept {
   if (subject == nullptr || subject->shape == SG_SHAPE_SPHERE) return SG_ERR_STATE;

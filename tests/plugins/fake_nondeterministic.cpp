@@ -8,7 +8,7 @@ namespace {
 unsigned g_calls = 0;  // state carried across calls: the bug on purpose
 
 // REAL-TIME (breaks determinism on purpose).
-int32_t evaluate_flipping(void* /*instance*/, uint32_t /*relation*/, uint32_t /*mode*/,
+int32_t evaluate_flipping(const void* /*instance*/, sg_relation_index /*relation_index*/, sg_mode /*mode*/,
                           const sg_object_view* /*subject*/, const sg_object_view* /*object*/,
                           const sg_host* /*host*/) noexcept {
   return (++g_calls % 2u) != 0 ? SG_HOLDS : SG_DOES_NOT_HOLD;

@@ -46,3 +46,10 @@ add_executable(sg_bridge_unit_tests test_bridge_frame.cpp)
 target_link_libraries(sg_bridge_unit_tests PRIVATE sg_bridge sg_sim sg::core sg_warnings GTest::gtest_main Eigen3::Eigen)
 target_compile_definitions(sg_bridge_unit_tests PRIVATE SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 gtest_discover_tests(sg_bridge_unit_tests)
+
+# <sg/plugin.h> as a C plugin sees it: strict C11, the documented layout.
+add_executable(sg_plugin_h_c11 plugin_h_c11.c)
+target_link_libraries(sg_plugin_h_c11 PRIVATE sg::plugin_api)
+set_target_properties(sg_plugin_h_c11 PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(sg_plugin_h_c11 PRIVATE -Wall -Wextra -Wpedantic $<$<BOOL:${SG_WERROR}>:-Werror>)
+add_test(NAME PluginHeader.CompilesAsC11WithTheDocumentedLayout COMMAND sg_plugin_h_c11)

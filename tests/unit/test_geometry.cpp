@@ -135,24 +135,24 @@ TEST_F(World, SupportContactGapAndOverlap) {
   const auto lower = place(0, {0, 0, 0.025});
   sg_support_contact c{};
   auto upper = place(1, {0.01, 0, 0.078});  // 3 mm above, shifted 1 cm
-  ASSERT_EQ(sut_->support_contact(upper, lower, 10 * kDeg, &c), SG_HOLDS);
+  ASSERT_EQ(sut_->support_contact(upper, lower, 10 * kDeg, &c), SG_CONTACT_FOUND);
   EXPECT_NEAR(c.gap, 0.003, 1e-6);
   EXPECT_NEAR(c.overlap_fraction, 0.8, 1e-9);
   upper = place(1, {0, 0, 0.073});  // 2 mm into it
-  ASSERT_EQ(sut_->support_contact(upper, lower, 10 * kDeg, &c), SG_HOLDS);
+  ASSERT_EQ(sut_->support_contact(upper, lower, 10 * kDeg, &c), SG_CONTACT_FOUND);
   EXPECT_NEAR(c.gap, -0.002, 1e-9);
   // Reversed: the lower box is the one underneath.
-  EXPECT_EQ(sut_->support_contact(lower, upper, 10 * kDeg, &c), SG_DOES_NOT_HOLD);
+  EXPECT_EQ(sut_->support_contact(lower, upper, 10 * kDeg, &c), SG_CONTACT_NONE);
   upper = place(1, {0.05, 0, 0.025});  // beside, touching: the faces do not face each other
-  EXPECT_EQ(sut_->support_contact(upper, lower, 10 * kDeg, &c), SG_DOES_NOT_HOLD);
+  EXPECT_EQ(sut_->support_contact(upper, lower, 10 * kDeg, &c), SG_CONTACT_NONE);
   upper = place(1, {0.049, 0, 0.025});  // beside, a millimetre over its edge, at the same height
-  EXPECT_EQ(sut_->support_contact(upper, lower, 10 * kDeg, &c), SG_DOES_NOT_HOLD) << "not above it";
+  EXPECT_EQ(sut_->support_contact(upper, lower, 10 * kDeg, &c), SG_CONTACT_NONE) << "not above it";
   upper = place(1, {0.049, 0, 0.030});  // the same, 5 mm higher: above it, far into it
-  ASSERT_EQ(sut_->support_contact(upper, lower, 10 * kDeg, &c), SG_HOLDS);
+  ASSERT_EQ(sut_->support_contact(upper, lower, 10 * kDeg, &c), SG_CONTACT_FOUND);
   EXPECT_NEAR(c.gap, -0.045, 1e-9);
   EXPECT_NEAR(c.overlap_fraction, 0.02, 1e-9);
   upper = place(1, {0, 0, 0.075}, rpy_deg(45, 0, 0));
-  EXPECT_EQ(sut_->support_contact(upper, lower, 10 * kDeg, &c), SG_DOES_NOT_HOLD) << "no bottom face";
+  EXPECT_EQ(sut_->support_contact(upper, lower, 10 * kDeg, &c), SG_CONTACT_NOT_APPLICABLE) << "no bottom face";
 }
 
 TEST_F(World, TheBroadphasePairsOnlyObjectsWithinReach) {

@@ -38,7 +38,8 @@ TEST(PluginLoader, EachFailureHasItsOwnReason) {
       {"no_such_plugin.so", "no_such_plugin", PluginLoadError::kFileNotFound, "no such plugin file"},
       {"not_a_plugin.so", "not_a_plugin", PluginLoadError::kNotSharedObject, "cannot be loaded as a shared object"},
       {"fake_no_entry.so", "fake_no_entry", PluginLoadError::kSymbolMissing, "sg_plugin_entry"},
-      {"fake_wrong_abi.so", "fake_wrong_abi", PluginLoadError::kAbiMismatch, "ABI version 1001"},
+      {"fake_wrong_abi.so", "fake_wrong_abi", PluginLoadError::kAbiMismatch, "ABI version 1002"},
+      {"fake_abi1.so", "fake_abi1", PluginLoadError::kAbiMismatch, "plugin ABI version 1, this sg needs version 2"},
       {"fake_small_struct.so", "fake_small_struct", PluginLoadError::kAbiMismatch, "descriptor of 8 bytes"},
       {"fake_null_evaluate.so", "fake_null_evaluate", PluginLoadError::kBadDescriptor, "evaluate function is missing"},
       {"fake_good.so", "someone_else", PluginLoadError::kBadDescriptor, "not 'someone_else'"},
@@ -89,6 +90,45 @@ TEST(PluginLoader, AGoodFakePluginWorksInACell) {
   const StepResult r = step(*m, state, PoseFrame{0, std::span(&cube, 1)});
   ASSERT_EQ(r.added.size(), 1u);
   EXPECT_EQ(m->relation(r.added[0].relation).name, "always");
+}
+
+TEST(PluginLoader, AnAbi1PluginIsRefusedWithHowToRebuildIt) {
+  const PluginFailure f = failure_of(kFakes / "fake_abi1.so", "fake_abi1");
+  EXPECT_EQ(f.reason, PluginLoadError::kAbiMismatch);
+  // One sentence: the file, the version it has, how to rebuild it, where to read.
+  for (const char* says : {"fake_abi1.so: plugin ABI version 1, this sg needs version 2",
+                           "rebuild it against sg's plugin.h of ABI 2", "<sg/plugin_sdk.hpp>", "see docs/PLUGINS.md"}) {
+    EXPECT_NE(f.message.find(says), std::string::npos) << says << " in: " << f.message;
+  }
+  EXPECT_EQ(f.message.find('\n'), std::string::npos) << f.message;
+  EXPECT_EQ(f.message.find(". "), std::string::npos) << "one sentence: " << f.message;
+
+  Expected<CellModel> m = build_model(cell_with_plugin("name = \"fake_abi1\"\n"));
+  ASSERT_FALSE(m);
+  EXPECT_NE(m.error().message.find("test_cell.toml:"), std::string::npos) << m.error().message;
+  EXPECT_NE(m.error().message.find("rebuild it against sg's plugin.h of ABI 2"), std::string::npos)
+      << m.error().message;
+}
+
+TEST(PluginLoader, ReachAndDestroyAreOptional) {
+  auto loaded = load_plugin_library(kFakes / "fake_minimal.so", "fake_minimal");
+  ASSERT_TRUE(std::holds_alternative<LoadedPlugin>(loaded));
+  EXPECT_EQ(std::get<LoadedPlugin>(loaded).descriptor().reach, nullptr);
+  EXPECT_EQ(std::get<LoadedPlugin>(loaded).descriptor().destroy, nullptr);
+  {
+    // A predicate without reach reaches 0; its model builds, steps and goes
+    // without a destroy to call.
+    Expected<CellModel> m = build_model(cell_with_plugin("name = \"fake_minimal\"\n") +
+                                        "\n[tables]\npredicates = [[\"cube\", \"never_near\", \"cube\"]]\n");
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_EQ(m->max_reach(), 0.0);
+    SceneState state(*m);
+    const PoseSample cubes[] = {{"cube_1", "cube", {0, 0, 0.025}, {0, 0, 0, 1}, -1},
+                                {"cube_2", "cube", {0, 0, 0.075}, {0, 0, 0, 1}, -1}};
+    const StepResult r = step(*m, state, PoseFrame{0, std::span(cubes)});
+    EXPECT_TRUE(r.added.empty());
+    EXPECT_EQ(r.stats.plugin_errors, 0u);
+  }
 }
 
 // ---- The directory rule (docs/PLUGINS.md "Where plugins load from") ----

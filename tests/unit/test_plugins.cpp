@@ -25,8 +25,8 @@
 
 namespace {
 
-constexpr uint32_t kCreate = SG_MODE_CREATE;
-constexpr uint32_t kDestroy = SG_MODE_DESTROY;
+constexpr sg_mode kCreate = SG_MODE_CREATE;
+constexpr sg_mode kDestroy = SG_MODE_DESTROY;
 
 double radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
 
@@ -108,7 +108,7 @@ class FakeHost {
   // Answers.
   int32_t surface_distance_status = SG_OK;
   double surface_distance_m = 0.0;
-  int32_t support_status = SG_HOLDS;
+  sg_contact_status support_status = SG_CONTACT_FOUND;
   sg_support_contact contact{0.0, 1.0, 0.0, 0.0};
   std::map<std::string, uint32_t> relation_ids;  // absent: UINT32_MAX
   std::map<std::tuple<uint32_t, uint32_t, uint32_t>, uint32_t> counts;  // (x, relation, role)
@@ -127,9 +127,14 @@ class FakeHost {
   }
 
   const sg_host* host() {
-    host_ = sg_host{this, &FakeHost::surface_distance, &FakeHost::support_contact,
-                    &FakeHost::count_relations, &FakeHost::relation_id};
+    host_ = sg_host{this, &FakeHost::surface_distance, &FakeHost::support_contact, &FakeHost::count_relations};
     return &host_;
+  }
+
+  // What create gets: relation_id only.
+  const sg_create_host* create_host() {
+    create_host_ = sg_create_host{reinterpret_cast<sg_create_context*>(this), &FakeHost::relation_id};
+    return &create_host_;
   }
 
  private:
@@ -144,32 +149,33 @@ class FakeHost {
     return h.surface_distance_status;
   }
 
-  static int32_t support_contact(void* ctx, uint32_t upper, uint32_t lower, double max_tilt_rad,
-                                 sg_support_contact* out) {
+  static sg_contact_status support_contact(void* ctx, uint32_t upper, uint32_t lower, double max_tilt_rad,
+                                           sg_support_contact* out) {
     FakeHost& h = self(ctx);
     ++h.support_calls;
     h.asked_a = upper;
     h.asked_b = lower;
     h.asked_max_tilt_rad = max_tilt_rad;
-    if (h.support_status == SG_HOLDS) *out = h.contact;
+    if (h.support_status == SG_CONTACT_FOUND) *out = h.contact;
     return h.support_status;
   }
 
-  static uint32_t count_relations(void* ctx, uint32_t x, uint32_t relation, uint32_t role) {
+  static uint32_t count_relations(void* ctx, uint32_t x, sg_relation_id relation, sg_role role) {
     FakeHost& h = self(ctx);
     if (relation == UINT32_MAX) h.counted_missing_relation = true;
     const auto found = h.counts.find({x, relation, role});
     return found == h.counts.end() ? 0u : found->second;
   }
 
-  static uint32_t relation_id(void* ctx, const char* name) {
-    FakeHost& h = self(ctx);
+  static sg_relation_id relation_id(sg_create_context* ctx, const char* name) {
+    FakeHost& h = *reinterpret_cast<FakeHost*>(ctx);
     h.asked_relation_names.emplace_back(name);
     const auto found = h.relation_ids.find(name);
     return found == h.relation_ids.end() ? UINT32_MAX : found->second;
   }
 
   sg_host host_{};
+  sg_create_host create_host_{};
 };
 
 // ---------------------------------------------------------------------------
@@ -216,7 +222,7 @@ class PluginUnderTest {
   }
 
   // Replaces any previous instance. On failure the plugin's sentence is in error().
-  int32_t create(const std::vector<sg_param_value>& values, const sg_host* host = nullptr) {
+  int32_t create(const std::vector<sg_param_value>& values, const sg_create_host* host = nullptr) {
     destroy_instance();
     error_.assign(256, '\0');
     const int32_t status =
@@ -228,7 +234,7 @@ class PluginUnderTest {
     return status;
   }
 
-  int32_t create_with_defaults(const sg_host* host = nullptr) { return create(defaults(), host); }
+  int32_t create_with_defaults(const sg_create_host* host = nullptr) { return create(defaults(), host); }
 
   const std::string& error() const { return error_; }
 
@@ -240,19 +246,19 @@ class PluginUnderTest {
     return UINT32_MAX;
   }
 
-  int32_t evaluate(std::string_view relation_name, uint32_t mode, const sg_object_view& subject,
+  int32_t evaluate(std::string_view relation_name, sg_mode mode, const sg_object_view& subject,
                    const sg_object_view* object = nullptr, const sg_host* host = nullptr) const {
     return evaluate_index(relation(relation_name), mode, subject, object, host);
   }
 
-  int32_t evaluate_index(uint32_t relation_index, uint32_t mode, const sg_object_view& subject,
+  int32_t evaluate_index(uint32_t relation_index, sg_mode mode, const sg_object_view& subject,
                          const sg_object_view* object, const sg_host* host) const {
     return descriptor_->evaluate(instance_, relation_index, mode, &subject, object, host);
   }
 
   // The relations among `names` that hold, comma-separated in the order given;
   // an error status shows as "error <n>".
-  std::string holding_set(const std::vector<std::string>& names, uint32_t mode,
+  std::string holding_set(const std::vector<std::string>& names, sg_mode mode,
                           const sg_object_view& subject, const sg_object_view* object = nullptr,
                           const sg_host* host = nullptr) const {
     std::string out;
@@ -264,13 +270,15 @@ class PluginUnderTest {
     return out;
   }
 
+  // As the host asks it: a plugin without reach reaches 0.
   double reach(std::string_view relation_name) const {
-    return descriptor_->reach(instance_, relation(relation_name));
+    const sg_relation_index r = relation(relation_name);
+    return descriptor_->reach != nullptr ? descriptor_->reach(instance_, r) : 0.0;
   }
 
  private:
   void destroy_instance() {
-    if (instance_ != nullptr) descriptor_->destroy(instance_);
+    if (instance_ != nullptr && descriptor_->destroy != nullptr) descriptor_->destroy(instance_);
     instance_ = nullptr;
   }
 
@@ -331,7 +339,10 @@ TEST_P(EveryPlugin, DescriptorMatchesTheAbiAndItsFileName) {
               d.kind == SG_KIND_DERIVED);
   EXPECT_NE(d.create, nullptr);
   EXPECT_NE(d.evaluate, nullptr);
-  EXPECT_NE(d.reach, nullptr);
+  // reach is optional, but a predicate without one would never be paired.
+  if (d.kind == SG_KIND_PREDICATE) {
+    EXPECT_NE(d.reach, nullptr);
+  }
   EXPECT_NE(d.destroy, nullptr);
   ASSERT_GT(d.relation_count, 0u);
   ASSERT_NE(d.relations, nullptr);
@@ -363,11 +374,11 @@ TEST_P(EveryPlugin, CreatesWithDefaultsAndRejectsAWrongValueCount) {
   PluginUnderTest sut(GetParam());
   ASSERT_TRUE(sut.loaded()) << sut.load_error();
   FakeHost fake;
-  EXPECT_EQ(sut.create_with_defaults(fake.host()), SG_OK) << sut.error();
+  EXPECT_EQ(sut.create_with_defaults(fake.create_host()), SG_OK) << sut.error();
 
   std::vector<sg_param_value> one_too_many = sut.defaults();
   one_too_many.push_back({0.0, 0.0});
-  EXPECT_EQ(sut.create(one_too_many, fake.host()), SG_ERR_PARAM);
+  EXPECT_EQ(sut.create(one_too_many, fake.create_host()), SG_ERR_PARAM);
   EXPECT_NE(sut.error(), "");
 }
 
@@ -375,14 +386,14 @@ TEST_P(EveryPlugin, EvaluateRejectsAnUnknownRelationOrMode) {
   PluginUnderTest sut(GetParam());
   ASSERT_TRUE(sut.loaded()) << sut.load_error();
   FakeHost fake;
-  ASSERT_EQ(sut.create_with_defaults(fake.host()), SG_OK) << sut.error();
+  ASSERT_EQ(sut.create_with_defaults(fake.create_host()), SG_OK) << sut.error();
   const sg_object_view upper = make_cube(1, {0, 0, 0.075});
   const sg_object_view lower = make_cube(2, {0, 0, 0.025});
   const sg_object_view* object = sut.descriptor().kind == SG_KIND_PREDICATE ? &lower : nullptr;
 
   EXPECT_EQ(sut.evaluate_index(sut.descriptor().relation_count, kCreate, upper, object, fake.host()),
             SG_ERR_STATE);
-  EXPECT_EQ(sut.evaluate_index(0, 2, upper, object, fake.host()), SG_ERR_STATE);
+  EXPECT_EQ(sut.evaluate_index(0, static_cast<sg_mode>(2), upper, object, fake.host()), SG_ERR_STATE);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, EveryPlugin,
@@ -402,7 +413,7 @@ class OrientationPlugin : public ::testing::Test {
   }
 
   // Which of the three orientations hold for a cube of that rotation.
-  std::string orientations(const Rotation& rotation, uint32_t mode) const {
+  std::string orientations(const Rotation& rotation, sg_mode mode) const {
     return sut.holding_set(kOrientations, mode, make_cube(3, {0, 0, 0.025}, rotation));
   }
 
@@ -582,7 +593,7 @@ class GripperStatePlugin : public ::testing::Test {
     ASSERT_TRUE(sut.loaded()) << sut.load_error();
     ASSERT_EQ(sut.create_with_defaults(), SG_OK) << sut.error();
   }
-  std::string states(const sg_object_view& view, uint32_t mode) const {
+  std::string states(const sg_object_view& view, sg_mode mode) const {
     return sut.holding_set(kGripperStates, mode, view);
   }
   PluginUnderTest sut{"gripper_state"};
@@ -626,7 +637,7 @@ class HoldingPlugin : public ::testing::Test {
     ASSERT_EQ(sut.create_with_defaults(), SG_OK) << sut.error();
   }
   // holding(gripper at the origin, cube at `offset`).
-  int32_t holds(bool closed, const Position& offset, uint32_t mode) const {
+  int32_t holds(bool closed, const Position& offset, sg_mode mode) const {
     const sg_object_view gripper = make_gripper(0, closed, {0, 0, 0});
     const sg_object_view cube = make_cube(1, offset);
     return sut.evaluate("holding", mode, gripper, &cube);
@@ -746,7 +757,7 @@ class OnTopOfPlugin : public ::testing::Test {
     ASSERT_EQ(sut.create_with_defaults(), SG_OK) << sut.error();
   }
   // on_top_of(upper cube 2, lower cube 5) with the contact the host reports.
-  int32_t on_top(double gap, double overlap, uint32_t mode) {
+  int32_t on_top(double gap, double overlap, sg_mode mode) {
     fake.contact.gap = gap;
     fake.contact.overlap_fraction = overlap;
     return sut.evaluate("on_top_of", mode, upper, &lower, fake.host());
@@ -801,14 +812,14 @@ TEST_F(OnTopOfPlugin, OverlapFraction) {
 }
 
 TEST_F(OnTopOfPlugin, NoSupportSurfacesFacingEachOtherDoesNotHold) {
-  fake.support_status = SG_DOES_NOT_HOLD;
+  fake.support_status = SG_CONTACT_NONE;
   EXPECT_EQ(on_top(0.0, 1.0, kCreate), SG_DOES_NOT_HOLD);
   EXPECT_EQ(on_top(0.0, 1.0, kDestroy), SG_DOES_NOT_HOLD);
   EXPECT_EQ(fake.support_calls, 2);
 }
 
 TEST_F(OnTopOfPlugin, HostErrorIsPassedOn) {
-  fake.support_status = -7;
+  fake.support_status = static_cast<sg_contact_status>(-7);  // a host error status
   EXPECT_EQ(on_top(0.0, 1.0, kCreate), -7);
 }
 
@@ -827,7 +838,7 @@ TEST_F(OnTopOfPlugin, WhichOfThePairIsOnTopIsTheHostsAnswer) {
   // centres: a plank resting on a block's edge has its centre below the
   // block's. With a host that finds contact, the plugin follows it.
   EXPECT_EQ(sut.evaluate("on_top_of", kDestroy, lower, &upper, fake.host()), SG_HOLDS);
-  fake.support_status = SG_DOES_NOT_HOLD;
+  fake.support_status = SG_CONTACT_NONE;
   EXPECT_EQ(sut.evaluate("on_top_of", kDestroy, lower, &upper, fake.host()), SG_DOES_NOT_HOLD);
 }
 
@@ -856,7 +867,7 @@ TEST_F(OnTopOfPlugin, CreateRejectsAnOverlapWhoseCreateIsLooserThanItsDestroy) {
 class CloseToPlugin : public ::testing::Test {
  protected:
   void SetUp() override { ASSERT_TRUE(sut.loaded()) << sut.load_error(); }
-  int32_t close(double distance, uint32_t mode) {
+  int32_t close(double distance, sg_mode mode) {
     fake.surface_distance_m = distance;
     return sut.evaluate("close_to", mode, a, &b, fake.host());
   }
@@ -921,11 +932,11 @@ class DerivedPlugin : public ::testing::Test {
   void SetUp() override {
     ASSERT_TRUE(sut.loaded()) << sut.load_error();
     fake.relation_ids = {{"on_top_of", kOnTopOfId}, {"holding", kHoldingId}};
-    ASSERT_EQ(sut.create_with_defaults(fake.host()), SG_OK) << sut.error();
+    ASSERT_EQ(sut.create_with_defaults(fake.create_host()), SG_OK) << sut.error();
   }
   // The derived attributes of object kX given its relation counts.
   std::string derived(uint32_t in_support, uint32_t out_support, uint32_t in_grasp,
-                      uint32_t mode = kCreate) {
+                      sg_mode mode = kCreate) {
     fake.counts.clear();
     fake.set_count(kX, kOnTopOfId, SG_ROLE_OBJECT, in_support);
     fake.set_count(kX, kOnTopOfId, SG_ROLE_SUBJECT, out_support);
@@ -991,7 +1002,7 @@ TEST_F(DerivedPlugin, GripperHasNoneOfTheFour) {
 
 TEST_F(DerivedPlugin, CellWithoutTheRelationsCountsZeroWithoutAskingForThem) {
   FakeHost bare;  // knows neither on_top_of nor holding
-  ASSERT_EQ(sut.create({}, bare.host()), SG_OK) << sut.error();
+  ASSERT_EQ(sut.create({}, bare.create_host()), SG_OK) << sut.error();
   bare.set_count(kX, UINT32_MAX, SG_ROLE_OBJECT, 5);
   bare.set_count(kX, UINT32_MAX, SG_ROLE_SUBJECT, 5);
   EXPECT_EQ(sut.holding_set(kDerived, kCreate, make_cube(kX), nullptr, bare.host()), "graspable");

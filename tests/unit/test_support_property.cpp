@@ -261,13 +261,13 @@ TEST_F(SupportProperty, GapAndOverlapOfRandomBoxesAgreeWithTheReference) {
     const sg_host& host = sut.state().host();
     sg_support_contact contact{};
     const double limit = 30 * kDeg;  // every random tilt lies within: the faces are always found
-    const int32_t found = host.support_contact(host.ctx, upper->value(), lower->value(), limit, &contact);
+    const sg_contact_status found = host.support_contact(host.ctx, upper->value(), lower->value(), limit, &contact);
     ASSERT_GE(found, 0);
     if (c.ref.fraction < 0.02 || !c.ref.overlap) {
       ++near_thresholds;  // a sliver the reference's sampling cannot pin down
       continue;
     }
-    ASSERT_EQ(found, SG_HOLDS) << "case " << k << ": the faces overlap by " << c.ref.fraction;
+    ASSERT_EQ(found, SG_CONTACT_FOUND) << "case " << k << ": the faces overlap by " << c.ref.fraction;
     EXPECT_NEAR(contact.gap, c.ref.gap, 1e-7) << "case " << k;
     EXPECT_NEAR(contact.overlap_fraction, c.ref.fraction, 0.02) << "case " << k;
     EXPECT_NEAR(contact.bottom_tilt, tilt_of(c.upper), 1e-9);

@@ -29,11 +29,14 @@
 #include <string>
 #include <system_error>
 #include <thread>
+#include <variant>
 #include <vector>
 
 #include "alloc_probe.hpp"
-#include "sg/io/cli.hpp"
 #include "sg/cell_model.hpp"
+#include "sg/io/cli.hpp"
+#include "sg/io/command_line.hpp"
+#include "sg/number_text.hpp"
 #include "sg/scene_state.hpp"
 #include "sg/step.hpp"
 
@@ -49,33 +52,23 @@ const char* signal_text(int sig) {
   return text != nullptr ? text : "unknown signal";
 }
 
-constexpr const char* kUsage = R"(usage: sg plugin-check PATH.so [options]
-
-Loads a plugin through sg's loader and checks it against the plugin contract
+constexpr const char* kDescription = R"(Loads a plugin through sg's loader and checks it against the plugin contract
 (docs/PLUGINS.md "Checking a plugin"): ABI, descriptor, parameters, then, in a
 child process, evaluate over generated objects of every shape and poses
 (scattered, stacked and touching, tilted, on a side, upside down, coincident,
 grazing, far apart, extreme): zero allocations per call, the same answer for
 the same input, no error status, no crash; time per call is reported.
+text: the descriptor, then one 'PASS name: detail' or 'FAIL name: detail'
+line per check and 'PASS|FAIL PATH.so'; json: one object (abi_version,
+parameters, checks[] with name, pass, detail and the figures, input for a
+failure).)";
 
-Options:
-  --params TABLE        the plugin's parameters as a TOML inline table,
-                        e.g. '{ distance_m = { create = 0.01, destroy = 0.02 } }'
-  --config CELL.toml    check the plugin inside this cell (its types, its other
-                        plugins, its tables) ...
-  --plugin NAME         ... as the cell's [[plugin]] NAME (default: the plugin's name)
-  --calls N             evaluate calls to measure (default 20000; every kind of
-                        scene is visited at least once whatever N)
-  --seed S              seed of the generated poses (default 1)
-  --format text|json    output (default text)
-  -h, --help            this text
-
-Exit status: 0 every check passed, 1 a check failed, 2 bad command line.
-)";
+constexpr const char* kExitStatus = "Exit status: 0 every check passed, 1 a check failed, 2 a bad command line.";
 
 struct Options {
   fs::path plugin;
   std::optional<std::string> params;
+  std::string params_inner;  // the inline table's keys, without the braces
   std::optional<fs::path> config;
   std::string plugin_name;
   std::uint64_t calls = 20000;
@@ -100,7 +93,7 @@ struct CallInput {
   std::uint32_t scene;        // scene number
   char scene_kind[24];        // "stacked", ...
   std::int32_t relation;      // index into the plugin's relations, -1: in step()
-  std::uint32_t mode;
+  sg_mode mode;
   std::int32_t has_object;
   ViewCopy subject;
   ViewCopy object;
@@ -287,7 +280,7 @@ void drive(const sg::CellModel& model, const Target& target, const std::vector<G
   auto pass = [&](Pass how) {
     const auto n = static_cast<std::uint32_t>(index.size());
     for (const std::uint32_t rel : target.relations) {
-      for (const std::uint32_t mode : {SG_MODE_CREATE, SG_MODE_DESTROY}) {
+      for (const sg_mode mode : {SG_MODE_CREATE, SG_MODE_DESTROY}) {
         for (std::uint32_t a = 0; a < n; ++a) {
           for (std::uint32_t b = 0; b < (pairs ? n : 1u); ++b) {
             if (pairs && a == b) continue;
@@ -392,7 +385,7 @@ void drive(const sg::CellModel& model, const Target& target, const std::vector<G
 
 // ---------------------------------------------------------------- report
 
-const char* kind_name(std::uint32_t k) {
+const char* kind_name(sg_plugin_kind k) {
   switch (k) {
     case SG_KIND_ATTRIBUTE: return "attribute";
     case SG_KIND_PREDICATE: return "predicate";
@@ -400,19 +393,13 @@ const char* kind_name(std::uint32_t k) {
     default: return "unknown";
   }
 }
-const char* param_kind_name(std::uint32_t k) {
+const char* param_kind_name(sg_param_kind k) {
   switch (k) {
     case SG_PARAM_UPPER: return "upper";
     case SG_PARAM_LOWER: return "lower";
     case SG_PARAM_NUMBER: return "number";
     default: return "unknown";
   }
-}
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
 }
 
 json view_json(const ViewCopy& v) {
@@ -438,25 +425,22 @@ json input_json(const CallInput& in, const sg_plugin& d) {
   return j;
 }
 
+std::string view_text(const ViewCopy& v) {
+  std::ostringstream o;
+  o << v.id << " [" << v.type << "] at (" << v.position[0] << ", " << v.position[1] << ", " << v.position[2]
+    << "), body z (" << v.rotation[2] << ", " << v.rotation[5] << ", " << v.rotation[8] << ")";
+  return o.str();
+}
+
 std::string input_text(const CallInput& in, const sg_plugin& d) {
-  std::ostringstream s;
-  s << "scene " << in.scene << " (" << in.scene_kind << ")";
-  if (in.relation == -1) {
-    s << ", in the engine's step()";
-    return s.str();
-  }
-  auto view = [](const ViewCopy& v) {
-    std::ostringstream o;
-    o << v.id << " [" << v.type << "] at (" << v.position[0] << ", " << v.position[1] << ", " << v.position[2]
-      << "), body z (" << v.rotation[2] << ", " << v.rotation[5] << ", " << v.rotation[8] << ")";
-    return o.str();
-  };
+  std::string s = "scene " + std::to_string(in.scene) + " (" + in.scene_kind + ")";
+  if (in.relation == -1) return s + ", in the engine's step()";
   if (in.relation >= 0 && static_cast<std::uint32_t>(in.relation) < d.relation_count) {
-    s << ", " << d.relations[in.relation].name;
+    s += std::string(", ") + d.relations[in.relation].name;
   }
-  s << " " << (in.mode == SG_MODE_CREATE ? "create" : "destroy") << ", subject " << view(in.subject);
-  if (in.has_object) s << ", object " << view(in.object);
-  return s.str();
+  s += std::string(" ") + (in.mode == SG_MODE_CREATE ? "create" : "destroy") + ", subject " + view_text(in.subject);
+  if (in.has_object) s += ", object " + view_text(in.object);
+  return s;
 }
 
 struct Check {
@@ -466,20 +450,42 @@ struct Check {
   json extra = json::object();
 };
 
-std::optional<std::uint64_t> parse_count(std::string_view text) {
-  if (text.empty() || text.size() > 18) return std::nullopt;
-  std::uint64_t v = 0;
-  for (const char c : text) {
-    if (c < '0' || c > '9') return std::nullopt;
-    v = v * 10 + static_cast<std::uint64_t>(c - '0');
-  }
-  return v;
-}
+// The checks made so far and the report's other fields; finish() prints it.
+class Report {
+ public:
+  explicit Report(const Options& o) : o_(o), out_{{"plugin", o.plugin.string()}} {}
 
-int bad_usage(const std::string& why) {
-  std::cerr << "sg plugin-check: " << why << "\n" << kUsage;
-  return sg::cli::kExitBadInput;
-}
+  void add(Check c) { checks_.push_back(std::move(c)); }
+  json& out() noexcept { return out_; }
+
+  // Prints the report; 0 if every check passed, else 1.
+  int finish() const {
+    bool all = true;
+    for (const Check& c : checks_) all = all && c.pass;
+    const int exit_code = all ? sg::cli::kExitOk : sg::cli::kExitFailure;
+    if (o_.json) {
+      json out = out_;
+      json cs = json::array();
+      for (const Check& c : checks_) {
+        json j{{"name", c.name}, {"pass", c.pass}, {"detail", c.detail}};
+        j.update(c.extra);
+        cs.push_back(j);
+      }
+      out["checks"] = cs;
+      out["pass"] = all;
+      std::cout << out.dump(2) << "\n";
+    } else {
+      for (const Check& c : checks_) std::cout << "  " << (c.pass ? "PASS " : "FAIL ") << c.name << ": " << c.detail << "\n";
+      std::cout << (all ? "PASS" : "FAIL") << " " << o_.plugin.string() << "\n";
+    }
+    return exit_code;
+  }
+
+ private:
+  const Options& o_;
+  json out_;
+  std::vector<Check> checks_;
+};
 
 // The cell plugin-check builds when no --config is given: one type of every
 // shape and the plugin under test, with no tables, so that step() only keeps
@@ -498,292 +504,376 @@ std::string generated_cell(const fs::path& dir, const std::string& name, const s
   return s.str();
 }
 
-}  // namespace
+// ---------------------------------------------------------------- command line
 
-static int run_tool(int argc, char** argv) {
+// The keys of a TOML inline table "{ ... }", without the braces ("" for
+// "{ }"); nullopt when the text is no inline table.
+std::optional<std::string> inline_table_keys(const std::string& p) {
+  const auto first = p.find_first_not_of(" \t\n");
+  const auto last = p.find_last_not_of(" \t\n");
+  if (first == std::string::npos || p[first] != '{' || p[last] != '}' || first == last) return std::nullopt;
+  std::string inner = p.substr(first + 1, last - first - 1);
+  if (inner.find_first_not_of(" \t\n") == std::string::npos) inner.clear();
+  return inner;
+}
+
+// --calls: a whole number of calls, at least one.
+const CLI::Validator kCount(
+    [](const std::string& text) {
+      const bool digits = !text.empty() && text.size() <= 18 && text.find_first_not_of("0123456789") == std::string::npos;
+      return digits && text.find_first_not_of('0') != std::string::npos ? std::string()
+                                                                        : "must be a count >= 1, not '" + text + "'";
+    },
+    "N>=1");
+
+// Options from argv; an exit code instead when the tool must stop here.
+std::variant<Options, int> parse_options(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    auto value = [&](const char* flag) -> std::optional<std::string> {
-      if (i + 1 >= argc) return std::nullopt;
-      (void)flag;
-      return std::string(argv[++i]);
-    };
-    if (a == "-h" || a == "--help") {
-      std::cout << kUsage;
-      return sg::cli::kExitOk;
-    } else if (a == "--params" || a == "--config" || a == "--plugin" || a == "--calls" || a == "--seed" ||
-               a == "--format") {
-      const auto v = value(argv[i]);
-      if (!v) return bad_usage(std::string(a) + " needs a value");
-      if (a == "--params") o.params = *v;
-      if (a == "--config") o.config = *v;
-      if (a == "--plugin") o.plugin_name = *v;
-      if (a == "--calls" || a == "--seed") {
-        const auto n = parse_count(*v);
-        if (!n || (a == "--calls" && *n == 0)) return bad_usage(std::string(a) + ": '" + *v + "' is not a count");
-        (a == "--calls" ? o.calls : o.seed) = *n;
-      }
-      if (a == "--format") {
-        if (*v != "text" && *v != "json") return bad_usage("--format: 'text' or 'json', not '" + *v + "'");
-        o.json = *v == "json";
-      }
-    } else if (!a.empty() && a[0] == '-') {
-      return bad_usage("unknown option '" + std::string(a) + "'");
-    } else if (o.plugin.empty()) {
-      o.plugin = std::string(a);
-    } else {
-      return bad_usage("one plugin file only ('" + std::string(a) + "' is a second)");
-    }
-  }
-  if (o.plugin.empty()) return bad_usage("the plugin file is missing");
-  if (o.params && o.config) return bad_usage("--params and --config exclude each other (a cell has its parameters)");
-  if (!o.plugin_name.empty() && !o.config) return bad_usage("--plugin names a [[plugin]] of --config");
-  std::string params_inner;
+  sg::cli::CommandLine line("sg plugin-check", kDescription);
+  CLI::App& app = line.app();
+  app.footer(kExitStatus);
+  app.add_option("plugin", o.plugin, "the plugin file to check")->required()->option_text("PATH.so");
+  CLI::Option* params = app.add_option("--params", o.params,
+                                       "the plugin's parameters as a TOML inline table, e.g. "
+                                       "'{ distance_m = { create = 0.01, destroy = 0.02 } }'")
+                            ->option_text("TABLE");
+  CLI::Option* config = app.add_option("--config", o.config,
+                                       "check the plugin inside this cell (its types, its other plugins, "
+                                       "its tables); excludes --params (a cell has its parameters)")
+                            ->option_text("CELL.toml")
+                            ->excludes(params);
+  app.add_option("--plugin", o.plugin_name, "... as the cell's [[plugin]] NAME (default: the plugin's name)")
+      ->option_text("NAME")
+      ->needs(config);
+  app.add_option("--calls", o.calls,
+                 "evaluate calls to measure (default 20000; every kind of scene is visited at least once "
+                 "whatever N)")
+      ->option_text("N")
+      ->check(kCount);
+  app.add_option("--seed", o.seed, "seed of the generated poses (default 1)")->option_text("S");
+  sg::io::Format format = sg::io::Format::kText;
+  sg::cli::add_format_option(app, format);
+  if (const auto exit = line.parse(argc, argv)) return *exit;
+  o.json = format == sg::io::Format::kJson;
   if (o.params) {
-    std::string p = *o.params;
-    const auto first = p.find_first_not_of(" \t\n");
-    const auto last = p.find_last_not_of(" \t\n");
-    if (first == std::string::npos || p[first] != '{' || p[last] != '}') {
-      return bad_usage("--params: a TOML inline table is expected, e.g. '{ distance_m = 0.02 }'");
-    }
-    params_inner = p.substr(first + 1, last - first - 1);
-    if (params_inner.find_first_not_of(" \t\n") == std::string::npos) params_inner.clear();
+    const std::optional<std::string> keys = inline_table_keys(*o.params);
+    if (!keys) return line.usage_error("--params: a TOML inline table is expected, e.g. '{ distance_m = 0.02 }'");
+    o.params_inner = *keys;
   }
+  return o;
+}
 
-  std::vector<Check> checks;
-  json out{{"plugin", o.plugin.string()}};
-  auto finish = [&](int code) {
-    bool all = true;
-    for (const Check& c : checks) all = all && c.pass;
-    const int exit_code = code != sg::cli::kExitOk ? code : (all ? sg::cli::kExitOk : sg::cli::kExitFailure);
-    if (o.json) {
-      json cs = json::array();
-      for (const Check& c : checks) {
-        json j{{"name", c.name}, {"pass", c.pass}, {"detail", c.detail}};
-        j.update(c.extra);
-        cs.push_back(j);
-      }
-      out["checks"] = cs;
-      out["pass"] = exit_code == sg::cli::kExitOk;
-      std::cout << out.dump(2) << "\n";
-    } else {
-      for (const Check& c : checks) {
-        std::cout << "  " << (c.pass ? "PASS " : "FAIL ") << c.name << ": " << c.detail << "\n";
-      }
-      std::cout << (exit_code == sg::cli::kExitOk ? "PASS" : "FAIL") << " " << o.plugin.string() << "\n";
-    }
-    return exit_code;
-  };
+// ---------------------------------------------------------------- 1. load
 
-  // 1. Load, through the real loader; a cell loads it by its file name.
+json params_json(const sg_plugin& d) {
+  json params = json::array();
+  for (std::uint32_t i = 0; i < d.param_count; ++i) {
+    const sg_param_spec& p = d.params[i];
+    params.push_back({{"name", p.name}, {"kind", param_kind_name(p.kind)}, {"default_create", p.default_create},
+                      {"default_destroy", p.default_destroy}, {"min", p.min}, {"max", p.max},
+                      {"help", p.help != nullptr ? p.help : ""}});
+  }
+  return params;
+}
+
+void describe_json(const sg_plugin& d, json& out) {
+  json rels = json::array();
+  for (std::uint32_t i = 0; i < d.relation_count; ++i) rels.push_back(d.relations[i].name);
+  out["abi_version"] = d.abi_version;
+  out["host_abi_version"] = SG_PLUGIN_ABI_VERSION;
+  out["struct_size"] = d.struct_size;
+  out["host_struct_size"] = sizeof(sg_plugin);
+  out["name"] = d.name;
+  out["version"] = d.version != nullptr ? d.version : "";
+  out["kind"] = kind_name(d.kind);
+  out["relations"] = rels;
+  out["parameters"] = params_json(d);
+}
+
+void describe_text(const sg::LoadedPlugin& lib) {
+  using sg::number_text;
+  const sg_plugin& d = lib.descriptor();
+  std::cout << "plugin     " << lib.file().string() << "\n"
+            << "abi        version " << d.abi_version << " (host " << SG_PLUGIN_ABI_VERSION << "), struct "
+            << d.struct_size << " bytes (host " << sizeof(sg_plugin) << ")\n"
+            << "name       " << d.name << " " << (d.version != nullptr ? d.version : "") << ", " << kind_name(d.kind)
+            << "\n"
+            << "relations ";
+  for (std::uint32_t i = 0; i < d.relation_count; ++i) std::cout << " " << d.relations[i].name;
+  std::cout << "\nparameters" << (d.param_count == 0 ? " none" : "") << "\n";
+  for (std::uint32_t i = 0; i < d.param_count; ++i) {
+    const sg_param_spec& p = d.params[i];
+    std::cout << "  " << p.name << " (" << param_kind_name(p.kind) << ") create " << number_text(p.default_create)
+              << " destroy " << number_text(p.default_destroy) << " in [" << number_text(p.min) << ", "
+              << number_text(p.max) << "]: " << (p.help != nullptr ? p.help : "") << "\n";
+  }
+}
+
+// Through the real loader; a cell loads the plugin by its file name.
+std::variant<sg::LoadedPlugin, sg::PluginFailure> load(const Options& o, Report& report) {
   std::error_code ec;
   const fs::path file = fs::absolute(o.plugin, ec);
   auto loaded = sg::load_plugin_library(file, file.stem().string());
-  if (auto* f = std::get_if<sg::PluginFailure>(&loaded)) {
-    checks.push_back({"load", false, std::string(sg::to_string(f->reason)) + ": " + f->message,
-                      {{"reason", sg::to_string(f->reason)}}});
-    return finish(sg::cli::kExitOk);
+  if (const auto* f = std::get_if<sg::PluginFailure>(&loaded)) {
+    report.add({"load", false, std::string(sg::to_string(f->reason)) + ": " + f->message,
+                {{"reason", sg::to_string(f->reason)}}});
+    return loaded;
   }
   const sg::LoadedPlugin& lib = std::get<sg::LoadedPlugin>(loaded);
-  const sg_plugin& d = lib.descriptor();
-  {
-    json rels = json::array(), params = json::array();
-    for (std::uint32_t i = 0; i < d.relation_count; ++i) rels.push_back(d.relations[i].name);
-    for (std::uint32_t i = 0; i < d.param_count; ++i) {
-      const sg_param_spec& p = d.params[i];
-      params.push_back({{"name", p.name}, {"kind", param_kind_name(p.kind)}, {"default_create", p.default_create},
-                        {"default_destroy", p.default_destroy}, {"min", p.min}, {"max", p.max},
-                        {"help", p.help != nullptr ? p.help : ""}});
-    }
-    out["abi_version"] = d.abi_version;
-    out["host_abi_version"] = SG_PLUGIN_ABI_VERSION;
-    out["struct_size"] = d.struct_size;
-    out["host_struct_size"] = sizeof(sg_plugin);
-    out["name"] = d.name;
-    out["version"] = d.version != nullptr ? d.version : "";
-    out["kind"] = kind_name(d.kind);
-    out["relations"] = rels;
-    out["parameters"] = params;
-    if (!o.json) {
-      std::cout << "plugin     " << lib.file().string() << "\n"
-                << "abi        version " << d.abi_version << " (host " << SG_PLUGIN_ABI_VERSION << "), struct "
-                << d.struct_size << " bytes (host " << sizeof(sg_plugin) << ")\n"
-                << "name       " << d.name << " " << (d.version != nullptr ? d.version : "") << ", "
-                << kind_name(d.kind) << "\n"
-                << "relations ";
-      for (const auto& r : rels) std::cout << " " << r.get<std::string>();
-      std::cout << "\nparameters" << (d.param_count == 0 ? " none" : "") << "\n";
-      for (std::uint32_t i = 0; i < d.param_count; ++i) {
-        const sg_param_spec& p = d.params[i];
-        std::cout << "  " << p.name << " (" << param_kind_name(p.kind) << ") create " << fmt(p.default_create)
-                  << " destroy " << fmt(p.default_destroy) << " in [" << fmt(p.min) << ", " << fmt(p.max)
-                  << "]: " << (p.help != nullptr ? p.help : "") << "\n";
-      }
-    }
-    checks.push_back({"load", true, "ABI " + std::to_string(d.abi_version) + ", descriptor valid"});
-  }
+  describe_json(lib.descriptor(), report.out());
+  if (!o.json) describe_text(lib);
+  report.add({"load", true, "ABI " + std::to_string(lib.descriptor().abi_version) + ", descriptor valid"});
+  return loaded;
+}
 
-  // 2. An instance, through a real CellModel (the config loader's parameter checks, create()).
-  sg::Expected<sg::CellConfig> config = sg::Error{""};
-  std::string plugin_name = d.name;
+// ---------------------------------------------------------------- 2. create
+
+// The cell: --config's, or the generated one with --params. An exit code
+// instead when the run ends here (--config unreadable: 2; --params refused:
+// the report, 1).
+std::variant<sg::CellConfig, int> cell_config(const Options& o, const sg::LoadedPlugin& lib, Report& report) {
   if (o.config) {
-    config = sg::load_cell_config(*o.config);
+    sg::Expected<sg::CellConfig> config = sg::load_cell_config(*o.config);
     if (!config) {
       std::cerr << "sg plugin-check: " << config.error().message << "\n";
       return sg::cli::kExitBadInput;
     }
-    if (!o.plugin_name.empty()) plugin_name = o.plugin_name;
-  } else {
-    config = sg::parse_cell_config(generated_cell(lib.file().parent_path(), d.name, params_inner),
-                                   "plugin-check cell (--params)");
-    if (!config) {
-      checks.push_back({"create", false, std::string(sg::to_string(sg::PluginLoadError::kBadParameters)) + ": " +
-                                             config.error().message});
-      return finish(sg::cli::kExitOk);
-    }
+    return std::move(*config);
   }
+  sg::Expected<sg::CellConfig> config = sg::parse_cell_config(
+      generated_cell(lib.file().parent_path(), lib.descriptor().name, o.params_inner), "plugin-check cell (--params)");
+  if (!config) {
+    report.add({"create", false,
+                std::string(sg::to_string(sg::PluginLoadError::kBadParameters)) + ": " + config.error().message});
+    return report.finish();
+  }
+  return std::move(*config);
+}
+
+// The model's plugin that is the file under test, or a failed "create" check.
+std::optional<Target> find_target(const Options& o, const sg::LoadedPlugin& lib, const sg::CellModel& model,
+                                  Report& report) {
+  const sg_plugin& d = lib.descriptor();
+  const std::string name = o.config && !o.plugin_name.empty() ? o.plugin_name : std::string(d.name);
+  for (std::uint32_t i = 0; i < model.plugins().size(); ++i) {
+    const sg::LoadedPlugin& p = model.plugins()[i];
+    if (p.descriptor().name != name) continue;
+    std::error_code ec;
+    if (fs::canonical(p.file(), ec) != lib.file()) {
+      report.add({"create", false,
+                  "the cell loads '" + name + "' from " + p.file().string() + ", not from " + lib.file().string()});
+      return std::nullopt;
+    }
+    Target target{i, {}, d.kind};
+    for (std::uint32_t r = 0; r < d.relation_count; ++r) target.relations.push_back(r);
+    return target;
+  }
+  report.add({"create", false, "the cell has no [[plugin]] '" + name + "'"});
+  return std::nullopt;
+}
+
+// An instance through a real CellModel (the config loader's parameter
+// checks, create()); a failed "create" check if there is none.
+std::optional<Target> create(const Options& o, const sg::LoadedPlugin& lib, const sg::Expected<sg::CellModel>& model,
+                             Report& report) {
+  if (!model) {
+    report.add({"create", false, model.error().message});
+    return std::nullopt;
+  }
+  std::optional<Target> target = find_target(o, lib, *model, report);
+  if (target) {
+    report.add({"create", true,
+                o.params ? "with " + *o.params : (o.config ? "with the cell's parameters" : "with the defaults")});
+  }
+  return target;
+}
+
+sg::Expected<sg::CellModel> build_model(const Options& o, const sg::CellConfig& config) {
   std::vector<fs::path> default_dirs;
-  if (const fs::path exe = fs::read_symlink("/proc/self/exe", ec); !ec) {
+  std::error_code ec;
+  if (const fs::path exe = fs::read_symlink("/proc/self/exe", ec); !ec && o.config) {
     default_dirs.push_back(sg::default_plugin_dir_for(exe));
   }
-  sg::Expected<sg::CellModel> model = sg::CellModel::build(*config, o.config ? default_dirs : std::vector<fs::path>{});
-  if (!model) {
-    checks.push_back({"create", false, model.error().message});
-    return finish(sg::cli::kExitOk);
-  }
-  Target target{0, {}, static_cast<sg_plugin_kind>(d.kind)};
-  bool found = false;
-  for (std::uint32_t i = 0; i < model->plugins().size(); ++i) {
-    const sg::LoadedPlugin& p = model->plugins()[i];
-    if (p.descriptor().name == plugin_name) {
-      found = true;
-      target.plugin = i;
-      if (fs::canonical(p.file(), ec) != lib.file()) {
-        checks.push_back({"create", false, "the cell loads '" + plugin_name + "' from " + p.file().string() +
-                                               ", not from " + lib.file().string()});
-        return finish(sg::cli::kExitOk);
-      }
-    }
-  }
-  if (!found) {
-    checks.push_back({"create", false, "the cell has no [[plugin]] '" + plugin_name + "'"});
-    return finish(sg::cli::kExitOk);
-  }
-  for (std::uint32_t i = 0; i < d.relation_count; ++i) target.relations.push_back(i);
-  checks.push_back({"create", true, o.params ? "with " + *o.params : (o.config ? "with the cell's parameters" : "with the defaults")});
+  return sg::CellModel::build(config, default_dirs);
+}
 
-  // Objects: two of every type of the cell.
+// Two objects of every type of the cell.
+std::vector<GenObject> objects_of(const sg::CellModel& model) {
   std::vector<GenObject> objects;
-  for (const sg::ObjectType& t : model->types()) {
-    for (int k = 1; k <= 2 && objects.size() + 1 < model->config().max_objects; ++k) {
+  for (const sg::ObjectType& t : model.types()) {
+    for (int k = 1; k <= 2 && objects.size() + 1 < model.config().max_objects; ++k) {
       objects.push_back({t.name + "_" + std::to_string(k), t.name, height_of(t)});
     }
   }
+  return objects;
+}
 
-  // 3. evaluate, in a child: the parent survives whatever the plugin does.
-  void* mem = mmap(nullptr, sizeof(Shared), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
-  if (mem == MAP_FAILED) {
-    std::cerr << "sg plugin-check: mmap: " << std::generic_category().message(errno) << "\n";
-    return sg::cli::kExitFailure;
-  }
-  Shared& r = *new (mem) Shared{};
-  std::cout.flush();
-  const pid_t child = fork();
-  if (child < 0) {
-    std::cerr << "sg plugin-check: fork: " << std::generic_category().message(errno) << "\n";
-    return sg::cli::kExitFailure;
-  }
-  if (child == 0) {
-    drive(*model, target, objects, o.calls, o.seed, r);
-    _exit(0);
-  }
+// ---------------------------------------------------------------- 3. the child
+
+struct ChildEnd {
   int status = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
   bool hung = false;
-  while (true) {
-    const pid_t w = waitpid(child, &status, WNOHANG);
-    if (w == child) break;
+};
+
+// Waits for the child, killing it after 300 s.
+ChildEnd wait_for(pid_t child) {
+  ChildEnd end;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (waitpid(child, &end.status, WNOHANG) != child) {
     if (std::chrono::steady_clock::now() > deadline) {
       kill(child, SIGKILL);
-      waitpid(child, &status, 0);
-      hung = true;
+      waitpid(child, &end.status, 0);
+      end.hung = true;
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-
-  const std::string scenes = std::to_string(r.scenes) + " scenes of " + std::to_string(objects.size()) +
-                             " objects (" + std::to_string(model->types().size()) + " types)";
-  out["calls"] = r.calls;
-  out["scenes"] = r.scenes;
-  if (hung) {
-    checks.push_back({"crash", false, "evaluate did not finish in 300 s; last input: " + input_text(r.current, d),
-                      {{"input", input_json(r.current, d)}}});
-  } else if (WIFSIGNALED(status)) {
-    const int sig = WTERMSIG(status);
-    checks.push_back({"crash",
-                      false,
-                      std::string("the child died of signal ") + std::to_string(sig) + " (" + signal_text(sig) +
-                          ") on " + input_text(r.current, d),
-                      {{"signal", sig}, {"signal_name", signal_text(sig)}, {"input", input_json(r.current, d)}}});
-  } else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || r.finished == 0) {
-    checks.push_back({"crash", false, "the child ended with status " + std::to_string(WEXITSTATUS(status)) +
-                                          " on " + input_text(r.current, d)});
-  } else {
-    checks.push_back({"crash", true, "none in " + std::to_string(r.calls) + " calls over " + scenes});
-  }
-  if (r.finished == 0) return finish(sg::cli::kExitOk);
-
-  if (r.canary_ok == 0) {
-    checks.push_back({"allocations", false, "the allocation probe's canary failed: its zeros would mean nothing"});
-  } else {
-    Check c{"allocations", r.calls_allocating == 0,
-            r.calls_allocating == 0
-                ? "0 per call"
-                : std::to_string(r.calls_allocating) + " of " + std::to_string(r.calls) + " calls allocated (up to " +
-                      std::to_string(r.max_allocations_per_call) + " per call), first on " +
-                      input_text(r.first_alloc, d),
-            {{"allocating_calls", r.calls_allocating}, {"max_per_call", r.max_allocations_per_call}}};
-    if (r.calls_allocating > 0) c.extra["input"] = input_json(r.first_alloc, d);
-    checks.push_back(c);
-  }
-  {
-    const bool pass = r.nondeterministic == 0 && r.replay_mismatches == 0;
-    std::string detail = "each call twice and scene 0 replayed (" + std::to_string(r.replayed) + " calls): same answers";
-    json extra{{"differing_calls", r.nondeterministic}, {"replay_mismatches", r.replay_mismatches}};
-    if (r.nondeterministic > 0) {
-      detail = std::to_string(r.nondeterministic) + " of " + std::to_string(r.calls) +
-               " calls answered differently the second time (" + std::to_string(r.nondet_a) + " then " +
-               std::to_string(r.nondet_b) + "), first on " + input_text(r.first_nondet, d);
-      extra["input"] = input_json(r.first_nondet, d);
-    } else if (r.replay_mismatches > 0) {
-      detail = std::to_string(r.replay_mismatches) + " of " + std::to_string(r.replayed) +
-               " answers changed when scene 0 was replayed, first on " + input_text(r.first_replay_mismatch, d);
-      extra["input"] = input_json(r.first_replay_mismatch, d);
-    }
-    checks.push_back({"determinism", pass, detail, extra});
-  }
-  {
-    Check c{"errors", r.errors == 0 && r.invalid == 0 && r.engine_plugin_errors == 0, "none", {{"errors", r.errors}, {"invalid", r.invalid}}};
-    if (r.errors > 0) {
-      c.detail = std::to_string(r.errors) + " of " + std::to_string(r.calls) + " calls returned a negative status (" +
-                 std::to_string(r.first_error_status) + " first), first on " + input_text(r.first_error, d);
-      c.extra["input"] = input_json(r.first_error, d);
-    } else if (r.invalid > 0) {
-      c.detail = std::to_string(r.invalid) + " calls answered " + std::to_string(r.first_invalid_value) +
-                 ", neither SG_HOLDS nor SG_DOES_NOT_HOLD, first on " + input_text(r.first_invalid, d);
-      c.extra["input"] = input_json(r.first_invalid, d);
-    } else if (r.engine_plugin_errors > 0) {
-      c.detail = std::to_string(r.engine_plugin_errors) + " plugin errors counted by the engine's step() in the cell";
-    }
-    checks.push_back(c);
-  }
-  checks.push_back({"time", true,
-                    "p50 " + fmt(r.p50_us) + " us, p99 " + fmt(r.p99_us) + " us, max " + fmt(r.max_us) +
-                        " us per call (reported, not judged)",
-                    {{"p50_us", r.p50_us}, {"p99_us", r.p99_us}, {"max_us", r.max_us}}});
-  return finish(sg::cli::kExitOk);
+  return end;
 }
 
-int main(int argc, char** argv) { return sg::cli::guarded_main("sg plugin-check", run_tool, argc, argv); }
+// evaluate, in a child: the parent survives whatever the plugin does. The
+// child's results in `shared` (MAP_SHARED); nullopt (reported) if the child
+// could not be started.
+std::optional<ChildEnd> run_child(const sg::CellModel& model, const Target& target,
+                                  const std::vector<GenObject>& objects, const Options& o, Shared*& shared) {
+  void* mem = mmap(nullptr, sizeof(Shared), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (mem == MAP_FAILED) {
+    std::cerr << "sg plugin-check: mmap: " << std::generic_category().message(errno) << "\n";
+    return std::nullopt;
+  }
+  shared = new (mem) Shared{};
+  std::cout.flush();
+  const pid_t child = fork();
+  if (child < 0) {
+    std::cerr << "sg plugin-check: fork: " << std::generic_category().message(errno) << "\n";
+    return std::nullopt;
+  }
+  if (child == 0) {
+    drive(model, target, objects, o.calls, o.seed, *shared);
+    _exit(0);
+  }
+  return wait_for(child);
+}
+
+// ---------------------------------------------------------------- 3. the verdicts
+
+void check_crash(const ChildEnd& end, const Shared& r, const sg_plugin& d, const std::string& scenes, Report& report) {
+  if (end.hung) {
+    report.add({"crash", false, "evaluate did not finish in 300 s; last input: " + input_text(r.current, d),
+                {{"input", input_json(r.current, d)}}});
+  } else if (WIFSIGNALED(end.status)) {
+    const int sig = WTERMSIG(end.status);
+    report.add({"crash", false,
+                "the child died of signal " + std::to_string(sig) + " (" + signal_text(sig) + ") on " +
+                    input_text(r.current, d),
+                {{"signal", sig}, {"signal_name", signal_text(sig)}, {"input", input_json(r.current, d)}}});
+  } else if (!WIFEXITED(end.status) || WEXITSTATUS(end.status) != 0 || r.finished == 0) {
+    report.add({"crash", false,
+                "the child ended with status " + std::to_string(WEXITSTATUS(end.status)) + " on " +
+                    input_text(r.current, d)});
+  } else {
+    report.add({"crash", true, "none in " + std::to_string(r.calls) + " calls over " + scenes});
+  }
+}
+
+void check_allocations(const Shared& r, const sg_plugin& d, Report& report) {
+  if (r.canary_ok == 0) {
+    report.add({"allocations", false, "the allocation probe's canary failed: its zeros would mean nothing"});
+    return;
+  }
+  Check c{"allocations", r.calls_allocating == 0, "0 per call",
+          {{"allocating_calls", r.calls_allocating}, {"max_per_call", r.max_allocations_per_call}}};
+  if (r.calls_allocating > 0) {
+    c.detail = std::to_string(r.calls_allocating) + " of " + std::to_string(r.calls) + " calls allocated (up to " +
+               std::to_string(r.max_allocations_per_call) + " per call), first on " + input_text(r.first_alloc, d);
+    c.extra["input"] = input_json(r.first_alloc, d);
+  }
+  report.add(c);
+}
+
+void check_determinism(const Shared& r, const sg_plugin& d, Report& report) {
+  Check c{"determinism", r.nondeterministic == 0 && r.replay_mismatches == 0,
+          "each call twice and scene 0 replayed (" + std::to_string(r.replayed) + " calls): same answers",
+          {{"differing_calls", r.nondeterministic}, {"replay_mismatches", r.replay_mismatches}}};
+  if (r.nondeterministic > 0) {
+    c.detail = std::to_string(r.nondeterministic) + " of " + std::to_string(r.calls) +
+               " calls answered differently the second time (" + std::to_string(r.nondet_a) + " then " +
+               std::to_string(r.nondet_b) + "), first on " + input_text(r.first_nondet, d);
+    c.extra["input"] = input_json(r.first_nondet, d);
+  } else if (r.replay_mismatches > 0) {
+    c.detail = std::to_string(r.replay_mismatches) + " of " + std::to_string(r.replayed) +
+               " answers changed when scene 0 was replayed, first on " + input_text(r.first_replay_mismatch, d);
+    c.extra["input"] = input_json(r.first_replay_mismatch, d);
+  }
+  report.add(c);
+}
+
+void check_errors(const Shared& r, const sg_plugin& d, Report& report) {
+  Check c{"errors", r.errors == 0 && r.invalid == 0 && r.engine_plugin_errors == 0, "none",
+          {{"errors", r.errors}, {"invalid", r.invalid}}};
+  if (r.errors > 0) {
+    c.detail = std::to_string(r.errors) + " of " + std::to_string(r.calls) + " calls returned a negative status (" +
+               std::to_string(r.first_error_status) + " first), first on " + input_text(r.first_error, d);
+    c.extra["input"] = input_json(r.first_error, d);
+  } else if (r.invalid > 0) {
+    c.detail = std::to_string(r.invalid) + " calls answered " + std::to_string(r.first_invalid_value) +
+               ", neither SG_HOLDS nor SG_DOES_NOT_HOLD, first on " + input_text(r.first_invalid, d);
+    c.extra["input"] = input_json(r.first_invalid, d);
+  } else if (r.engine_plugin_errors > 0) {
+    c.detail = std::to_string(r.engine_plugin_errors) + " plugin errors counted by the engine's step() in the cell";
+  }
+  report.add(c);
+}
+
+void report_time(const Shared& r, Report& report) {
+  using sg::number_text;
+  report.add({"time", true,
+              "p50 " + number_text(r.p50_us) + " us, p99 " + number_text(r.p99_us) + " us, max " +
+                  number_text(r.max_us) + " us per call (reported, not judged)",
+              {{"p50_us", r.p50_us}, {"p99_us", r.p99_us}, {"max_us", r.max_us}}});
+}
+
+// 3. evaluate in the child, and its verdicts.
+int evaluate_checks(const Options& o, const sg::CellModel& model, const Target& target, const sg_plugin& d,
+                    Report& report) {
+  const std::vector<GenObject> objects = objects_of(model);
+  Shared* shared = nullptr;
+  const std::optional<ChildEnd> end = run_child(model, target, objects, o, shared);
+  if (!end) return sg::cli::kExitFailure;
+  const Shared& r = *shared;
+  const std::string scenes = std::to_string(r.scenes) + " scenes of " + std::to_string(objects.size()) +
+                             " objects (" + std::to_string(model.types().size()) + " types)";
+  report.out()["calls"] = r.calls;
+  report.out()["scenes"] = r.scenes;
+  check_crash(*end, r, d, scenes, report);
+  if (r.finished == 0) return report.finish();
+  check_allocations(r, d, report);
+  check_determinism(r, d, report);
+  check_errors(r, d, report);
+  report_time(r, report);
+  return report.finish();
+}
+
+// The three steps, each ending the run when it fails.
+int run(const Options& o) {
+  Report report(o);
+  const auto loaded = load(o, report);
+  if (!std::holds_alternative<sg::LoadedPlugin>(loaded)) return report.finish();
+  const sg::LoadedPlugin& lib = std::get<sg::LoadedPlugin>(loaded);
+  const auto config = cell_config(o, lib, report);
+  if (const int* exit = std::get_if<int>(&config)) return *exit;
+  const sg::Expected<sg::CellModel> model = build_model(o, std::get<sg::CellConfig>(config));
+  const std::optional<Target> target = create(o, lib, model, report);
+  if (!target) return report.finish();
+  return evaluate_checks(o, *model, *target, lib.descriptor(), report);
+}
+
+int plugin_check(int argc, char** argv) {
+  const std::variant<Options, int> parsed = parse_options(argc, argv);
+  if (const int* exit = std::get_if<int>(&parsed)) return *exit;
+  return run(std::get<Options>(parsed));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return sg::cli::guarded_main("sg plugin-check", plugin_check, argc, argv); }

@@ -1,15 +1,18 @@
 /*
- * sg plugin ABI — the C boundary between the engine and every attribute,
- * predicate and derived-attribute checker.
+ * sg plugin ABI, version 2 — the C boundary between the engine and every
+ * attribute, predicate and derived-attribute checker (docs/PLUGINS.md).
  *
  * A plugin is a shared object exporting exactly one symbol:
  *
  *     SG_PLUGIN_EXPORT const sg_plugin* sg_plugin_entry(void);
  *
- * returning a pointer to a static, immutable descriptor. The loader checks
- * `abi_version` exactly and `struct_size` at least, then every other field; it
- * never guesses a version from NULL slots. No C++ exception may cross this
- * boundary: every function returns an integer status (negative = error).
+ * returning a pointer to a static, immutable descriptor. The loader reads
+ * `abi_version` (at offset 0 in every version of this ABI) and refuses any
+ * other version, a plugin of ABI 1 with how to rebuild it; then `struct_size`
+ * (at offset 4, at least sizeof(sg_plugin)); then every other field. No C++
+ * exception may cross this boundary: every function returns a status
+ * (negative = error). C++ plugins get that, and the boilerplate, from
+ * <sg/plugin_sdk.hpp>.
  *
  * Phases:
  *   - create / destroy run at start-up and shut-down (NOT real-time): they may
@@ -17,11 +20,25 @@
  *   - evaluate runs on the cycle thread (REAL-TIME): no allocation, no lock,
  *     no system call, no I/O, bounded time. It must be deterministic: the same
  *     views give the same answer.
+ *   - reach runs once after create (NOT real-time).
+ *
+ * Threads: ONE instance serves every SceneState of a CellModel. A model is
+ * built once and shared; each SceneState (sgd's cycle, sg eval, a test, a
+ * benchmark thread) calls evaluate on the same instance, possibly at the same
+ * time from several threads. So evaluate (and reach) get the instance as
+ * `const void*`: they must only read it, keep no state between calls (no
+ * cache, no counter, no scratch buffer in the instance) and be re-entrant.
+ * What a call needs beyond the instance lives on its stack.
  *
  * Parameters are declared by the plugin (sg_param_spec) and validated by the
  * host's config loader (types, ranges, create/destroy order, unknown keys),
  * so that every plugin reports bad configuration the same way, with file and
  * line. The plugin receives resolved values in the order of its specs.
+ *
+ * Layout: every enum below is 4 bytes (checked at compile time; in C++ it has
+ * the fixed underlying type shown, in C the compiler's int-sized enum, which
+ * both GCC and Clang use unless -fshort-enums is given — which this header
+ * refuses). Offsets noted as "LP64" are those of 64-bit Linux.
  */
 #ifndef SG_PLUGIN_H
 #define SG_PLUGIN_H
@@ -33,7 +50,7 @@
 extern "C" {
 #endif
 
-#define SG_PLUGIN_ABI_VERSION 1u
+#define SG_PLUGIN_ABI_VERSION 2u
 
 #if defined(__GNUC__)
 #define SG_PLUGIN_EXPORT __attribute__((visibility("default")))
@@ -41,24 +58,33 @@ extern "C" {
 #define SG_PLUGIN_EXPORT
 #endif
 
-/* Status codes returned across the boundary. */
+/* An enum of 4 bytes: in C++ with that fixed underlying type. */
+#ifdef __cplusplus
+#define SG_ENUM(name, type) enum name : type
+#define SG_STATIC_ASSERT(cond, msg) static_assert(cond, msg)
+#else
+#define SG_ENUM(name, type) enum name
+#define SG_STATIC_ASSERT(cond, msg) _Static_assert(cond, msg)
+#endif
+
+/* Status codes returned across the boundary (int32_t). */
 #define SG_OK 0
 #define SG_ERR_PARAM (-1) /* create: parameters rejected (message in err) */
 #define SG_ERR_NOMEM (-2) /* create: allocation failed */
-#define SG_ERR_STATE (-3) /* evaluate: the request makes no sense (bug)   */
+#define SG_ERR_STATE (-3) /* evaluate, a host service: the request makes no sense (a bug) */
 
 /* evaluate's answer (non-negative values). */
 #define SG_HOLDS 1
 #define SG_DOES_NOT_HOLD 0
 
-typedef enum sg_plugin_kind {
-  SG_KIND_ATTRIBUTE = 1, /* (x, a, x) from x's own state                  */
-  SG_KIND_PREDICATE = 2, /* (a, p, b) from the pair's geometry            */
-  SG_KIND_DERIVED = 3    /* (x, a, x) from the relations present in the graph */
+typedef SG_ENUM(sg_plugin_kind, uint32_t){
+    SG_KIND_ATTRIBUTE = 1, /* (x, a, x) from x's own state                      */
+    SG_KIND_PREDICATE = 2, /* (a, p, b) from the pair's geometry                */
+    SG_KIND_DERIVED = 3    /* (x, a, x) from the relations present in the graph */
 } sg_plugin_kind;
 
 /* Which threshold applies: create (strict) or destroy (loose). */
-typedef enum sg_mode { SG_MODE_CREATE = 0, SG_MODE_DESTROY = 1 } sg_mode;
+typedef SG_ENUM(sg_mode, uint32_t){SG_MODE_CREATE = 0, SG_MODE_DESTROY = 1} sg_mode;
 
 /* Shapes known to the host. Dimensions in sg_object_view.dims:
  *   BOX:      full edge lengths along body x, y, z
@@ -66,12 +92,8 @@ typedef enum sg_mode { SG_MODE_CREATE = 0, SG_MODE_DESTROY = 1 } sg_mode;
  *   CONE:     base radius, height (axis body z, base at -h/2, apex at +h/2), 0
  *   SPHERE:   radius, 0, 0
  *   POINT:    a tool point (grippers): 0, 0, 0                                */
-typedef enum sg_shape {
-  SG_SHAPE_BOX = 1,
-  SG_SHAPE_CYLINDER = 2,
-  SG_SHAPE_CONE = 3,
-  SG_SHAPE_SPHERE = 4,
-  SG_SHAPE_POINT = 5
+typedef SG_ENUM(sg_shape, uint32_t){
+    SG_SHAPE_BOX = 1, SG_SHAPE_CYLINDER = 2, SG_SHAPE_CONE = 3, SG_SHAPE_SPHERE = 4, SG_SHAPE_POINT = 5,
 } sg_shape;
 
 /* Parameter kinds.
@@ -80,15 +102,46 @@ typedef enum sg_shape {
  *   LOWER: a threshold the measured value must reach to hold (an overlap
  *          fraction): create >= destroy is required.
  *   NUMBER: one plain number (create == destroy).                             */
-typedef enum sg_param_kind {
-  SG_PARAM_UPPER = 1,
-  SG_PARAM_LOWER = 2,
-  SG_PARAM_NUMBER = 3
-} sg_param_kind;
+typedef SG_ENUM(sg_param_kind, uint32_t){SG_PARAM_UPPER = 1, SG_PARAM_LOWER = 2, SG_PARAM_NUMBER = 3} sg_param_kind;
 
+/* Roles for derived queries (sg_host.count_relations). */
+typedef SG_ENUM(sg_role, uint32_t){SG_ROLE_SUBJECT = 0, SG_ROLE_OBJECT = 1} sg_role;
+
+/* What sg_host.support_contact found (int32_t-sized). */
+typedef SG_ENUM(sg_contact_status, int32_t){
+    /* Both support surfaces exist, face each other, upper rests on lower: *out is filled. */
+    SG_CONTACT_FOUND = 1,
+    /* Both exist but do not face each other (no overlap in vertical
+     * projection), or lower is the one on top: not in contact. */
+    SG_CONTACT_NONE = 0,
+    /* upper has no surface facing down, or lower none facing up, within
+     * max_tilt_rad of the vertical (a tool point never has one; a box tilted
+     * beyond it neither): the question does not apply to these poses. */
+    SG_CONTACT_NOT_APPLICABLE = 2,
+    /* A bad object index or a NULL out: a bug in the caller. */
+    SG_CONTACT_ERROR = SG_ERR_STATE
+} sg_contact_status;
+
+SG_STATIC_ASSERT(sizeof(sg_plugin_kind) == 4 && sizeof(sg_mode) == 4 && sizeof(sg_shape) == 4 &&
+                     sizeof(sg_param_kind) == 4 && sizeof(sg_role) == 4 && sizeof(sg_contact_status) == 4,
+                 "sg plugin ABI: enums must be 4 bytes (do not build plugins with -fshort-enums)");
+
+/* Two numberings of relations, never to be mixed:
+ *   sg_relation_index  a relation's place in ITS PLUGIN's relations[]
+ *                      (0..relation_count-1, descriptor order): what the
+ *                      host passes to evaluate and reach.
+ *   sg_relation_id     a relation's id in THE CELL, over every plugin's
+ *                      relations: what sg_create_host.relation_id returns
+ *                      and sg_host.count_relations takes. */
+typedef uint32_t sg_relation_index;
+typedef uint32_t sg_relation_id;
+#define SG_NO_RELATION UINT32_MAX /* relation_id: the cell has no such relation */
+
+/* LP64: name 0, kind 8, (4 bytes padding), default_create 16, default_destroy
+ * 24, min 32, max 40, help 48; 56 bytes. */
 typedef struct sg_param_spec {
   const char* name;      /* key in the plugin's config table, e.g. "distance_m" */
-  uint32_t kind;         /* sg_param_kind                                       */
+  sg_param_kind kind;
   double default_create; /* used when the config omits the key                  */
   double default_destroy;
   double min;            /* inclusive range for both values                     */
@@ -107,12 +160,14 @@ typedef struct sg_relation_spec {
   const char* name;
 } sg_relation_spec;
 
-/* Read-only view of one object, valid for the duration of one evaluate call. */
+/* Read-only view of one object, valid for the duration of one evaluate call.
+ * LP64: index 0, shape 4, id 8, type 16, dims 24, position 48, rotation 72,
+ * is_gripper 144, closed 148; 152 bytes, no padding. */
 typedef struct sg_object_view {
   uint32_t index;        /* host's object index, for host services              */
+  sg_shape shape;
   const char* id;        /* "cube_1"                                            */
   const char* type;      /* "cube"                                              */
-  uint32_t shape;        /* sg_shape                                            */
   double dims[3];        /* see sg_shape                                        */
   double position[3];    /* bounding-box centre (or tool point), world, metres  */
   double rotation[9];    /* body-to-world rotation, row-major; column k is body axis k */
@@ -120,7 +175,7 @@ typedef struct sg_object_view {
   int32_t closed;        /* gripper flag (0 for non-grippers)                   */
 } sg_object_view;
 
-/* Result of the host's support-contact query (see sg_host.support_contact).
+/* Filled by sg_host.support_contact on SG_CONTACT_FOUND.
  * The support surfaces are the upper's surface that faces down and the
  * lower's that faces up: a flat face, or a curved surface (a sphere, a
  * cylinder lying on its side, a cone fallen on its slant) at its lowest /
@@ -141,69 +196,79 @@ typedef struct sg_support_contact {
   double top_tilt;         /* radians between lower's support normal and +z */
 } sg_support_contact;
 
-/* Roles for derived queries. */
-typedef enum sg_role { SG_ROLE_SUBJECT = 0, SG_ROLE_OBJECT = 1 } sg_role;
-
-/* Services the host hands to evaluate. All are REAL-TIME safe and use the one
- * set of FCL objects the host keeps for every plugin. */
+/* Services the host hands to evaluate. All are REAL-TIME safe, re-entrant,
+ * and use the FCL objects the host keeps for the calling SceneState. */
 typedef struct sg_host {
-  void* ctx;
+  void* ctx; /* the host's, opaque: pass it back, never read it */
   /* Distance in metres between the surfaces of objects a and b (0 when they
    * touch or overlap). Returns SG_OK or a negative status. */
   int32_t (*surface_distance)(void* ctx, uint32_t a, uint32_t b, double* out);
   /* Support contact of `upper` resting on `lower`: finds upper's bottom and
    * lower's top support surface (outward normal within max_tilt_rad of -z and
-   * +z; for two curved surfaces, the normal where they meet too). Returns
-   * SG_HOLDS with *out filled; SG_DOES_NOT_HOLD if either surface is
-   * missing, they do not face each other (no overlap in vertical
-   * projection), or lower is the one on top (along the vertical through the
-   * contact, upper's middle is not above lower's); or a negative status. */
-  int32_t (*support_contact)(void* ctx, uint32_t upper, uint32_t lower, double max_tilt_rad,
-                             sg_support_contact* out);
-  /* Derived plugins: the number of relational triplets with relation `relation`
-   * (an id from relation_id) in which object x plays `role`, as the graph
-   * stands now: the host evaluates derived attributes after this cycle's
-   * pruning and creation. 0 for an unknown object or relation. */
-  uint32_t (*count_relations)(void* ctx, uint32_t x, uint32_t relation, uint32_t role);
-  /* Create time only (not real-time): the host id of a relation by name, or
-   * UINT32_MAX when the cell has no such relation. Every plugin's relations
-   * are registered before any plugin's create runs, so the answer does not
-   * depend on the order of the plugins in the config. */
-  uint32_t (*relation_id)(void* ctx, const char* name);
+   * +z; for two curved surfaces, the normal where they meet too). See
+   * sg_contact_status for the answers; *out is written only on
+   * SG_CONTACT_FOUND. */
+  sg_contact_status (*support_contact)(void* ctx, uint32_t upper, uint32_t lower, double max_tilt_rad,
+                                       sg_support_contact* out);
+  /* Derived plugins: the number of relational triplets of the cell relation
+   * `relation_id` (from sg_create_host.relation_id) in which object x plays
+   * `role`, as the graph stands now: the host evaluates derived attributes
+   * after this cycle's pruning and creation. 0 for an unknown object or
+   * relation (SG_NO_RELATION included). */
+  uint32_t (*count_relations)(void* ctx, uint32_t x, sg_relation_id relation_id, sg_role role);
 } sg_host;
 
+/* What the host passes to create (NOT real-time), and only there. ctx is the
+ * host's own, opaque to the plugin (the host defines struct
+ * sg_create_context). */
+typedef struct sg_create_context sg_create_context;
+typedef struct sg_create_host {
+  sg_create_context* ctx;
+  /* The cell's id of a relation by name, or SG_NO_RELATION. Every plugin's
+   * relations are registered before any plugin's create runs, so the answer
+   * does not depend on the order of the plugins in the config. */
+  sg_relation_id (*relation_id)(sg_create_context* ctx, const char* name);
+} sg_create_host;
+
+/* LP64: abi_version 0, struct_size 4, name 8, version 16, kind 24,
+ * relation_count 28, relations 32, param_count 40, (4 bytes padding), params
+ * 48, create 56, evaluate 64, reach 72, destroy 80; 88 bytes. */
 typedef struct sg_plugin {
-  uint32_t abi_version; /* SG_PLUGIN_ABI_VERSION                               */
+  uint32_t abi_version; /* SG_PLUGIN_ABI_VERSION; offset 0 in every version    */
   uint32_t struct_size; /* sizeof(sg_plugin) as the plugin was compiled        */
   const char* name;     /* must equal the name the config loads it by          */
   const char* version;  /* the plugin's own version, free text                 */
-  uint32_t kind;        /* sg_plugin_kind                                      */
+  sg_plugin_kind kind;
   uint32_t relation_count;
-  const sg_relation_spec* relations;
+  const sg_relation_spec* relations; /* indexed by sg_relation_index           */
   uint32_t param_count;
   const sg_param_spec* params;
 
-  /* NOT real-time. values[i] belongs to params[i]. The host is valid for
-   * relation_id only. On failure write a sentence into err (err_size bytes,
-   * NUL-terminated) and return a negative status. */
-  int32_t (*create)(const sg_param_value* values, uint32_t value_count, const sg_host* host,
+  /* Required. NOT real-time. values[i] belongs to params[i]. Stores the
+   * instance (anything but NULL) in *instance. On failure write a sentence
+   * into err (err_size bytes, NUL-terminated) and return a negative status. */
+  int32_t (*create)(const sg_param_value* values, uint32_t value_count, const sg_create_host* host,
                     void** instance, char* err, size_t err_size);
 
-  /* REAL-TIME. `relation` indexes this plugin's relations[]. For attributes and
-   * derived attributes `object` is NULL. Returns SG_HOLDS, SG_DOES_NOT_HOLD or a
-   * negative status. */
-  int32_t (*evaluate)(void* instance, uint32_t relation, uint32_t mode,
-                      const sg_object_view* subject, const sg_object_view* object,
-                      const sg_host* host);
+  /* Required. REAL-TIME, re-entrant (see "Threads"). `relation_index`
+   * indexes this plugin's relations[]. For attributes and derived attributes
+   * `object` is NULL. Returns SG_HOLDS, SG_DOES_NOT_HOLD or a negative
+   * status. */
+  int32_t (*evaluate)(const void* instance, sg_relation_index relation_index, sg_mode mode,
+                      const sg_object_view* subject, const sg_object_view* object, const sg_host* host);
 
-  /* NOT real-time. The largest surface distance at which the relation can still
-   * hold under its destroy threshold: the host's broadphase only pairs objects
-   * closer than the largest reach. Attributes return 0. */
-  double (*reach)(void* instance, uint32_t relation);
+  /* Optional (NULL: 0 for every relation). NOT real-time. The largest surface
+   * distance at which the relation can still hold under its destroy
+   * threshold: the host's broadphase only pairs objects closer than the
+   * largest reach. Asked for predicates only. */
+  double (*reach)(const void* instance, sg_relation_index relation_index);
 
-  /* NOT real-time. */
+  /* Optional (NULL: nothing to free). NOT real-time. */
   void (*destroy)(void* instance);
 } sg_plugin;
+
+SG_STATIC_ASSERT(offsetof(sg_plugin, abi_version) == 0 && offsetof(sg_plugin, struct_size) == 4,
+                 "sg plugin ABI: abi_version and struct_size lead the descriptor in every version");
 
 typedef const sg_plugin* (*sg_plugin_entry_fn)(void);
 

@@ -47,17 +47,24 @@ std::string fmt(double v) {
   return s.str();
 }
 
-// The relations known so far, for sg_host.relation_id during create().
-struct RegistryHost {
-  const std::vector<Relation>* relations;
+}  // namespace
+}  // namespace sg
+
+// What the host passes to create() (sg_create_host.ctx): the relations known
+// so far, every plugin's registered before any create runs.
+struct sg_create_context {
+  const std::vector<sg::Relation>* relations;
 };
 
-uint32_t registry_relation_id(void* ctx, const char* name) {
-  const auto* host = static_cast<const RegistryHost*>(ctx);
-  for (std::size_t i = 0; i < host->relations->size(); ++i) {
-    if ((*host->relations)[i].name == name) return static_cast<uint32_t>(i);
+namespace sg {
+namespace {
+
+sg_relation_id registry_relation_id(sg_create_context* ctx, const char* name) {
+  if (ctx == nullptr || name == nullptr) return SG_NO_RELATION;
+  for (std::size_t i = 0; i < ctx->relations->size(); ++i) {
+    if ((*ctx->relations)[i].name == name) return static_cast<sg_relation_id>(i);
   }
-  return UINT32_MAX;
+  return SG_NO_RELATION;
 }
 
 // The directory rule (docs/PLUGINS.md "Where plugins load from"): by name
@@ -161,10 +168,8 @@ Expected<CellModel> CellModel::build(const CellConfig& config,
                          std::to_string(kMaxRelations) + " are supported");
     }
 
-    RegistryHost registry{&m.relations_};
-    sg_host host{};
-    host.ctx = &registry;
-    host.relation_id = registry_relation_id;
+    sg_create_context registry{&m.relations_};
+    const sg_create_host host{&registry, registry_relation_id};
     for (std::size_t i = 0; i < m.plugins_.size(); ++i) {
       const PluginConfig& p = config.plugins[i];
       LoadedPlugin& plugin = m.plugins_[i];
@@ -184,7 +189,8 @@ Expected<CellModel> CellModel::build(const CellConfig& config,
     for (Relation& r : m.relations_) {
       if (r.kind != SG_KIND_PREDICATE) continue;
       const LoadedPlugin& plugin = m.plugins_[r.plugin];
-      r.reach = plugin.descriptor().reach(plugin.instance(), r.plugin_relation);
+      const sg_plugin& d = plugin.descriptor();
+      r.reach = d.reach != nullptr ? d.reach(plugin.instance(), r.plugin_relation) : 0.0;  // NULL: reaches 0
       if (!std::isfinite(r.reach) || r.reach < 0) {
         fail(config.plugins[r.plugin].pos, "plugin '" + r.name + "': reach() gave " + fmt(r.reach) +
                                                "; a finite distance >= 0 was expected");

@@ -96,7 +96,7 @@ ObjectIndex SceneState::insert_object(std::string_view id, TypeId type) noexcept
   o.view.index = slot;
   o.view.id = o.id.data();
   o.view.type = t.name.c_str();
-  o.view.shape = static_cast<std::uint32_t>(t.shape);
+  o.view.shape = t.shape;
   for (int k = 0; k < 3; ++k) o.view.dims[k] = t.dims[k];
   o.view.is_gripper = t.is_gripper ? 1 : 0;
   o.orientation = {0, 0, 0, 1};

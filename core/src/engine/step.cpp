@@ -34,15 +34,15 @@ struct StepEngine {
     return state->geometry_->surface_distance(ObjectIndex(a), ObjectIndex(b), out);
   }
 
-  static int32_t host_support_contact(void* ctx, uint32_t upper, uint32_t lower, double max_tilt,
-                                      sg_support_contact* out) {
+  static sg_contact_status host_support_contact(void* ctx, uint32_t upper, uint32_t lower, double max_tilt,
+                                                sg_support_contact* out) {
     const auto* state = static_cast<const SceneState*>(ctx);
-    if (!state->valid_object(upper) || !state->valid_object(lower) || out == nullptr) return SG_ERR_STATE;
+    if (!state->valid_object(upper) || !state->valid_object(lower) || out == nullptr) return SG_CONTACT_ERROR;
     return state->geometry_->support_contact(state->objects_[upper].view, state->objects_[lower].view, max_tilt,
                                              out);
   }
 
-  static uint32_t host_count_relations(void* ctx, uint32_t x, uint32_t relation, uint32_t role) {
+  static uint32_t host_count_relations(void* ctx, uint32_t x, sg_relation_id relation, sg_role role) {
     const auto* state = static_cast<const SceneState*>(ctx);
     if (!state->valid_object(x)) return 0;
     const TripletPool& pool = state->pool_;
@@ -58,12 +58,6 @@ struct StepEngine {
       }
     }
     return n;
-  }
-
-  static uint32_t host_relation_id(void* ctx, const char* name) {
-    const auto* state = static_cast<const SceneState*>(ctx);
-    const auto r = state->model_->find_relation(name);
-    return r ? r->value() : UINT32_MAX;
   }
 
   // --- bookkeeping ----------------------------------------------------------
@@ -591,7 +585,6 @@ void install_host_services(SceneState& state, sg_host& host) noexcept {
   host.surface_distance = &StepEngine::host_surface_distance;
   host.support_contact = &StepEngine::host_support_contact;
   host.count_relations = &StepEngine::host_count_relations;
-  host.relation_id = &StepEngine::host_relation_id;
 }
 
 StepResult step(const CellModel& model, SceneState& state, const PoseFrame& frame) noexcept {

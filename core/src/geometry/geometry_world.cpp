@@ -276,14 +276,14 @@ std::int32_t GeometryWorld::surface_distance(ObjectIndex a, ObjectIndex b, doubl
   return SG_OK;
 }
 
-std::int32_t GeometryWorld::support_contact(const sg_object_view& upper, const sg_object_view& lower,
-                                            double max_tilt, sg_support_contact* out) const noexcept {
+sg_contact_status GeometryWorld::support_contact(const sg_object_view& upper, const sg_object_view& lower,
+                                                 double max_tilt, sg_support_contact* out) const noexcept {
   using geometry::SurfaceKind;
   const Impl& w = *impl_;
-  if (!w.placed[upper.index] || !w.placed[lower.index]) return SG_ERR_STATE;
+  if (!w.placed[upper.index] || !w.placed[lower.index]) return SG_CONTACT_ERROR;
   const geometry::SupportSurface bottom = geometry::support_surface(upper, geometry::FaceSide::kBottom, max_tilt);
   const geometry::SupportSurface top = geometry::support_surface(lower, geometry::FaceSide::kTop, max_tilt);
-  if (bottom.kind == SurfaceKind::kNone || top.kind == SurfaceKind::kNone) return SG_DOES_NOT_HOLD;
+  if (bottom.kind == SurfaceKind::kNone || top.kind == SurfaceKind::kNone) return SG_CONTACT_NOT_APPLICABLE;
   geometry::SurfaceContact contact;
   bool facing = false;
   if (bottom.kind == SurfaceKind::kFace && top.kind == SurfaceKind::kFace) {
@@ -295,7 +295,7 @@ std::int32_t GeometryWorld::support_contact(const sg_object_view& upper, const s
   } else {
     facing = curved_on_curved(*w.proxies[upper.index], *w.proxies[lower.index], max_tilt, contact);
   }
-  if (!facing) return SG_DOES_NOT_HOLD;
+  if (!facing) return SG_CONTACT_NONE;
   // Upper rests on lower, not lower on upper: along the vertical through the
   // contact, upper's middle is above lower's. (A gap alone cannot tell two
   // thin plates apart, nor the object centres a plank on a block's edge.)
@@ -303,12 +303,12 @@ std::int32_t GeometryWorld::support_contact(const sg_object_view& upper, const s
   const bool through_a = geometry::vertical_extent(upper, contact.at.x(), contact.at.y(), a_low, a_high);
   const bool through_b = geometry::vertical_extent(lower, contact.at.x(), contact.at.y(), b_low, b_high);
   const bool above = through_a && through_b ? a_low + a_high > b_low + b_high : upper.position[2] > lower.position[2];
-  if (!above) return SG_DOES_NOT_HOLD;
+  if (!above) return SG_CONTACT_NONE;
   out->gap = contact.gap;
   out->overlap_fraction = contact.overlap_fraction;
   out->bottom_tilt = bottom.tilt;
   out->top_tilt = top.tilt;
-  return SG_HOLDS;
+  return SG_CONTACT_FOUND;
 }
 
 }  // namespace sg

@@ -42,8 +42,8 @@ class GeometryWorld {
   // Surface distance, >= 0 (0 when touching or overlapping).
   std::int32_t surface_distance(ObjectIndex a, ObjectIndex b, double* out) const noexcept;
   // See sg_host.support_contact.
-  std::int32_t support_contact(const sg_object_view& upper, const sg_object_view& lower, double max_tilt,
-                               sg_support_contact* out) const noexcept;
+  sg_contact_status support_contact(const sg_object_view& upper, const sg_object_view& lower, double max_tilt,
+                                    sg_support_contact* out) const noexcept;
 
  private:
   struct Impl;

@@ -83,8 +83,7 @@ std::string descriptor_problem(const sg_plugin& d, std::string_view expected_nam
   }
   if (d.create == nullptr) return "the create function is missing";
   if (d.evaluate == nullptr) return "the evaluate function is missing";
-  if (d.reach == nullptr) return "the reach function is missing";
-  if (d.destroy == nullptr) return "the destroy function is missing";
+  // reach and destroy are optional (sg/plugin.h): NULL reaches 0, frees nothing.
   if (d.relation_count == 0 || d.relations == nullptr) return "it decides no relation";
   for (std::uint32_t i = 0; i < d.relation_count; ++i) {
     if (d.relations[i].name == nullptr || d.relations[i].name[0] == '\0') {
@@ -107,6 +106,20 @@ std::string descriptor_problem(const sg_plugin& d, std::string_view expected_nam
     }
   }
   return {};
+}
+
+// One sentence: the file, the ABI it was built for, and how to rebuild it.
+std::string abi_mismatch_message(const std::filesystem::path& file, std::uint32_t version) {
+  const std::string head = file.string() + ": plugin ABI version " + std::to_string(version) +
+                           ", this sg needs version " + std::to_string(SG_PLUGIN_ABI_VERSION);
+  if (version == 1) {
+    return head +
+           ": rebuild it against sg's plugin.h of ABI 2: best on <sg/plugin_sdk.hpp> (a plugin class and "
+           "SG_SDK_PLUGIN), or by hand with the typed enums, a const instance in evaluate and reach, "
+           "sg_create_host in create and sg_contact_status from support_contact; see docs/PLUGINS.md "
+           "\"From ABI 1 to ABI 2\"";
+  }
+  return head + " (rebuild the plugin against this sg's plugin.h; see docs/PLUGINS.md)";
 }
 
 // "" if neither `file` nor its directory may be written by every user; else why.
@@ -255,9 +268,7 @@ std::variant<LoadedPlugin, PluginFailure> load_plugin_library(const std::filesys
   // The version first, then the size: nothing else of the struct is read
   // before both are known to match.
   if (descriptor->abi_version != SG_PLUGIN_ABI_VERSION) {
-    const std::string msg = file.string() + ": plugin ABI version " + std::to_string(descriptor->abi_version) +
-                            ", this sg needs version " + std::to_string(SG_PLUGIN_ABI_VERSION) +
-                            " (rebuild the plugin against this sg's plugin.h)";
+    const std::string msg = abi_mismatch_message(file, descriptor->abi_version);
     dlclose(library);
     return PluginFailure{PluginLoadError::kAbiMismatch, msg};
   }

@@ -1,5 +1,6 @@
 // inside — an example sg plugin, built out of tree against the installed
-// package (find_package(sg), sg_add_plugin). It decides the predicate
+// package (find_package(sg), sg_add_plugin) on its C++ SDK, <sg/plugin_sdk.hpp>:
+// the plugin is a class with its parameter list and its evaluate function. It decides the predicate
 // inside(x, c): part x lies in container c, an open box such as a tray, a
 // kitting box or a bin.
 //
@@ -26,95 +27,15 @@
 // margin_m is the hysteresis: create with the strict value (the part must be
 // fully in), destroy with the loose one (pose noise of a few millimetres on a
 // part at rest against a wall does not make it flicker out).
-#include <sg/plugin.h>
+#include <sg/plugin_sdk.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <new>
 #include <numbers>
 
 namespace {
 
-enum Relation : uint32_t { kInside = 0, kRelationCount = 1 };
-enum Param : uint32_t { kWall = 0, kFloor = 1, kMargin = 2, kTilt = 3, kParamCount = 4 };
-
-constexpr sg_relation_spec kRelations[kRelationCount] = {{"inside"}};
-
-constexpr sg_param_spec kParams[kParamCount] = {
-    {"wall_m", SG_PARAM_NUMBER, 0.005, 0.005, 0.0, 0.5,
-     "thickness in metres of the container's side walls (inner footprint = outer less two walls)"},
-    {"floor_m", SG_PARAM_NUMBER, 0.005, 0.005, 0.0, 0.5,
-     "thickness in metres of the container's floor (inner floor = outer bottom plus the floor)"},
-    {"margin_m", SG_PARAM_UPPER, 0.0, 0.005, 0.0, 0.05,
-     "how far in metres the part may stick out of the inner footprint, sink below the inner "
-     "floor or rise above the rim"},
-    {"tilt_deg", SG_PARAM_UPPER, 10.0, 20.0, 0.0, 90.0,
-     "largest angle in degrees between the container's body z+ and world z+"},
-};
-
 constexpr double kRadiansPerDegree = std::numbers::pi / 180.0;
-
-struct Inside {
-  double wall_m;
-  double floor_m;
-  double margin_m[2];   // by sg_mode
-  double cos_tilt[2];   // cosine of the largest tilt, by sg_mode
-};
-
-// NOT real-time. The host checked these against kParams already; a plugin
-// checks again so that a host that did not (or a test calling create
-// directly) gets SG_ERR_PARAM and a sentence, never a plugin running on values
-// it cannot honour.
-int32_t check_values(const sg_param_value* values, uint32_t value_count, char* err, size_t err_size) noexcept {
-  if (value_count != kParamCount || values == nullptr) {
-    if (err != nullptr && err_size > 0) {
-      std::snprintf(err, err_size, "inside: expected %u parameter values, got %u", static_cast<unsigned>(kParamCount),
-                    static_cast<unsigned>(value_count));
-    }
-    return SG_ERR_PARAM;
-  }
-  for (uint32_t i = 0; i < kParamCount; ++i) {
-    const sg_param_spec& spec = kParams[i];
-    const sg_param_value& v = values[i];
-    if (!std::isfinite(v.create) || !std::isfinite(v.destroy) || v.create < spec.min || v.create > spec.max ||
-        v.destroy < spec.min || v.destroy > spec.max) {
-      if (err != nullptr && err_size > 0) {
-        std::snprintf(err, err_size, "inside: %s (create %g, destroy %g) must be finite and lie in [%g, %g]",
-                      spec.name, v.create, v.destroy, spec.min, spec.max);
-      }
-      return SG_ERR_PARAM;
-    }
-    if ((spec.kind == SG_PARAM_NUMBER && v.create != v.destroy) ||
-        (spec.kind == SG_PARAM_UPPER && v.create > v.destroy)) {
-      if (err != nullptr && err_size > 0) {
-        std::snprintf(err, err_size,
-                      "inside: %s: create %g and destroy %g disagree (a plain number has one value; for a "
-                      "threshold the create value must be the strict one, create <= destroy)",
-                      spec.name, v.create, v.destroy);
-      }
-      return SG_ERR_PARAM;
-    }
-  }
-  return SG_OK;
-}
-
-// NOT real-time.
-int32_t create(const sg_param_value* values, uint32_t value_count, const sg_host* /*host*/, void** instance,
-               char* err, size_t err_size) noexcept {
-  if (instance == nullptr) return SG_ERR_STATE;
-  *instance = nullptr;
-  if (const int32_t checked = check_values(values, value_count, err, err_size); checked != SG_OK) return checked;
-  auto* self = new (std::nothrow) Inside{
-      values[kWall].create,
-      values[kFloor].create,
-      {values[kMargin].create, values[kMargin].destroy},
-      {std::cos(values[kTilt].create * kRadiansPerDegree), std::cos(values[kTilt].destroy * kRadiansPerDegree)},
-  };
-  if (self == nullptr) return SG_ERR_NOMEM;
-  *instance = self;
-  return SG_OK;
-}
 
 // --- geometry (REAL-TIME: arithmetic only) ----------------------------------
 
@@ -155,80 +76,86 @@ double support(const sg_object_view& x, const Vec& u) noexcept {
   }
 }
 
-// REAL-TIME. No allocation, no lock, no I/O, a fixed amount of arithmetic.
-int32_t evaluate(void* instance, uint32_t relation, uint32_t mode, const sg_object_view* subject,
-                 const sg_object_view* object, const sg_host* /*host*/) noexcept {
-  if (instance == nullptr || subject == nullptr || object == nullptr || relation >= kRelationCount ||
-      (mode != SG_MODE_CREATE && mode != SG_MODE_DESTROY)) {
-    return SG_ERR_STATE;
+class Inside {
+ public:
+  static constexpr const char* kName = "inside";
+  static constexpr const char* kVersion = "1.0.0";
+  static constexpr sg_plugin_kind kKind = SG_KIND_PREDICATE;
+  static constexpr sg_relation_spec kRelations[] = {{"inside"}};
+  static constexpr sg_param_spec kParams[] = {
+      sg::sdk::number("wall_m", 0.005, 0.0, 0.5,
+                      "thickness in metres of the container's side walls (inner footprint = outer less two walls)"),
+      sg::sdk::number("floor_m", 0.005, 0.0, 0.5,
+                      "thickness in metres of the container's floor (inner floor = outer bottom plus the floor)"),
+      sg::sdk::upper("margin_m", 0.0, 0.005, 0.0, 0.05,
+                     "how far in metres the part may stick out of the inner footprint, sink below the inner "
+                     "floor or rise above the rim"),
+      sg::sdk::upper("tilt_deg", 10.0, 20.0, 0.0, 90.0,
+                     "largest angle in degrees between the container's body z+ and world z+"),
+  };
+
+  // NOT real-time. The SDK has checked the values against kParams (count,
+  // range, create/destroy order) before this runs.
+  explicit Inside(const sg::sdk::Create& c)
+      : wall_m_(c.number("wall_m")),
+        floor_m_(c.number("floor_m")),
+        margin_m_(c.threshold("margin_m")),
+        cos_tilt_{std::cos(c.value("tilt_deg").create * kRadiansPerDegree),
+                  std::cos(c.value("tilt_deg").destroy * kRadiansPerDegree)} {}
+
+  // REAL-TIME. No allocation, no lock, no I/O, a fixed amount of arithmetic.
+  int32_t evaluate(const sg::sdk::Call& call) const noexcept {
+    const sg_object_view& part = call.subject;
+    const sg_object_view& box = *call.object;
+    if (part.is_gripper != 0 || part.shape == SG_SHAPE_POINT || box.is_gripper != 0 || box.shape != SG_SHAPE_BOX) {
+      return SG_DOES_NOT_HOLD;
+    }
+    if (!sg::sdk::all_finite(part.position, 3) || !sg::sdk::all_finite(box.position, 3)) return SG_ERR_STATE;
+    const Vec ez = axis(box, 2);
+    if (ez.z < cos_tilt_[call.mode]) return SG_DOES_NOT_HOLD;  // tipped over: holds nothing
+    const Vec offset{part.position[0] - box.position[0], part.position[1] - box.position[1],
+                     part.position[2] - box.position[2]};
+    const double margin = margin_m_[call.mode];
+    if (!within_footprint(part, box, offset, margin)) return SG_DOES_NOT_HOLD;
+
+    // Height: x's lowest point (along the container's z) between the inner
+    // floor and the rim.
+    const double bottom = dot(offset, ez) - support(part, Vec{-ez.x, -ez.y, -ez.z});
+    const double inner_floor = -0.5 * box.dims[2] + floor_m_;
+    const double rim = 0.5 * box.dims[2];
+    if (!std::isfinite(bottom)) return SG_ERR_STATE;
+    return bottom >= inner_floor - margin && bottom <= rim + margin ? SG_HOLDS : SG_DOES_NOT_HOLD;
   }
-  const sg_object_view& part = *subject;
-  const sg_object_view& box = *object;
-  if (part.is_gripper != 0 || part.shape == SG_SHAPE_POINT || box.is_gripper != 0 || box.shape != SG_SHAPE_BOX) {
-    return SG_DOES_NOT_HOLD;
-  }
-  for (const double v : {part.position[0], part.position[1], part.position[2], box.position[0], box.position[1],
-                         box.position[2]}) {
-    if (!std::isfinite(v)) return SG_ERR_STATE;
-  }
-  const auto& self = *static_cast<const Inside*>(instance);
 
-  const Vec ex = axis(box, 0), ey = axis(box, 1), ez = axis(box, 2);
-  if (ez.z < self.cos_tilt[mode]) return SG_DOES_NOT_HOLD;  // tipped over: holds nothing
+  // NOT real-time. A part inside a container overlaps the container's solid
+  // bounding box, at surface distance 0; the broadphase needs no more reach
+  // than the margin.
+  double reach(sg_relation_index /*relation*/) const noexcept { return margin_m_[SG_MODE_DESTROY]; }
 
-  const Vec offset{part.position[0] - box.position[0], part.position[1] - box.position[1],
-                   part.position[2] - box.position[2]};
-  const double margin = self.margin_m[mode];
-
-  // Footprint: x's extent along the container's x and y within the walls.
-  const Vec axes[2] = {ex, ey};
-  for (int k = 0; k < 2; ++k) {
-    const double inner_half = 0.5 * box.dims[k] - self.wall_m;
-    if (!(inner_half > 0.0)) return SG_DOES_NOT_HOLD;  // walls thicker than this container
-    const Vec& e = axes[k];
-    const Vec minus_e{-e.x, -e.y, -e.z};
-    const double centre = dot(offset, e);
-    const double high = centre + support(part, e);
-    const double low = centre - support(part, minus_e);
-    if (high > inner_half + margin || low < -inner_half - margin) return SG_DOES_NOT_HOLD;
+ private:
+  // REAL-TIME. x's extent along the container's x and y lies within the walls
+  // (give or take the margin).
+  bool within_footprint(const sg_object_view& part, const sg_object_view& box, const Vec& offset,
+                        double margin) const noexcept {
+    const Vec axes[2] = {axis(box, 0), axis(box, 1)};
+    for (int k = 0; k < 2; ++k) {
+      const double inner_half = 0.5 * box.dims[k] - wall_m_;
+      if (!(inner_half > 0.0)) return false;  // walls thicker than this container
+      const Vec& e = axes[k];
+      const double centre = dot(offset, e);
+      const double high = centre + support(part, e);
+      const double low = centre - support(part, Vec{-e.x, -e.y, -e.z});
+      if (high > inner_half + margin || low < -inner_half - margin) return false;
+    }
+    return true;
   }
 
-  // Height: x's lowest point (along the container's z) between the inner
-  // floor and the rim.
-  const double bottom = dot(offset, ez) - support(part, Vec{-ez.x, -ez.y, -ez.z});
-  const double inner_floor = -0.5 * box.dims[2] + self.floor_m;
-  const double rim = 0.5 * box.dims[2];
-  if (!std::isfinite(bottom)) return SG_ERR_STATE;
-  return bottom >= inner_floor - margin && bottom <= rim + margin ? SG_HOLDS : SG_DOES_NOT_HOLD;
-}
-
-// NOT real-time. A part inside a container overlaps the container's solid
-// bounding box, at surface distance 0; the broadphase needs no more reach
-// than the margin.
-double reach(void* instance, uint32_t /*relation*/) noexcept {
-  return instance == nullptr ? 0.0 : static_cast<const Inside*>(instance)->margin_m[SG_MODE_DESTROY];
-}
-
-// NOT real-time.
-void destroy(void* instance) noexcept { delete static_cast<Inside*>(instance); }
-
-constexpr sg_plugin kPlugin = {
-    SG_PLUGIN_ABI_VERSION,
-    sizeof(sg_plugin),
-    "inside",
-    "1.0.0",
-    SG_KIND_PREDICATE,
-    kRelationCount,
-    kRelations,
-    kParamCount,
-    kParams,
-    create,
-    evaluate,
-    reach,
-    destroy,
+  double wall_m_;
+  double floor_m_;
+  sg::sdk::Threshold margin_m_;
+  double cos_tilt_[2];  // cosine of the largest tilt, by sg_mode
 };
 
 }  // namespace
 
-// NOT real-time (called once by the loader).
-extern "C" SG_PLUGIN_EXPORT const sg_plugin* sg_plugin_entry(void) noexcept { return &kPlugin; }
+SG_SDK_PLUGIN(Inside)

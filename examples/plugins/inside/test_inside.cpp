@@ -31,7 +31,7 @@ Rotation about_z(double deg) {
   return {c, -s, 0, s, c, 0, 0, 0, 1};
 }
 
-sg_object_view view(uint32_t index, const char* id, uint32_t shape, std::array<double, 3> dims,
+sg_object_view view(uint32_t index, const char* id, sg_shape shape, std::array<double, 3> dims,
                     std::array<double, 3> position, const Rotation& rotation = kIdentity) {
   sg_object_view v{};
   v.index = index;
@@ -86,7 +86,7 @@ class InsidePlugin : public ::testing::Test {
     return plugin_->create(values.data(), static_cast<uint32_t>(values.size()), nullptr, &sut_, error_,
                            sizeof error_);
   }
-  int32_t evaluate(const sg_object_view& part, const sg_object_view& box, uint32_t mode = SG_MODE_CREATE) {
+  int32_t evaluate(const sg_object_view& part, const sg_object_view& box, sg_mode mode = SG_MODE_CREATE) {
     return plugin_->evaluate(sut_, 0, mode, &part, &box, nullptr);
   }
   // Asserts create and destroy answers at once: {create, destroy}.
@@ -109,7 +109,7 @@ TEST_F(InsidePlugin, DescribesItselfAsTheLoaderRequires) {
   EXPECT_EQ(plugin_->abi_version, SG_PLUGIN_ABI_VERSION);
   EXPECT_EQ(plugin_->struct_size, sizeof(sg_plugin));
   EXPECT_STREQ(plugin_->name, "inside");
-  EXPECT_EQ(plugin_->kind, static_cast<uint32_t>(SG_KIND_PREDICATE));
+  EXPECT_EQ(plugin_->kind, SG_KIND_PREDICATE);
   ASSERT_EQ(plugin_->relation_count, 1u);
   EXPECT_STREQ(plugin_->relations[0].name, "inside");
   ASSERT_EQ(plugin_->param_count, 4u);
@@ -253,7 +253,7 @@ TEST_F(InsidePlugin, AnswersNonsenseWithAnErrorStatus) {
   ASSERT_EQ(create(defaults()), SG_OK) << error_;
   const sg_object_view part = cube(0.3, 0, kRestZ), box = tray();
   EXPECT_EQ(plugin_->evaluate(sut_, 1, SG_MODE_CREATE, &part, &box, nullptr), SG_ERR_STATE);   // no relation 1
-  EXPECT_EQ(plugin_->evaluate(sut_, 0, 7, &part, &box, nullptr), SG_ERR_STATE);                // no mode 7
+  EXPECT_EQ(plugin_->evaluate(sut_, 0, static_cast<sg_mode>(7), &part, &box, nullptr), SG_ERR_STATE);  // no mode 7
   EXPECT_EQ(plugin_->evaluate(sut_, 0, SG_MODE_CREATE, &part, nullptr, nullptr), SG_ERR_STATE);
   EXPECT_EQ(plugin_->evaluate(nullptr, 0, SG_MODE_CREATE, &part, &box, nullptr), SG_ERR_STATE);
   EXPECT_EQ(evaluate(cube(std::nan(""), 0, kRestZ), box), SG_ERR_STATE);

@@ -1,0 +1,383 @@
+// sg plugin SDK: a C++ plugin is its evaluate function and a parameter list.
+// Installed next to <sg/plugin.h> (sg::plugin_api); header-only, so each .so
+// gets its own copy and nothing here is part of the ABI (docs/PLUGINS.md
+// "The SDK").
+//
+// A plugin is a class P with:
+//
+//   static constexpr const char* kName = "close_to";   // the .so's name
+//   static constexpr const char* kVersion = "1.0.0";
+//   static constexpr sg_plugin_kind kKind = SG_KIND_PREDICATE;
+//   static constexpr sg_relation_spec kRelations[] = {{"close_to"}};
+//   static constexpr sg_param_spec kParams[] = {sg::sdk::upper(...), ...};  // optional
+//
+//   explicit P(const sg::sdk::Create& c);  // optional (else P()): NOT real-time;
+//                                          // read c.threshold("..."), c.number("...");
+//                                          // throw sg::sdk::Refusal("...") to refuse
+//   int32_t evaluate(const sg::sdk::Call& call) const noexcept;  // REAL-TIME
+//   double reach(sg_relation_index relation) const noexcept;     // optional (else 0)
+//
+// and one line, `SG_SDK_PLUGIN(P)`, which defines sg_plugin_entry. The SDK
+// writes create, evaluate, reach, destroy and the descriptor; checks the
+// values against kParams before P's constructor runs (check_values); checks
+// every evaluate call (instance, subject, object for predicates, relation
+// index, mode) before P::evaluate sees it; and lets no C++ exception cross
+// the C boundary: in create a Refusal becomes SG_ERR_PARAM, bad_alloc
+// SG_ERR_NOMEM, anything else SG_ERR_STATE, each with a sentence in err; an
+// exception out of an evaluate that is not noexcept becomes SG_ERR_STATE.
+//
+// Threads: one P serves every SceneState of a cell, from several threads at
+// once (sg/plugin.h "Threads"): evaluate and reach are const and must stay
+// so — no mutable members, no cache.
+#ifndef SG_PLUGIN_SDK_HPP
+#define SG_PLUGIN_SDK_HPP
+
+#include <sg/plugin.h>
+
+#include <cmath>
+#include <cstdarg>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <new>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <type_traits>
+
+namespace sg::sdk {
+
+// ---------------------------------------------------------------- parameters
+
+// A threshold the measured value must stay at or below (create <= destroy).
+constexpr sg_param_spec upper(const char* name, double create, double destroy, double min, double max,
+                              const char* help) noexcept {
+  return sg_param_spec{name, SG_PARAM_UPPER, create, destroy, min, max, help};
+}
+
+// A threshold the measured value must reach (create >= destroy).
+constexpr sg_param_spec lower(const char* name, double create, double destroy, double min, double max,
+                              const char* help) noexcept {
+  return sg_param_spec{name, SG_PARAM_LOWER, create, destroy, min, max, help};
+}
+
+// One plain number.
+constexpr sg_param_spec number(const char* name, double value, double min, double max, const char* help) noexcept {
+  return sg_param_spec{name, SG_PARAM_NUMBER, value, value, min, max, help};
+}
+
+// NOT real-time. Writes one NUL-terminated sentence into err (when there is
+// room); a host that passes no buffer gets the status alone.
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+inline void write_error(char* err, std::size_t err_size, const char* format, ...) noexcept {
+  if (err == nullptr || err_size == 0) return;
+  va_list args;
+  va_start(args, format);
+  (void)std::vsnprintf(err, err_size, format, args);  // a longer message is cut to err_size
+  va_end(args);
+}
+
+// NOT real-time. printf-style text, for a Refusal's sentence.
+#if defined(__GNUC__)
+__attribute__((format(printf, 1, 2)))
+#endif
+inline std::string format(const char* format, ...) {
+  char buf[512];
+  va_list args;
+  va_start(args, format);
+  const int n = std::vsnprintf(buf, sizeof buf, format, args);
+  va_end(args);
+  return n < 0 ? std::string() : std::string(buf, static_cast<std::size_t>(n) < sizeof buf ? static_cast<std::size_t>(n) : sizeof buf - 1);
+}
+
+// NOT real-time. The host's config loader already checks count, range and
+// create/destroy order against the specs; the plugin checks again so that a
+// host that forgot (or a test calling create directly) gets SG_ERR_PARAM and a
+// sentence, never a plugin running on values it cannot honour.
+inline int32_t check_values(const char* plugin, const sg_param_spec* specs, uint32_t spec_count,
+                            const sg_param_value* values, uint32_t value_count, char* err,
+                            std::size_t err_size) noexcept {
+  if (value_count != spec_count || (spec_count > 0 && values == nullptr)) {
+    write_error(err, err_size, "%s: expected %u parameter values, got %u", plugin,
+                static_cast<unsigned>(spec_count), static_cast<unsigned>(value_count));
+    return SG_ERR_PARAM;
+  }
+  for (uint32_t i = 0; i < spec_count; ++i) {
+    const sg_param_spec& spec = specs[i];
+    const sg_param_value& value = values[i];
+    if (!std::isfinite(value.create) || !std::isfinite(value.destroy)) {
+      write_error(err, err_size, "%s: %s must be a finite number", plugin, spec.name);
+      return SG_ERR_PARAM;
+    }
+    if (value.create < spec.min || value.create > spec.max || value.destroy < spec.min ||
+        value.destroy > spec.max) {
+      write_error(err, err_size, "%s: %s (create %g, destroy %g) must lie in [%g, %g]", plugin,
+                  spec.name, value.create, value.destroy, spec.min, spec.max);
+      return SG_ERR_PARAM;
+    }
+    const bool ordered = (spec.kind == SG_PARAM_UPPER && value.create <= value.destroy) ||
+                         (spec.kind == SG_PARAM_LOWER && value.create >= value.destroy) ||
+                         (spec.kind == SG_PARAM_NUMBER && value.create == value.destroy);
+    if (!ordered) {
+      write_error(err, err_size,
+                  "%s: %s create value %g is looser than its destroy value %g (the create "
+                  "threshold must be the strict one)",
+                  plugin, spec.name, value.create, value.destroy);
+      return SG_ERR_PARAM;
+    }
+  }
+  return SG_OK;
+}
+
+// REAL-TIME. Only the two modes of sg_mode are meaningful.
+constexpr bool is_mode(sg_mode mode) noexcept { return mode == SG_MODE_CREATE || mode == SG_MODE_DESTROY; }
+
+// A threshold resolved for both modes, indexed by sg_mode.
+struct Threshold {
+  double by_mode[2];
+
+  // REAL-TIME. Precondition: is_mode(mode) (the SDK checks it before evaluate).
+  constexpr double operator[](sg_mode mode) const noexcept { return by_mode[mode]; }
+};
+
+// NOT real-time (create). The create/destroy pair of a parameter as a Threshold,
+// each value multiplied by `scale` (e.g. degrees to radians).
+constexpr Threshold to_threshold(const sg_param_value& value, double scale = 1.0) noexcept {
+  return Threshold{{value.create * scale, value.destroy * scale}};
+}
+
+// REAL-TIME. True when every one of the n values is finite.
+inline bool all_finite(const double* v, std::size_t n) noexcept {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(v[i])) return false;
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------- create
+
+// Thrown by a plugin's constructor to refuse its parameters: create returns
+// SG_ERR_PARAM with "<plugin>: <what>" in err.
+struct Refusal : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// What a plugin's constructor is given (NOT real-time): its checked values by
+// name, and the cell's relation ids.
+class Create {
+ public:
+  Create(const sg_param_spec* specs, uint32_t count, const sg_param_value* values, const sg_create_host* host) noexcept
+      : specs_(specs), count_(count), values_(values), host_(host) {}
+
+  // The values of parameter `name`. A name the plugin did not declare is its
+  // own bug: std::logic_error (create then returns SG_ERR_STATE).
+  [[nodiscard]] const sg_param_value& value(std::string_view name) const {
+    for (uint32_t i = 0; i < count_; ++i) {
+      if (name == specs_[i].name) return values_[i];
+    }
+    throw std::logic_error("no parameter '" + std::string(name) + "' is declared");
+  }
+  [[nodiscard]] Threshold threshold(std::string_view name, double scale = 1.0) const {
+    return to_threshold(value(name), scale);
+  }
+  [[nodiscard]] double number(std::string_view name) const { return value(name).create; }
+  [[nodiscard]] const sg_param_value* values() const noexcept { return values_; }
+
+  [[nodiscard]] bool offers_relation_id() const noexcept { return host_ != nullptr && host_->relation_id != nullptr; }
+  // The cell's id of relation `name`, or SG_NO_RELATION. Without a host that
+  // offers relation_id: std::logic_error (SG_ERR_STATE).
+  [[nodiscard]] sg_relation_id relation_id(const char* name) const {
+    if (!offers_relation_id()) throw std::logic_error("the host offers no relation_id at create");
+    return host_->relation_id(host_->ctx, name);
+  }
+
+ private:
+  const sg_param_spec* specs_;
+  uint32_t count_;
+  const sg_param_value* values_;
+  const sg_create_host* host_;
+};
+
+// ---------------------------------------------------------------- evaluate
+
+// The host services of one evaluate call, each answering SG_ERR_STATE (or 0
+// relations) when the host does not offer it. REAL-TIME.
+class Host {
+ public:
+  explicit Host(const sg_host* host) noexcept : host_(host) {}
+
+  [[nodiscard]] int32_t surface_distance(const sg_object_view& a, const sg_object_view& b,
+                                         double& out) const noexcept {
+    if (host_ == nullptr || host_->surface_distance == nullptr) return SG_ERR_STATE;
+    return host_->surface_distance(host_->ctx, a.index, b.index, &out);
+  }
+  [[nodiscard]] sg_contact_status support_contact(const sg_object_view& upper, const sg_object_view& lower,
+                                                  double max_tilt_rad, sg_support_contact& out) const noexcept {
+    if (host_ == nullptr || host_->support_contact == nullptr) return SG_CONTACT_ERROR;
+    return host_->support_contact(host_->ctx, upper.index, lower.index, max_tilt_rad, &out);
+  }
+  [[nodiscard]] bool offers_count_relations() const noexcept {
+    return host_ != nullptr && host_->count_relations != nullptr;
+  }
+  // 0 for SG_NO_RELATION (never asked) or a host without the service.
+  [[nodiscard]] uint32_t count_relations(const sg_object_view& x, sg_relation_id relation, sg_role role) const noexcept {
+    if (relation == SG_NO_RELATION || !offers_count_relations()) return 0;
+    return host_->count_relations(host_->ctx, x.index, relation, role);
+  }
+
+ private:
+  const sg_host* host_;
+};
+
+// One evaluate call, checked: relation < relation count, a valid mode, a
+// subject, and an object exactly for predicates (NULL otherwise).
+struct Call {
+  sg_relation_index relation;
+  sg_mode mode;
+  const sg_object_view& subject;
+  const sg_object_view* object;
+  Host host;
+};
+
+// ---------------------------------------------------------------- the glue
+
+namespace detail {
+
+template <class P>
+constexpr uint32_t param_count() noexcept {
+  if constexpr (requires { P::kParams; }) {
+    return static_cast<uint32_t>(std::extent_v<decltype(P::kParams)>);
+  } else {
+    return 0;
+  }
+}
+
+template <class P>
+constexpr const sg_param_spec* params() noexcept {
+  if constexpr (requires { P::kParams; }) {
+    return P::kParams;
+  } else {
+    return nullptr;
+  }
+}
+
+template <class P>
+constexpr uint32_t relation_count() noexcept {
+  return static_cast<uint32_t>(std::extent_v<decltype(P::kRelations)>);
+}
+
+template <class P>
+P* make(const Create& c) {
+  if constexpr (std::is_constructible_v<P, const Create&>) {
+    return new P(c);
+  } else {
+    return new P();
+  }
+}
+
+// NOT real-time. No exception leaves it.
+template <class P>
+int32_t create(const sg_param_value* values, uint32_t value_count, const sg_create_host* host, void** instance,
+               char* err, size_t err_size) noexcept {
+  if (instance == nullptr) return SG_ERR_STATE;
+  *instance = nullptr;
+  const int32_t checked = check_values(P::kName, params<P>(), param_count<P>(), values, value_count, err, err_size);
+  if (checked != SG_OK) return checked;
+  try {
+    *instance = make<P>(Create(params<P>(), param_count<P>(), values, host));
+    return SG_OK;
+  } catch (const Refusal& e) {
+    write_error(err, err_size, "%s: %s", P::kName, e.what());
+    return SG_ERR_PARAM;
+  } catch (const std::bad_alloc&) {
+    write_error(err, err_size, "%s: out of memory", P::kName);
+    return SG_ERR_NOMEM;
+  } catch (const std::exception& e) {
+    write_error(err, err_size, "%s: %s", P::kName, e.what());
+    return SG_ERR_STATE;
+  } catch (...) {
+    write_error(err, err_size, "%s: create failed (an exception that is no std::exception)", P::kName);
+    return SG_ERR_STATE;
+  }
+}
+
+// REAL-TIME.
+template <class P>
+int32_t evaluate(const void* instance, sg_relation_index relation, sg_mode mode, const sg_object_view* subject,
+                 const sg_object_view* object, const sg_host* host) noexcept {
+  const bool pair = P::kKind == SG_KIND_PREDICATE;
+  if (instance == nullptr || subject == nullptr || (object != nullptr) != pair || relation >= relation_count<P>() ||
+      !is_mode(mode)) {
+    return SG_ERR_STATE;
+  }
+  const Call call{relation, mode, *subject, object, Host(host)};
+  const P& self = *static_cast<const P*>(instance);
+  if constexpr (noexcept(self.evaluate(call))) {
+    return self.evaluate(call);
+  } else {
+    try {
+      return self.evaluate(call);
+    } catch (...) {
+      return SG_ERR_STATE;
+    }
+  }
+}
+
+// NOT real-time.
+template <class P>
+double reach(const void* instance, sg_relation_index relation) noexcept {
+  if (instance == nullptr || relation >= relation_count<P>()) return 0.0;
+  try {
+    return static_cast<const P*>(instance)->reach(relation);
+  } catch (...) {
+    return std::nan("");  // the host refuses a reach that is not a finite distance >= 0
+  }
+}
+
+// NOT real-time.
+template <class P>
+void destroy(void* instance) noexcept {
+  delete static_cast<P*>(instance);
+}
+
+template <class P>
+constexpr auto reach_function() noexcept {
+  if constexpr (requires(const P& p, sg_relation_index r) { p.reach(r); }) {
+    return &reach<P>;
+  } else {
+    return static_cast<double (*)(const void*, sg_relation_index)>(nullptr);
+  }
+}
+
+}  // namespace detail
+
+// The descriptor of plugin class P (see the top of this file).
+template <class P>
+inline constexpr sg_plugin descriptor = {
+    SG_PLUGIN_ABI_VERSION,
+    sizeof(sg_plugin),
+    P::kName,
+    P::kVersion,
+    P::kKind,
+    detail::relation_count<P>(),
+    P::kRelations,
+    detail::param_count<P>(),
+    detail::params<P>(),
+    &detail::create<P>,
+    &detail::evaluate<P>,
+    detail::reach_function<P>(),
+    &detail::destroy<P>,
+};
+
+}  // namespace sg::sdk
+
+// Defines the plugin's one exported symbol for plugin class P.
+#define SG_SDK_PLUGIN(P)                                                            \
+  extern "C" SG_PLUGIN_EXPORT const sg_plugin* sg_plugin_entry(void) noexcept {     \
+    return &::sg::sdk::descriptor<P>;                                               \
+  }
+
+#endif  // SG_PLUGIN_SDK_HPP
