@@ -245,142 +245,183 @@ std::uint64_t now_ns() noexcept {
   return static_cast<std::uint64_t>(t.tv_sec) * 1000000000u + static_cast<std::uint64_t>(t.tv_nsec);
 }
 
-void drive(const sg::CellModel& model, const Target& target, const std::vector<GenObject>& objects,
-           std::uint64_t calls_wanted, std::uint64_t seed, Shared& r) {
-  sg::SceneState state(model);
-  const sg_host& host = state.host();
-  const sg::LoadedPlugin& plugin = model.plugins()[target.plugin];
-  const sg_plugin& d = plugin.descriptor();
-  void* const instance = plugin.instance();
-  const bool pairs = target.kind == SG_KIND_PREDICATE;
-
-  std::mt19937_64 rng(seed);
-  std::vector<sg::PoseSample> samples, first_scene, away;
-  samples.reserve(objects.size());
-  std::vector<double> times_us;
-  times_us.reserve(calls_wanted + 4096);
-  std::vector<std::int32_t> first_answers;
-  first_answers.reserve(std::size_t{4096} * 4);
-  std::vector<sg::ObjectIndex> index;
-
-  r.canary_ok = sg::probe::canary() ? 1 : 0;
-
-  std::int64_t t_ns = 0;
-  auto step_to = [&](const std::vector<sg::PoseSample>& s, std::uint32_t scene, const char* kind) {
-    r.current.scene = scene;
-    (void)std::snprintf(r.current.scene_kind, sizeof r.current.scene_kind, "%s", kind);
-    r.current.relation = -1;  // a crash now is in the engine's own step()
-    const sg::StepResult res = sg::step(model, state, sg::PoseFrame{t_ns += 10'000'000, std::span(s)});
-    r.engine_plugin_errors += res.stats.plugin_errors;
-  };
-  // One pass over every (relation, mode, object or pair) of the current scene.
-  // `record`: measure and check; `replay`: compare with first_answers.
-  enum class Pass { kWarmUp, kMeasure, kRecordFirst, kReplay };
-  std::size_t replay_at = 0;
-  auto pass = [&](Pass how) {
-    const auto n = static_cast<std::uint32_t>(index.size());
-    for (const std::uint32_t rel : target.relations) {
-      for (const sg_mode mode : {SG_MODE_CREATE, SG_MODE_DESTROY}) {
-        for (std::uint32_t a = 0; a < n; ++a) {
-          for (std::uint32_t b = 0; b < (pairs ? n : 1u); ++b) {
-            if (pairs && a == b) continue;
-            const sg_object_view& subject = state.object(index[a]).view;
-            const sg_object_view* object = pairs ? &state.object(index[b]).view : nullptr;
-            r.current.relation = static_cast<std::int32_t>(rel);
-            r.current.mode = mode;
-            r.current.has_object = pairs ? 1 : 0;
-            copy_view(subject, r.current.subject);
-            if (object != nullptr) copy_view(*object, r.current.object);
-            if (how == Pass::kWarmUp) {
-              (void)d.evaluate(instance, rel, mode, &subject, object, &host);
-              continue;
-            }
-            const std::uint64_t before = sg::probe::allocations();
-            sg::probe::arm();
-            const std::uint64_t t0 = now_ns();
-            const std::int32_t v1 = d.evaluate(instance, rel, mode, &subject, object, &host);
-            const std::uint64_t t1 = now_ns();
-            const std::int32_t v2 = d.evaluate(instance, rel, mode, &subject, object, &host);
-            sg::probe::disarm();
-            const std::uint64_t allocs = sg::probe::allocations() - before;
-            if (how == Pass::kReplay) {
-              ++r.replayed;
-              if (replay_at < first_answers.size() && first_answers[replay_at] != v1) {
-                if (r.replay_mismatches++ == 0) r.first_replay_mismatch = r.current;
-              }
-              ++replay_at;
-              continue;
-            }
-            if (how == Pass::kRecordFirst && first_answers.size() < first_answers.capacity()) {
-              first_answers.push_back(v1);
-            }
-            ++r.calls;
-            if (times_us.size() < times_us.capacity()) times_us.push_back(static_cast<double>(t1 - t0) / 1e3);
-            if (allocs > 0) {
-              r.allocations += allocs;
-              if (r.calls_allocating++ == 0) r.first_alloc = r.current;
-              r.max_allocations_per_call = std::max(r.max_allocations_per_call, (allocs + 1) / 2);
-            }
-            if (v1 != v2) {
-              if (r.nondeterministic++ == 0) {
-                r.first_nondet = r.current;
-                r.nondet_a = v1;
-                r.nondet_b = v2;
-              }
-            }
-            if (v1 < 0) {
-              if (r.errors++ == 0) {
-                r.first_error = r.current;
-                r.first_error_status = v1;
-              }
-            } else if (v1 != SG_HOLDS && v1 != SG_DOES_NOT_HOLD) {
-              if (r.invalid++ == 0) {
-                r.first_invalid = r.current;
-                r.first_invalid_value = v1;
-              }
-            }
-          }
-        }
-      }
-    }
-  };
-
-  std::uint32_t scene = 0;
-  // Every kind of scene at least once, then on until the calls wanted are made.
-  for (; r.calls < calls_wanted || scene < kSceneKindCount; ++scene) {
-    const std::size_t kind = scene % kSceneKindCount;
-    generate_scene(kind, rng, objects, samples);
-    step_to(samples, scene, kSceneKinds[kind]);
-    if (index.empty()) {
-      for (const GenObject& o : objects) {
-        if (const auto i = state.find_object(o.id)) index.push_back(*i);
-      }
-      if (index.empty()) break;
-      pass(Pass::kWarmUp);  // first calls may touch cold code and data, as sgd's warm-up does
-      first_scene = samples;
-      pass(Pass::kRecordFirst);
-    } else {
-      pass(Pass::kMeasure);
-    }
-    r.scenes = scene + 1;
+// The child's work: steps generated scenes through a real SceneState and
+// calls evaluate on every (relation, mode, object or pair) of each, writing
+// what it finds into the shared results. Allocates only before its passes.
+class Driver {
+ public:
+  Driver(const sg::CellModel& model, const Target& target, std::uint64_t calls_wanted, Shared& r)
+      : model_(model),
+        target_(target),
+        state_(model),
+        plugin_(model.plugins()[target.plugin]),
+        pairs_(target.kind == SG_KIND_PREDICATE),
+        calls_wanted_(calls_wanted),
+        r_(r) {
+    times_us_.reserve(calls_wanted + 4096);
+    first_answers_.reserve(std::size_t{4096} * 4);
   }
-  // Replay scene 0 after moving everything away: the same poses must give
-  // the same answers, whatever came between.
-  if (!first_scene.empty()) {
-    away = first_scene;
+
+  // Every kind of scene at least once, then on until the calls wanted are
+  // made; then scene 0 replayed after everything moved away.
+  void run(const std::vector<GenObject>& objects, std::uint64_t seed) {
+    r_.canary_ok = sg::probe::canary() ? 1 : 0;
+    std::mt19937_64 rng(seed);
+    std::vector<sg::PoseSample> samples, first_scene;
+    samples.reserve(objects.size());
+    std::uint32_t scene = 0;
+    for (; r_.calls < calls_wanted_ || scene < kSceneKindCount; ++scene) {
+      const std::size_t kind = scene % kSceneKindCount;
+      generate_scene(kind, rng, objects, samples);
+      step_to(samples, scene, kSceneKinds[kind]);
+      if (index_.empty()) {
+        for (const GenObject& o : objects) {
+          if (const auto i = state_.find_object(o.id)) index_.push_back(*i);
+        }
+        if (index_.empty()) break;
+        pass(Pass::kWarmUp);  // first calls may touch cold code and data, as sgd's warm-up does
+        first_scene = samples;
+        pass(Pass::kRecordFirst);
+      } else {
+        pass(Pass::kMeasure);
+      }
+      r_.scenes = scene + 1;
+    }
+    if (!first_scene.empty()) replay(first_scene, scene);
+    percentiles();
+    r_.current.relation = -2;
+    r_.finished = 1;
+  }
+
+ private:
+  // kRecordFirst: measure and keep the answers; kReplay: compare with them.
+  enum class Pass { kWarmUp, kMeasure, kRecordFirst, kReplay };
+
+  void step_to(const std::vector<sg::PoseSample>& s, std::uint32_t scene, const char* kind) {
+    r_.current.scene = scene;
+    (void)std::snprintf(r_.current.scene_kind, sizeof r_.current.scene_kind, "%s", kind);
+    r_.current.relation = -1;  // a crash now is in the engine's own step()
+    const sg::StepResult res = sg::step(model_, state_, sg::PoseFrame{t_ns_ += 10'000'000, std::span(s)});
+    r_.engine_plugin_errors += res.stats.plugin_errors;
+  }
+
+  // The same poses must give the same answers, whatever came between.
+  void replay(const std::vector<sg::PoseSample>& first_scene, std::uint32_t scene) {
+    std::vector<sg::PoseSample> away = first_scene;
     for (sg::PoseSample& s : away) s.position[2] += 1000.0;
     step_to(away, scene, "moved_away");
     step_to(first_scene, 0, kSceneKinds[0]);
     pass(Pass::kReplay);
   }
-  if (!times_us.empty()) {
-    std::sort(times_us.begin(), times_us.end());
-    r.p50_us = times_us[times_us.size() / 2];
-    r.p99_us = times_us[std::min(times_us.size() - 1, times_us.size() * 99 / 100)];
-    r.max_us = times_us.back();
+
+  // One pass over every (relation, mode, object or pair) of the current scene.
+  void pass(Pass how) {
+    const auto n = static_cast<std::uint32_t>(index_.size());
+    for (const sg_relation_index rel : target_.relations) {
+      for (const sg_mode mode : {SG_MODE_CREATE, SG_MODE_DESTROY}) {
+        for (std::uint32_t a = 0; a < n; ++a) {
+          for (std::uint32_t b = 0; b < (pairs_ ? n : 1u); ++b) {
+            if (pairs_ && a == b) continue;
+            const sg_object_view& subject = state_.object(index_[a]).view;
+            const sg_object_view* object = pairs_ ? &state_.object(index_[b]).view : nullptr;
+            call(how, rel, mode, subject, object);
+          }
+        }
+      }
+    }
   }
-  r.current.relation = -2;
-  r.finished = 1;
+
+  // One call, made twice in a row under the allocation probe, its first
+  // timed; a crash in it leaves its input in r_.current.
+  void call(Pass how, sg_relation_index rel, sg_mode mode, const sg_object_view& subject,
+            const sg_object_view* object) {
+    const sg_plugin& d = plugin_.descriptor();
+    const void* instance = plugin_.instance();
+    const sg_host& host = state_.host();
+    r_.current.relation = static_cast<std::int32_t>(rel);
+    r_.current.mode = mode;
+    r_.current.has_object = object != nullptr ? 1 : 0;
+    copy_view(subject, r_.current.subject);
+    if (object != nullptr) copy_view(*object, r_.current.object);
+    if (how == Pass::kWarmUp) {
+      (void)d.evaluate(instance, rel, mode, &subject, object, &host);
+      return;
+    }
+    const std::uint64_t before = sg::probe::allocations();
+    sg::probe::arm();
+    const std::uint64_t t0 = now_ns();
+    const std::int32_t v1 = d.evaluate(instance, rel, mode, &subject, object, &host);
+    const std::uint64_t t1 = now_ns();
+    const std::int32_t v2 = d.evaluate(instance, rel, mode, &subject, object, &host);
+    sg::probe::disarm();
+    const std::uint64_t allocs = sg::probe::allocations() - before;
+    if (how == Pass::kReplay) {
+      compare_with_first(v1);
+      return;
+    }
+    if (how == Pass::kRecordFirst && first_answers_.size() < first_answers_.capacity()) first_answers_.push_back(v1);
+    ++r_.calls;
+    if (times_us_.size() < times_us_.capacity()) times_us_.push_back(static_cast<double>(t1 - t0) / 1e3);
+    record(v1, v2, allocs);
+  }
+
+  void compare_with_first(std::int32_t v) {
+    ++r_.replayed;
+    if (replay_at_ < first_answers_.size() && first_answers_[replay_at_] != v) {
+      if (r_.replay_mismatches++ == 0) r_.first_replay_mismatch = r_.current;
+    }
+    ++replay_at_;
+  }
+
+  // What one measured call showed: allocations, a second answer that
+  // differs, an error status, an answer that is no answer.
+  void record(std::int32_t v1, std::int32_t v2, std::uint64_t allocs) {
+    if (allocs > 0) {
+      r_.allocations += allocs;
+      if (r_.calls_allocating++ == 0) r_.first_alloc = r_.current;
+      r_.max_allocations_per_call = std::max(r_.max_allocations_per_call, (allocs + 1) / 2);
+    }
+    if (v1 != v2 && r_.nondeterministic++ == 0) {
+      r_.first_nondet = r_.current;
+      r_.nondet_a = v1;
+      r_.nondet_b = v2;
+    }
+    if (v1 < 0) {
+      if (r_.errors++ == 0) {
+        r_.first_error = r_.current;
+        r_.first_error_status = v1;
+      }
+    } else if (v1 != SG_HOLDS && v1 != SG_DOES_NOT_HOLD && r_.invalid++ == 0) {
+      r_.first_invalid = r_.current;
+      r_.first_invalid_value = v1;
+    }
+  }
+
+  void percentiles() {
+    if (times_us_.empty()) return;
+    std::sort(times_us_.begin(), times_us_.end());
+    r_.p50_us = times_us_[times_us_.size() / 2];
+    r_.p99_us = times_us_[std::min(times_us_.size() - 1, times_us_.size() * 99 / 100)];
+    r_.max_us = times_us_.back();
+  }
+
+  const sg::CellModel& model_;
+  const Target& target_;
+  sg::SceneState state_;
+  const sg::LoadedPlugin& plugin_;
+  const bool pairs_;
+  const std::uint64_t calls_wanted_;
+  Shared& r_;
+  std::vector<sg::ObjectIndex> index_;
+  std::vector<double> times_us_;
+  std::vector<std::int32_t> first_answers_;
+  std::size_t replay_at_ = 0;
+  std::int64_t t_ns_ = 0;
+};
+
+void drive(const sg::CellModel& model, const Target& target, const std::vector<GenObject>& objects,
+           std::uint64_t calls_wanted, std::uint64_t seed, Shared& r) {
+  Driver(model, target, calls_wanted, r).run(objects, seed);
 }
 
 // ---------------------------------------------------------------- report
