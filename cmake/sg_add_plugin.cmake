@@ -8,8 +8,9 @@
 #   - in this tree (included by the top-level CMakeLists.txt), and
 #   - out of tree, after find_package(sg) (installed beside sgConfig.cmake).
 #
-# It links the C ABI target sg::plugin_api (headers only, nothing to link) and
-# the plugin's own LIBRARIES privately. Two variables change what it does:
+# It links the C ABI target sg::plugin_api (headers only, nothing to link:
+# <sg/plugin.h> and the C++ SDK <sg/plugin_sdk.hpp>, docs/PLUGINS.md) and the
+# plugin's own LIBRARIES privately. Two variables change what it does:
 #   SG_PLUGIN_OUTPUT_DIR       where the .so is written (default: CMake's own,
 #                              CMAKE_LIBRARY_OUTPUT_DIRECTORY or the current
 #                              binary directory). The sg tree sets it to
