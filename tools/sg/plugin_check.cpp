@@ -251,8 +251,7 @@ std::uint64_t now_ns() noexcept {
 class Driver {
  public:
   Driver(const sg::CellModel& model, const Target& target, std::uint64_t calls_wanted, Shared& r)
-      : model_(model),
-        target_(target),
+      : target_(target),
         state_(model),
         plugin_(model.plugins()[target.plugin]),
         pairs_(target.kind == SG_KIND_PREDICATE),
@@ -301,7 +300,7 @@ class Driver {
     r_.current.scene = scene;
     (void)std::snprintf(r_.current.scene_kind, sizeof r_.current.scene_kind, "%s", kind);
     r_.current.relation = -1;  // a crash now is in the engine's own step()
-    const sg::StepResult res = sg::step(model_, state_, sg::PoseFrame{t_ns_ += 10'000'000, std::span(s)});
+    const sg::StepResult res = sg::step(state_, sg::PoseFrame{t_ns_ += 10'000'000, std::span(s)});
     r_.engine_plugin_errors += res.stats.plugin_errors;
   }
 
@@ -405,7 +404,6 @@ class Driver {
     r_.max_us = times_us_.back();
   }
 
-  const sg::CellModel& model_;
   const Target& target_;
   sg::SceneState state_;
   const sg::LoadedPlugin& plugin_;
