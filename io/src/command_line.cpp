@@ -37,7 +37,7 @@ const CLI::App& innermost(const CLI::App& app) {
 // CLI11's wording for the errors a user meets most, in the words every sg
 // tool uses (the rest, CLI11's own message, already names the option).
 std::string reworded(const CLI::ParseError& e) {
-  const std::string what = e.what();
+  std::string what = e.what();
   const std::string_view name_end = ": ";
   const auto colon = what.find(name_end);
   const std::string name = colon == std::string::npos ? "" : what.substr(0, colon);
@@ -96,8 +96,17 @@ std::optional<int> CommandLine::parse(int argc, const char* const* argv) {
     std::cout << app_.help("", CLI::AppFormatMode::All);
     return kExitOk;
   } catch (const CLI::ParseError& e) {
+    // "--pose x" for "--poses x" leaves a required option out: the
+    // misspelling is what to say.
+    if (dynamic_cast<const CLI::RequiredError*>(&e) != nullptr) {
+      if (const std::optional<int> exit = report_all_extras()) return exit;
+    }
     return usage_error(reworded(e));
   }
+  return report_all_extras();
+}
+
+std::optional<int> CommandLine::report_all_extras() const {
   for (const CLI::App* at = &innermost(app_); at != nullptr; at = at->get_parent()) {
     if (const std::optional<int> exit = report_extras(*at)) return exit;
   }
