@@ -15,13 +15,14 @@ int32_t surface_distance(void* ctx, uint32_t a, uint32_t b, double* out) {
   return s.geometry->surface_distance(ObjectIndex(a), ObjectIndex(b), out);
 }
 
-int32_t support_contact(void* ctx, uint32_t upper, uint32_t lower, double max_tilt, sg_support_contact* out) {
+sg_contact_status support_contact(void* ctx, uint32_t upper, uint32_t lower, double max_tilt,
+                                  sg_support_contact* out) {
   const SceneData& s = state_of(ctx);
-  if (!s.valid_object(upper) || !s.valid_object(lower) || out == nullptr) return SG_ERR_STATE;
+  if (!s.valid_object(upper) || !s.valid_object(lower) || out == nullptr) return SG_CONTACT_ERROR;
   return s.geometry->support_contact(s.objects[upper].view, s.objects[lower].view, max_tilt, out);
 }
 
-uint32_t count_relations(void* ctx, uint32_t x, uint32_t relation, uint32_t role) {
+uint32_t count_relations(void* ctx, uint32_t x, sg_relation_id relation, sg_role role) {
   const SceneData& s = state_of(ctx);
   if (!s.valid_object(x)) return 0;
   const TripletPool& pool = s.pool;
@@ -39,11 +40,6 @@ uint32_t count_relations(void* ctx, uint32_t x, uint32_t relation, uint32_t role
   return n;
 }
 
-uint32_t relation_id(void* ctx, const char* name) {
-  const auto r = state_of(ctx).model.find_relation(name);
-  return r ? r->value() : UINT32_MAX;
-}
-
 }  // namespace
 
 sg_host host_services(SceneData& state) noexcept {
@@ -52,7 +48,6 @@ sg_host host_services(SceneData& state) noexcept {
   host.surface_distance = &surface_distance;
   host.support_contact = &support_contact;
   host.count_relations = &count_relations;
-  host.relation_id = &relation_id;
   return host;
 }
 

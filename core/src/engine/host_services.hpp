@@ -1,7 +1,8 @@
 // The host services a plugin's evaluate may call (sg_host in plugin.h):
 // surface distance and support contact from the geometry (FCL), relation
-// counts from the triplet pool, relation ids from the model. REAL-TIME
-// safe: each is a bounded read of the state they are bound to.
+// counts from the triplet pool. REAL-TIME safe: each is a bounded read of
+// the state they are bound to. (Relation ids are create's, from the model:
+// sg_create_host, CellModel::build.)
 #pragma once
 
 #include "sg/plugin.h"
