@@ -165,6 +165,13 @@ class CellModel {
  private:
   CellModel() = default;
 
+  // build()'s phases, in order; each fails with the config's file:line.
+  void load_plugins(std::span<const std::filesystem::path> default_plugin_dirs);
+  void create_plugins();
+  void take_reaches();
+  void warn_of_narrow_bands();
+  void resolve_tables();
+
   CellConfig config_;
   std::vector<ObjectType> types_;
   std::vector<Relation> relations_;
