@@ -29,6 +29,9 @@ template <EvaluationMode Mode>
 struct StepEngine {
   static constexpr bool kNaive = Mode == EvaluationMode::kNaive;
 
+  // A new cycle of `state`.
+  explicit StepEngine(engine::SceneData& state) noexcept : model(state.model), s(state), cycle(++state.cycle) {}
+
   const CellModel& model;
   engine::SceneData& s;
   StepResult result;
@@ -512,7 +515,7 @@ struct StepEngine {
   }
 
   static StepResult step(engine::SceneData& state, const PoseFrame& frame) noexcept {
-    StepEngine engine{state.model, state, StepResult{}, ++state.cycle};
+    StepEngine engine(state);
     engine.run(frame);
     return engine.result;
   }
