@@ -105,6 +105,27 @@ TEST(SgEval, HelpNamesEveryOptionAndABadOneIsNamed) {
   }
 }
 
+// The sg front: the first argument names the command, or sg says which it
+// could have meant; its own help lists every command.
+TEST(SgEval, TheFrontChoosesTheCommandOrSaysWhy) {
+  const ProcessResult help = run(bin("sg") + " --help");
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* command : {"eval", "echo", "dot", "record", "replay", "status", "plugin-check"}) {
+    EXPECT_NE(help.out.find(command), std::string::npos) << command << " in:\n" << help.out;
+  }
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"", "sg: a command is required"},
+      {" evl", "sg: unknown command 'evl' (did you mean 'eval'?)"},
+      {" --foo eval", "sg: unknown option '--foo'"},
+      {" status --onec", "sg status: unknown option '--onec' (did you mean '--once'?)"},
+  };
+  for (const auto& [args, message] : cases) {
+    const ProcessResult r = run(bin("sg") + args);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": expected '" << message << "' in:\n" << r.err;
+  }
+}
+
 TEST(SgEval, ChangesInTextAndJson) {
   TempDir dir;
   write_log(dir / "log.jsonl", stacking());

@@ -1,7 +1,6 @@
 // sg: the command-line front of the scene graph. Subcommands share the
 // engine and the output formats; see docs/SEMANTICS.md "Commands" and `sg --help`.
 
-#include <algorithm>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -43,31 +42,26 @@ constexpr Command kCommands[] = {
      sg::tools::plugin_check_main},
 };
 
-// `sg <command> ...`: the command is chosen here; everything after it is the
-// command's own command line, which it parses itself (its argv[0] is the
-// command's name).
+// `sg <command> ...`: the first argument names the command; everything
+// after it is the command's own command line, which it parses itself (its
+// argv[0] is the command's name). sg's own command line is only --help.
 int run_tool(int argc, char** argv) {
   sg::cli::CommandLine line("sg", "sg: the command-line front of the scene graph.\nRun 'sg <command> --help' for the options of one command.");
   CLI::App& app = line.app();
-  app.require_subcommand(1);
-  for (const Command& c : kCommands) app.add_subcommand(c.name, c.summary)->prefix_command();
-  // Only the command's name is sg's: parse argv up to it.
-  int upto = 1;
-  while (upto < argc && argv[upto][0] == '-') ++upto;
-  if (upto == argc && upto == 1) return line.usage_error("a command is required (eval, echo, dot, ...: see 'sg --help')");
-  if (upto < argc) {
-    const std::string_view name = argv[upto];
+  for (const Command& c : kCommands) app.add_subcommand(c.name, c.summary);
+  if (argc < 2) return line.usage_error("a command is required (eval, echo, dot, ...: see 'sg --help')");
+  const std::string_view first = argv[1];
+  for (const Command& c : kCommands) {
+    if (first == c.name) return c.run(argc - 1, argv + 1);
+  }
+  if (first.empty() || first[0] != '-') {
     std::vector<std::string_view> names;
     for (const Command& c : kCommands) names.emplace_back(c.name);
-    if (std::find(names.begin(), names.end(), name) == names.end()) {
-      return line.usage_error("unknown command '" + std::string(name) + "'" + sg::did_you_mean(name, names));
-    }
+    return line.usage_error("unknown command '" + std::string(first) + "'" + sg::did_you_mean(first, names));
   }
-  if (const auto exit = line.parse(std::min(argc, upto + 1), argv)) return *exit;
-  for (const Command& c : kCommands) {
-    if (app.got_subcommand(c.name)) return c.run(argc - upto, argv + upto);
-  }
-  return line.usage_error("no command");
+  // --help, or an option sg does not have.
+  if (const auto exit = line.parse(2, argv)) return *exit;
+  return line.usage_error("a command is required (eval, echo, dot, ...: see 'sg --help')");
 }
 
 }  // namespace
