@@ -15,7 +15,8 @@ namespace sg {
 // type the cell holds the sample's id under now, empty for an id it does not
 // hold; `cell_full` whether a new object would find no free slot. A
 // duplicate id within one frame is the engine's own check (it sees cycles).
+// For a new object it takes, the type's id goes to `new_type` (if given).
 SampleError check_sample(const CellModel& model, const PoseSample& sample, std::string_view known_type,
-                         bool cell_full) noexcept;
+                         bool cell_full, TypeId* new_type = nullptr) noexcept;
 
 }  // namespace sg

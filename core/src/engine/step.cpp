@@ -330,13 +330,14 @@ struct StepEngine {
     for (const PoseSample& sample : frame.samples) {
       std::optional<ObjectIndex> index = s.find_object(sample.id);
       const bool full = s.free_slots.empty() && s.slot_count == s.objects.size();
-      SampleError error =
-          check_sample(model, sample, index ? std::string_view(s.objects[index->value()].view.type) : "", full);
+      TypeId new_type;
+      SampleError error = check_sample(model, sample, index ? std::string_view(s.objects[index->value()].view.type) : "",
+                                       full, &new_type);
       bool appeared = false;
       if (error == SampleError::kOk && index && s.objects[index->value()].seen_cycle == cycle) {
         error = SampleError::kDuplicateId;
       } else if (error == SampleError::kOk && !index) {
-        const ObjectIndex fresh = s.insert_object(sample.id, *model.find_type(sample.type));
+        const ObjectIndex fresh = s.insert_object(sample.id, new_type);
         index = fresh;
         appeared = true;
         s.objects[fresh.value()].enters_cycle = cycle + s.entry_cycles;
