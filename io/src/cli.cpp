@@ -67,10 +67,6 @@ std::optional<std::vector<T>> parse_list(std::string_view text, Parse parse_one)
 
 }  // namespace
 
-std::optional<std::vector<double>> parse_number_list(std::string_view text) {
-  return parse_list<double>(text, [](std::string_view entry) { return parse_number(entry); });
-}
-
 std::optional<std::int64_t> parse_time(std::string_view text, int unit_digits) {
   const io::ParsedTime t = io::parse_time_ns(text, unit_digits);
   if (!t.ok()) return std::nullopt;

@@ -132,11 +132,6 @@ int CommandLine::usage_error(const std::string& message) const {
   return kExitBadInput;
 }
 
-const CLI::Validator& finite_number() {
-  static const CLI::Validator v = number_validator([](double) { return true; }, "NUMBER", "a finite number");
-  return v;
-}
-
 const CLI::Validator& positive_number() {
   static const CLI::Validator v =
       number_validator([](double x) { return x > 0; }, "NUMBER>0", "a finite number > 0");

@@ -43,12 +43,6 @@ TEST(Cli, NumbersMustBeWholeAndFinite) {
   for (const char* bad : {"", " ", "1.5x", "nan", "inf", "-Infinity", "1e999", "0x"}) {
     EXPECT_FALSE(parse_number(bad)) << bad;
   }
-  const auto list = parse_number_list("1,2.5,-3");
-  ASSERT_TRUE(list);
-  EXPECT_EQ(*list, (std::vector<double>{1, 2.5, -3}));
-  EXPECT_FALSE(parse_number_list("1,,2"));
-  EXPECT_FALSE(parse_number_list("1,nan"));
-  EXPECT_FALSE(parse_number_list(""));
 }
 
 // --at: each time from its text, to the nanosecond, epoch times too (as a

@@ -34,9 +34,6 @@ std::filesystem::path default_cell_config();
 // The same choice for an executable at `exe` (a testable core of the above).
 std::filesystem::path default_cell_config_for(const std::filesystem::path& exe);
 
-// Parses "a,b,c" into numbers; nullopt on any malformed or non-finite entry.
-std::optional<std::vector<double>> parse_number_list(std::string_view text);
-
 // A finite number, or nullopt.
 std::optional<double> parse_number(std::string_view text);
 

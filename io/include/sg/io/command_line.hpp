@@ -57,7 +57,6 @@ class CommandLine {
 
 // Validators, as CLI11 takes them (option->check(...)). Each names what it
 // wants; CLI11 prefixes the option's name.
-const CLI::Validator& finite_number();    // a finite number
 const CLI::Validator& positive_number();  // a finite number > 0
 const CLI::Validator& non_negative();     // a finite number >= 0
 // "a,b,c" of times as the pose log's "t" is read (parse_time_list()).
