@@ -8,7 +8,7 @@ add_library(sg_io STATIC
   src/cycle_input.cpp
   src/pose_log.cpp
   src/graph_format.cpp
-  src/time_text.cpp
+  src/text.cpp src/time_text.cpp
 )
 add_library(sg::io ALIAS sg_io)
 target_include_directories(sg_io PUBLIC include)

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 
+#include "sg/io/text.hpp"
 #include "sg/io/time_text.hpp"
 
 namespace sg::io {
@@ -23,10 +24,16 @@ std::string format_time_text(std::int64_t t_ns) { return fixed_seconds_text(t_ns
 
 std::string format_time_json(std::int64_t t_ns) { return exact_seconds_text(t_ns); }
 
-std::string triplet_text(const NamedTriplet& t) { return "(" + t.subject + ", " + t.relation + ", " + t.object + ")"; }
+// Names from a peer may hold any bytes: text shows them escaped
+// (text.hpp), JSON replaces invalid UTF-8 with U+FFFD and escapes control
+// characters, so every line stays one valid line of either format.
+std::string triplet_text(const NamedTriplet& t) {
+  return "(" + printable(t.subject) + ", " + printable(t.relation) + ", " + printable(t.object) + ")";
+}
 
 std::string triplet_json(const NamedTriplet& t) {
-  return nlohmann::json::array({t.subject, t.relation, t.object}).dump();
+  return nlohmann::json::array({t.subject, t.relation, t.object})
+      .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 namespace {

@@ -312,6 +312,12 @@ Expected<std::vector<LogFrame>> read_pose_log(const std::filesystem::path& file,
   return frames;
 }
 
+namespace {
+// A string as JSON, whatever its bytes: invalid UTF-8 becomes U+FFFD (a
+// recorder writes what a peer sent, and must not stop on it).
+std::string json_text(const std::string& s) { return json(s).dump(-1, ' ', false, json::error_handler_t::replace); }
+}  // namespace
+
 std::string format_frame_line(const LogFrame& frame) {
   std::string out = "{\"t\": ";
   append_exact_seconds(out, frame.t_ns);
@@ -319,9 +325,9 @@ std::string format_frame_line(const LogFrame& frame) {
   for (std::size_t i = 0; i < frame.objects.size(); ++i) {
     const LogObject& o = frame.objects[i];
     out += i == 0 ? "{\"id\": " : ", {\"id\": ";
-    out += json(o.id).dump();
+    out += json_text(o.id);
     out += ", \"type\": ";
-    out += json(o.type).dump();
+    out += json_text(o.type);
     out += ", \"p\": [";
     for (std::size_t k = 0; k < 3; ++k) {
       if (k != 0) out += ", ";
@@ -341,7 +347,7 @@ std::string format_frame_line(const LogFrame& frame) {
     out += ", \"removed\": [";
     for (std::size_t i = 0; i < frame.removed.size(); ++i) {
       if (i != 0) out += ", ";
-      out += json(frame.removed[i]).dump();
+      out += json_text(frame.removed[i]);
     }
     out += "]";
   }

@@ -12,6 +12,7 @@ add_executable(sg_unit_tests
   test_pose_filter.cpp
   test_pose_log.cpp
   test_time_text.cpp
+  test_text.cpp
   test_cli.cpp
   test_cell_config.cpp
   test_toml_reader.cpp

@@ -78,6 +78,60 @@ TEST(PoseMailbox, MoreObjectsThanCapacityAreRefusedAndCounted) {
   EXPECT_FALSE(sut.put(sample(long_id, 0), 0));
 }
 
+TEST(PoseMailbox, ARemovalDropsThePendingPoseAndRidesTheHandOver) {
+  PoseMailbox sut(4);
+  sut.put(sample("a", 1), 5);
+  sut.put(sample("b", 2), 5);
+  EXPECT_TRUE(sut.remove("a"));
+  EXPECT_TRUE(sut.remove("a")) << "twice is once";
+  EXPECT_TRUE(sut.remove("z")) << "an id with no pose pending leaves too";
+  ASSERT_TRUE(sut.publish());
+  PoseFrame f;
+  ASSERT_TRUE(sut.take(f));
+  ASSERT_EQ(f.samples.size(), 1u);
+  EXPECT_EQ(f.samples[0].id, "b");
+  EXPECT_EQ(f.samples[0].position[0], 2);
+  ASSERT_EQ(f.removed.size(), 2u);
+  EXPECT_EQ(f.removed[0], "a");
+  EXPECT_EQ(f.removed[1], "z");
+  // A pose after the removal brings the object back (the engine takes the
+  // removals first); removals alone are handed over, at the newest pose time.
+  sut.remove("b");
+  sut.put(sample("b", 7), 9);
+  ASSERT_TRUE(sut.publish());
+  ASSERT_TRUE(sut.take(f));
+  ASSERT_EQ(f.samples.size(), 1u);
+  EXPECT_EQ(f.samples[0].position[0], 7);
+  ASSERT_EQ(f.removed.size(), 1u);
+  sut.remove("b");
+  ASSERT_TRUE(sut.publish());
+  ASSERT_TRUE(sut.take(f));
+  EXPECT_TRUE(f.samples.empty());
+  EXPECT_EQ(f.removed.size(), 1u);
+  EXPECT_EQ(f.t_ns, 9);
+}
+
+// Removing samples out of the middle of the merge buffer keeps every other
+// object's newest pose reachable: the open-addressing index is repaired.
+TEST(PoseMailbox, ManyRemovalsKeepTheIndexRight) {
+  constexpr int kN = 500;
+  PoseMailbox sut(kN);
+  std::vector<std::string> ids;
+  for (int i = 0; i < kN; ++i) ids.push_back("obj_" + std::to_string(i));
+  for (int i = 0; i < kN; ++i) sut.put(sample(ids[i], i), 0);
+  for (int i = 0; i < kN; i += 3) sut.remove(ids[i]);
+  for (int i = 0; i < kN; ++i) sut.put(sample(ids[i], i + 1000), 0);  // updates, or back as new
+  ASSERT_TRUE(sut.publish());
+  PoseFrame f;
+  ASSERT_TRUE(sut.take(f));
+  ASSERT_EQ(f.samples.size(), static_cast<std::size_t>(kN)) << "each id once";
+  std::map<std::string, double> x;
+  for (const PoseSample& s : f.samples) x[std::string(s.id)] = s.position[0];
+  ASSERT_EQ(x.size(), static_cast<std::size_t>(kN));
+  for (int i = 0; i < kN; ++i) EXPECT_EQ(x[ids[i]], i + 1000) << ids[i];
+  EXPECT_EQ(f.removed.size(), static_cast<std::size_t>((kN + 2) / 3));
+}
+
 // Two threads hammer it: the consumer only ever sees, per object, positions
 // that increase (nothing older after newer), and the last one arrives.
 TEST(PoseMailbox, ConcurrentProducerAndConsumerSeeOrderedFreshData) {

@@ -130,6 +130,7 @@ struct CellConfig {
   std::string name = "cell";
   double period_s = 0.01;              // cycle period
   double stale_after_s = 1.0;          // service: an object is stale past this without a pose
+  double retire_after_s = 0.0;         // service: an object leaves past this without a pose (0: never)
   double change_distance_m = 0.001;    // change detection (thesis: rho-bar)
   double change_angle_rad = 0.0087266; // change detection (thesis: theta-bar), 0.5 deg
   std::uint32_t max_objects = 256;

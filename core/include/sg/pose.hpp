@@ -49,6 +49,7 @@ enum class SampleError : std::uint8_t {
   kTypeMismatch,
   kDuplicateId,
   kCapacityFull,
+  kBadText,
   kCount
 };
 const char* describe(SampleError e) noexcept;
@@ -56,6 +57,13 @@ const char* describe(SampleError e) noexcept;
 // A quaternion whose norm differs from 1 by more than this is refused (it is
 // a broken source, not rounding); closer ones are renormalised.
 inline constexpr double kQuaternionNormTolerance = 1e-2;
+
+// True when `text` is well-formed UTF-8 (no overlong forms, surrogates or
+// code points past U+10FFFF) without control characters (U+0000-U+001F,
+// U+007F-U+009F): what every id, type and name that sg takes in must be, so
+// that any tool can print it and any JSON or ROS 2 reader decode it.
+// REAL-TIME safe.
+bool printable_utf8(std::string_view text) noexcept;
 
 // Checks what can be checked without the cell. REAL-TIME safe.
 SampleError validate_sample(const PoseSample& sample) noexcept;

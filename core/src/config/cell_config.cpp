@@ -78,7 +78,7 @@ std::filesystem::path relative_path(TomlReader& r, const toml::node& n, const st
 }
 
 void read_cell(TomlReader& r, const toml::table& t, CellConfig& c) {
-  r.check_keys(t, "cell", {"name", "period_ms", "stale_after_ms"});
+  r.check_keys(t, "cell", {"name", "period_ms", "stale_after_ms", "retire_after_ms"});
   if (const auto* n = t.get("name")) c.name = name(r, *n, "cell.name");
   if (const auto* n = t.get("period_ms")) c.period_s = number_in(r, *n, "cell.period_ms", 0.01, 60000, "ms") / 1000.0;
   if (const auto* n = t.get("stale_after_ms")) {
@@ -93,6 +93,17 @@ void read_cell(TomlReader& r, const toml::table& t, CellConfig& c) {
                 number_text(c.period_s * 1000.0) +
                 "; an object whose pose comes every cycle would be reported stale, so stale_after_ms must be > "
                 "period_ms");
+  }
+  if (const auto* n = t.get("retire_after_ms")) {
+    // 0: never. Otherwise it must outlast a cycle, as stale_after_ms must.
+    c.retire_after_s = number_in(r, *n, "cell.retire_after_ms", 0, 8.64e7, "ms") / 1000.0;
+    if (c.retire_after_s > 0 && c.retire_after_s <= c.period_s) {
+      r.fail(*n, "cell.retire_after_ms",
+             "retire_after_ms " + number_text(c.retire_after_s * 1000.0) + " is not longer than period_ms " +
+                 number_text(c.period_s * 1000.0) +
+                 "; an object whose pose comes every cycle would leave, so retire_after_ms must be 0 (never) or > "
+                 "period_ms");
+    }
   }
 }
 

@@ -16,14 +16,53 @@ const char* describe(SampleError e) noexcept {
     case SampleError::kTypeMismatch: return "object seen before with another type";
     case SampleError::kDuplicateId: return "object id twice in one frame";
     case SampleError::kCapacityFull: return "more objects than the cell's capacity";
+    case SampleError::kBadText: return "id or type not printable UTF-8 (invalid bytes or control characters)";
     case SampleError::kCount: break;
   }
   return "unknown error";
 }
 
+bool printable_utf8(std::string_view text) noexcept {
+  const auto* p = reinterpret_cast<const unsigned char*>(text.data());
+  const auto* end = p + text.size();
+  while (p < end) {
+    const unsigned char c = *p;
+    if (c < 0x80) {
+      if (c < 0x20 || c == 0x7F) return false;
+      ++p;
+      continue;
+    }
+    int n = 0;
+    std::uint32_t cp = 0;
+    if (c >= 0xC2 && c <= 0xDF) {
+      n = 1;
+      cp = c & 0x1Fu;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      n = 2;
+      cp = c & 0x0Fu;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      n = 3;
+      cp = c & 0x07u;
+    } else {
+      return false;  // a continuation byte first, an overlong lead (C0, C1) or past U+10FFFF (F5-FF)
+    }
+    if (end - p <= n) return false;
+    for (int k = 1; k <= n; ++k) {
+      if ((p[k] & 0xC0u) != 0x80u) return false;
+      cp = (cp << 6) | (p[k] & 0x3Fu);
+    }
+    const std::uint32_t least[] = {0, 0x80, 0x800, 0x10000};
+    if (cp < least[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    if (cp >= 0x80 && cp <= 0x9F) return false;  // C1 controls
+    p += n + 1;
+  }
+  return true;
+}
+
 SampleError validate_sample(const PoseSample& s) noexcept {
   if (s.id.empty()) return SampleError::kEmptyId;
   if (s.id.size() > kMaxIdLength) return SampleError::kIdTooLong;
+  if (!printable_utf8(s.id) || !printable_utf8(s.type)) return SampleError::kBadText;
   for (const double v : s.position) {
     if (!std::isfinite(v)) return SampleError::kNonFinite;
   }

@@ -6,7 +6,10 @@
 // per object winning, and hands that buffer over whenever the consumer has
 // taken the previous one. So a cycle sees the newest pose of every object that
 // spoke since the last cycle — none is lost because a later frame did not list
-// it — and the cycle never waits.
+// it — and the cycle never waits. Removals (an object that leaves the cell)
+// ride along: a removal drops that object's pending pose, and the cycle takes
+// the removals before the poses (PoseFrame), so a pose that came after a
+// removal brings the object back as new.
 #pragma once
 
 #include <atomic>
@@ -32,6 +35,11 @@ class PoseMailbox {
   // `t_ns`: the frame's time (the newest put() before a hand-over gives the
   // hand-over's PoseFrame::t_ns).
   bool put(const PoseSample& sample, std::int64_t t_ns) noexcept;
+  // Producer side: `id` leaves the cell with the next hand-over (its pose
+  // merged so far is dropped). false (and counted) if max_objects removals
+  // wait already, or the id is longer than kMaxIdLength. Removing an id
+  // twice before a hand-over is one removal.
+  bool remove(std::string_view id) noexcept;
   // Hands the pending buffer over if the consumer took the last one. Call it
   // after each frame, and again now and then while frames pause.
   bool publish() noexcept;
@@ -51,9 +59,17 @@ class PoseMailbox {
     std::vector<Stored> strings;      // capacity max_objects
     std::vector<PoseSample> samples;  // views into strings
     std::vector<std::uint32_t> index; // open addressing by id, power of two
+    std::vector<std::array<char, kMaxIdLength + 1>> removed_ids;  // capacity max_objects
+    std::vector<std::string_view> removed;                        // views into removed_ids
+    std::vector<std::uint32_t> removed_index;                     // open addressing, as `index`
     void clear() noexcept;
   };
-  std::uint64_t bucket(std::string_view id, const Buffer& b) const noexcept;
+  static std::uint64_t bucket(std::string_view id, std::size_t size) noexcept;
+  // The index slot holding `id` in b.index, or the empty slot where it goes.
+  static std::uint64_t find(const Buffer& b, std::string_view id) noexcept;
+  // Drops the sample in index slot `slot` (linear probing: the entries after
+  // it shift back; the last sample moves into its place).
+  static void erase(Buffer& b, std::uint64_t slot) noexcept;
 
   std::uint32_t max_objects_;
   std::vector<Buffer> buffers_;  // three, never reallocated
@@ -62,6 +78,7 @@ class PoseMailbox {
   std::atomic<Buffer*> ready_{nullptr};
   std::atomic<Buffer*> spare_;
   std::uint64_t refused_ = 0;
+  std::int64_t last_t_ns_ = 0;  // producer's: the newest put()'s time
 };
 
 // A bounded single-producer single-consumer ring (realtime_tools' idea): the

@@ -23,17 +23,25 @@ class CellInputCheck {
   // why not: a bad pose, an unknown type (with a suggestion), a type other
   // than the id had before, more objects than capacity.objects.
   std::string refusal(const LogObject& object);
+  // The same for a sample; `error` (if given) gets the refusal's kind.
+  std::string refusal(const PoseSample& sample, SampleError* error = nullptr);
+  // Objects the check holds now.
+  [[nodiscard]] std::size_t objects() const noexcept { return type_of_.size(); }
   // The object left the cell (a removal): its id may come back with any
   // type, and it no longer counts against capacity.objects. (The engine
   // frees its slot for the next cycle; this check does not see cycles, so
   // an object refused for capacity in the very cycle another left is
   // counted in the engine's statistics but not said here.)
-  void left(const std::string& id);
+  void left(std::string_view id);
 
  private:
   const CellModel& model_;
   std::vector<std::string_view> type_names_;
-  std::unordered_map<std::string, std::string> type_of_;
+  struct Hash {
+    using is_transparent = void;
+    std::size_t operator()(std::string_view s) const noexcept { return std::hash<std::string_view>{}(s); }
+  };
+  std::unordered_map<std::string, std::string, Hash, std::equal_to<>> type_of_;
 };
 
 }  // namespace sg::io
