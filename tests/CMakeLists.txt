@@ -9,3 +9,4 @@ if(SG_FUZZ)
   add_subdirectory(fuzz)      # libFuzzer targets (clang): pose log, cell config, sgd's input path
 endif()
 add_subdirectory(security)    # DDS Security: make-dds-security, permitted and refused participants (docs/SECURITY.md)
+add_subdirectory(ros2)        # ROS 2 wire compatibility: an rmw_cyclonedds-style endpoint and Foxglove's CDR (Node) against sgd

@@ -1,7 +1,12 @@
 #include "sg/dds/dds_edge.hpp"
 
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <limits>
+#include <mutex>
+#include <set>
 #include <thread>
 
 namespace sg::dds {
@@ -17,33 +22,38 @@ const dds_topic_descriptor_t* descriptor(Topic t) {
     case Topic::kSceneGraph: return &sg_msgs_msg_dds__SceneGraph__desc;
     case Topic::kEvents: return &sg_msgs_msg_dds__SceneGraphEvent__desc;
     case Topic::kStatus: return &sg_msgs_msg_dds__Status__desc;
+    case Topic::kDiagnostics: return &diagnostic_msgs_msg_dds__DiagnosticArray__desc;
   }
   return nullptr;
 }
 
-const char* name(Topic t) {
+const char* leaf(Topic t) {
   switch (t) {
-    case Topic::kPoses: return kPosesTopic;
-    case Topic::kSceneGraph: return kSceneGraphTopic;
-    case Topic::kEvents: return kEventsTopic;
-    case Topic::kStatus: return kStatusTopic;
+    case Topic::kPoses: return "poses";
+    case Topic::kSceneGraph: return "scene_graph";
+    case Topic::kEvents: return "scene_graph_events";
+    case Topic::kStatus: return "status";
+    case Topic::kDiagnostics: return "diagnostics";
   }
   return "";
 }
 
-// docs/ARCHITECTURE.md's table: poses reliable keep-last 1 (per cell: the cell is
-// the key); the graph and status reliable, transient-local, keep-last 1 so a
-// late joiner gets them at once; events reliable, keep-last N.
-dds_qos_t* qos_of(Topic t) {
+// docs/DDS.md's table: poses reliable keep-last kPosesDepth (every source of
+// the cell shares the one history); the graph, the status and the
+// diagnostics reliable, transient-local, keep-last 1 so a late joiner gets
+// them at once; events reliable, keep-last N. Writers write XCDR1 only (a
+// ROS 2 node on rmw_cyclonedds reads nothing else); readers take both.
+dds_qos_t* qos_of(Topic t, bool writer) {
   dds_qos_t* q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   switch (t) {
     case Topic::kPoses:
-      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kPosesDepth);
       dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
       break;
     case Topic::kSceneGraph:
     case Topic::kStatus:
+    case Topic::kDiagnostics:
       dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
       dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
       break;
@@ -52,13 +62,86 @@ dds_qos_t* qos_of(Topic t) {
       dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
       break;
   }
+  if (writer) {
+    const dds_data_representation_id_t xcdr1[] = {DDS_DATA_REPRESENTATION_XCDR1};
+    dds_qset_data_representation(q, 1, xcdr1);
+  } else {
+    const dds_data_representation_id_t both[] = {DDS_DATA_REPRESENTATION_XCDR1, DDS_DATA_REPRESENTATION_XCDR2};
+    dds_qset_data_representation(q, 2, both);
+  }
   return q;
+}
+
+// Domain 0 made from a config file, shared by every participant of the
+// process that names the same file (Cyclone makes a domain once per
+// process), deleted with the last of them.
+std::mutex g_domain_mutex;
+dds_entity_t g_domain = 0;
+std::string g_domain_uri;
+int g_domain_users = 0;
+
+Expected<dds_entity_t> acquire_domain(const std::string& uri) {
+  const std::lock_guard<std::mutex> lock(g_domain_mutex);
+  if (g_domain_users > 0) {
+    if (uri != g_domain_uri) {
+      return Error{"this process already runs DDS domain 0 with another config, " + g_domain_uri};
+    }
+    ++g_domain_users;
+    return g_domain;
+  }
+  const dds_entity_t d = dds_create_domain(0, uri.c_str());
+  if (d < 0) return Error{dds_error("Cyclone DDS refused the config", d)};
+  g_domain = d;
+  g_domain_uri = uri;
+  g_domain_users = 1;
+  return d;
+}
+
+void release_domain() {
+  const std::lock_guard<std::mutex> lock(g_domain_mutex);
+  if (--g_domain_users == 0) {
+    dds_delete(g_domain);
+    g_domain = 0;
+  }
 }
 
 }  // namespace
 
-Expected<Participant> Participant::create(const std::optional<std::filesystem::path>& config) {
+std::string topic_name(Topic t, std::string_view cell) {
+  if (t == Topic::kDiagnostics) return "rt/diagnostics";
+  return "rt/sg/" + std::string(cell) + "/" + leaf(t);
+}
+
+std::string ros_topic_name(Topic t, std::string_view cell) { return topic_name(t, cell).substr(2); }
+
+std::string cyclonedds_uri_problem() {
+  const char* env = std::getenv("CYCLONEDDS_URI");
+  if (env == nullptr) return "";
+  // A comma-separated list of files (file://PATH or PATH) and inline XML.
+  const std::string uri = env;
+  std::size_t from = 0;
+  while (from <= uri.size()) {
+    std::size_t to = uri.find(',', from);
+    if (to == std::string::npos) to = uri.size();
+    std::string item = uri.substr(from, to - from);
+    from = to + 1;
+    while (!item.empty() && std::isspace(static_cast<unsigned char>(item.front()))) item.erase(0, 1);
+    while (!item.empty() && std::isspace(static_cast<unsigned char>(item.back()))) item.pop_back();
+    if (item.empty() || item.front() == '<' || item.find('$') != std::string::npos) continue;
+    if (item.rfind("file://", 0) == 0) item.erase(0, 7);
+    std::error_code ec;
+    if (!std::filesystem::exists(item, ec)) return "CYCLONEDDS_URI names " + item + ": no such file";
+    if (std::filesystem::is_directory(item, ec)) return "CYCLONEDDS_URI names " + item + ": a directory, not a file";
+    if (!std::ifstream(item).good()) return "CYCLONEDDS_URI names " + item + ": cannot be read";
+  }
+  return "";
+}
+
+Expected<Participant> Participant::create(const std::optional<std::filesystem::path>& config, std::string_view cell,
+                                          bool* bad_config) {
+  if (bad_config != nullptr) *bad_config = true;
   Participant p;
+  p.cell_ = cell;
   dds_domainid_t domain = DDS_DOMAIN_DEFAULT;
   if (config) {
     std::error_code ec;
@@ -67,9 +150,16 @@ Expected<Participant> Participant::create(const std::optional<std::filesystem::p
     }
     domain = 0;
     const std::string uri = "file://" + std::filesystem::absolute(*config).string();
-    p.domain_ = dds_create_domain(domain, uri.c_str());
-    if (p.domain_ < 0) return Error{config->string() + ": " + dds_error("Cyclone DDS refused the config", p.domain_)};
+    Expected<dds_entity_t> d = acquire_domain(uri);
+    if (!d) return Error{config->string() + ": " + d.error().message};
+    p.domain_ = *d;
   }
+  if (!config) {
+    if (const std::string why = cyclonedds_uri_problem(); !why.empty()) return Error{why};
+  }
+  // Without --dds-config, a config from CYCLONEDDS_URI is read here: a
+  // failure with one set is most likely its fault.
+  if (bad_config != nullptr) *bad_config = !config && std::getenv("CYCLONEDDS_URI") != nullptr;
   p.participant_ = dds_create_participant(domain, nullptr, nullptr);
   if (p.participant_ < 0) {
     return Error{dds_error("cannot create a DDS participant (is the network config right?)", p.participant_)};
@@ -78,15 +168,15 @@ Expected<Participant> Participant::create(const std::optional<std::filesystem::p
 }
 
 Participant::Participant(Participant&& other) noexcept
-    : domain_(other.domain_), participant_(other.participant_) {
-  for (int i = 0; i < 4; ++i) topics_[i] = other.topics_[i];
+    : domain_(other.domain_), participant_(other.participant_), cell_(std::move(other.cell_)) {
+  for (int i = 0; i < 5; ++i) topics_[i] = other.topics_[i];
   other.domain_ = 0;
   other.participant_ = 0;
 }
 
 Participant::~Participant() {
   if (participant_ > 0) dds_delete(participant_);
-  if (domain_ > 0) dds_delete(domain_);
+  if (domain_ > 0) release_domain();
 }
 
 // Topics are made when a tool first reads or writes them, so a participant
@@ -94,7 +184,7 @@ Participant::~Participant() {
 // permissions name).
 dds_entity_t Participant::topic_of(Topic t) const {
   dds_entity_t& topic = topics_[static_cast<int>(t)];
-  if (topic <= 0) topic = dds_create_topic(participant_, descriptor(t), name(t), nullptr, nullptr);
+  if (topic <= 0) topic = dds_create_topic(participant_, descriptor(t), topic_name(t, cell_).c_str(), nullptr, nullptr);
   return topic;
 }
 
@@ -109,10 +199,11 @@ void set_history(dds_qos_t* q, std::int32_t depth) {
 }  // namespace
 
 Expected<dds_entity_t> Participant::endpoint(bool writer, Topic t, std::optional<std::int32_t> history_depth) const {
-  const std::string what = std::string(writer ? "cannot create a writer of " : "cannot create a reader of ") + name(t);
+  const std::string what =
+      std::string(writer ? "cannot create a writer of " : "cannot create a reader of ") + topic_name(t, cell_);
   const dds_entity_t topic = topic_of(t);
   if (topic < 0) return Error{dds_error(what.c_str(), topic)};
-  dds_qos_t* q = qos_of(t);
+  dds_qos_t* q = qos_of(t, writer);
   if (history_depth) set_history(q, *history_depth);
   const dds_entity_t e =
       writer ? dds_create_writer(participant_, topic, q, nullptr) : dds_create_reader(participant_, topic, q, nullptr);
@@ -128,6 +219,27 @@ Expected<dds_entity_t> Participant::reader(Topic t, std::int32_t history_depth) 
 }
 Expected<dds_entity_t> Participant::writer(Topic t, std::int32_t history_depth) const {
   return endpoint(true, t, history_depth);
+}
+
+std::vector<std::string> Participant::cells_seen(std::chrono::milliseconds wait) const {
+  std::set<std::string> cells;
+  const dds_entity_t reader = dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
+  if (reader < 0) return {};
+  const std::string prefix = "rt/sg/", suffix = "/scene_graph";
+  const auto deadline = std::chrono::steady_clock::now() + wait;
+  do {
+    take_each<dds_builtintopic_endpoint_t>(reader, [&](const dds_builtintopic_endpoint_t& e) {
+      const std::string_view name = text_of(e.topic_name);
+      if (name.size() > prefix.size() + suffix.size() && name.substr(0, prefix.size()) == prefix &&
+          name.substr(name.size() - suffix.size()) == suffix) {
+        cells.emplace(name.substr(prefix.size(), name.size() - prefix.size() - suffix.size()));
+      }
+    });
+    if (!cells.empty()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  } while (std::chrono::steady_clock::now() < deadline);
+  dds_delete(reader);
+  return {cells.begin(), cells.end()};
 }
 
 Waiter::Waiter(const Participant& p, std::initializer_list<dds_entity_t> readers)
@@ -175,70 +287,89 @@ bool to_stamp(std::int64_t t_ns, builtin_interfaces_msg_dds__Time_& out) noexcep
     nanosec += io::kNsPerSecond;
     --sec;
   }
-  out.sec = static_cast<std::int32_t>(sec);
-  out.nanosec = static_cast<std::uint32_t>(nanosec);
+  out.sec_ = static_cast<std::int32_t>(sec);
+  out.nanosec_ = static_cast<std::uint32_t>(nanosec);
   return true;
 }
 
 std::int64_t from_stamp(const builtin_interfaces_msg_dds__Time_& stamp) noexcept {
   // |sec| <= 2^31 and nanosec < 2^32: at most about 2.1e18, inside int64.
-  return std::int64_t{stamp.sec} * io::kNsPerSecond + std::int64_t{stamp.nanosec};
+  return std::int64_t{stamp.sec_} * io::kNsPerSecond + std::int64_t{stamp.nanosec_};
 }
 
-double graph_stamp(std::int64_t t_ns) noexcept {
-  // Whole seconds and the rest apart (integers, exact), then one rounding:
-  // the sum.
-  const std::int64_t whole = t_ns / io::kNsPerSecond;
-  const std::int64_t rest = t_ns % io::kNsPerSecond;
-  return static_cast<double>(whole) + static_cast<double>(rest) / 1e9;
+builtin_interfaces_msg_dds__Time_ clamped_stamp(std::int64_t t_ns) noexcept {
+  builtin_interfaces_msg_dds__Time_ out{};
+  to_stamp(std::clamp(t_ns, kStampMinNs, kStampMaxNs), out);
+  return out;
 }
 
-std::int64_t graph_stamp_ns(double stamp) noexcept {
-  constexpr double kLimit = 9.2e9;  // seconds, just inside int64 nanoseconds
-  if (std::isnan(stamp)) return 0;
-  if (!(std::abs(stamp) < kLimit)) {
-    return stamp < 0 ? std::numeric_limits<std::int64_t>::min() : std::numeric_limits<std::int64_t>::max();
-  }
-  return std::llround(stamp * 1e6) * 1000;
+std::int64_t wall_clock_ns() noexcept {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
 }
 
-Expected<Ok> PoseArrayMessage::fill(std::string_view cell, std::uint64_t sequence_number, const io::LogFrame& frame) {
+std_msgs_msg_dds__Header_ header(std::int64_t t_ns, bool world) noexcept {
+  std_msgs_msg_dds__Header_ h{};
+  h.stamp_ = clamped_stamp(t_ns);
+  static char kWorld[] = "world";
+  static char kEmpty[] = "";
+  h.frame_id_ = world ? kWorld : kEmpty;
+  return h;
+}
+
+Expected<Ok> PoseArrayMessage::fill(std::string_view source, std::uint64_t sequence_number, const io::LogFrame& frame) {
   builtin_interfaces_msg_dds__Time_ stamp{};
   if (!to_stamp(frame.t_ns, stamp)) return Error{stamp_range_problem(frame.t_ns)};
-  objects_.resize(frame.objects.size());
-  for (std::size_t i = 0; i < frame.objects.size(); ++i) {
+  const std::size_t n = frame.objects.size();
+  strings_.resize(2 * n + frame.removed.size());
+  objects_.resize(n);
+  removed_.resize(frame.removed.size());
+  for (std::size_t i = 0; i < n; ++i) {
     const io::LogObject& o = frame.objects[i];
     sg_msgs_msg_dds__ObjectPose_& m = objects_[i];
-    copy_string(m.id, o.id);
-    copy_string(m.type, o.type);
-    for (int k = 0; k < 3; ++k) m.position[k] = o.p[k];
-    for (int k = 0; k < 4; ++k) m.orientation[k] = o.q[k];
-    m.closed = o.closed;  // -1 unknown, 0 open, 1 closed
+    strings_[2 * i] = o.id;
+    strings_[2 * i + 1] = o.type;
+    m.id_ = strings_[2 * i].data();
+    m.type_ = strings_[2 * i + 1].data();
+    m.pose_.position_ = {o.p[0], o.p[1], o.p[2]};
+    m.pose_.orientation_ = {o.q[0], o.q[1], o.q[2], o.q[3]};
+    m.closed_ = static_cast<std::uint8_t>(o.closed);  // int8 on the wire: -1 unknown, 0 open, 1 closed
   }
-  copy_string(sample_.cell, cell);
-  sample_.sequence_number = sequence_number;
-  sample_.stamp = stamp;
-  sample_.objects._maximum = static_cast<uint32_t>(objects_.size());
-  sample_.objects._length = static_cast<uint32_t>(objects_.size());
-  sample_.objects._buffer = objects_.data();
-  sample_.objects._release = false;
+  for (std::size_t i = 0; i < frame.removed.size(); ++i) {
+    strings_[2 * n + i] = frame.removed[i];
+    removed_[i] = strings_[2 * n + i].data();
+  }
+  source_ = source;
+  sample_.header_ = header(frame.t_ns);
+  sample_.header_.stamp_ = stamp;
+  sample_.source_ = source_.data();
+  sample_.sequence_number_ = sequence_number;
+  sample_.objects_._maximum = sample_.objects_._length = static_cast<uint32_t>(n);
+  sample_.objects_._buffer = objects_.data();
+  sample_.objects_._release = false;
+  sample_.removed_._maximum = sample_.removed_._length = static_cast<uint32_t>(removed_.size());
+  sample_.removed_._buffer = removed_.data();
+  sample_.removed_._release = false;
   return Ok{};
 }
 
 io::LogFrame to_frame(const sg_msgs_msg_dds__PoseArray_& msg) {
   io::LogFrame f;
-  f.t_ns = from_stamp(msg.stamp);
-  f.objects.reserve(msg.objects._length);
-  for (uint32_t i = 0; i < msg.objects._length; ++i) {
-    const sg_msgs_msg_dds__ObjectPose_& m = msg.objects._buffer[i];
+  f.t_ns = from_stamp(msg.header_.stamp_);
+  f.objects.reserve(msg.objects_._length);
+  for (uint32_t i = 0; i < msg.objects_._length; ++i) {
+    const sg_msgs_msg_dds__ObjectPose_& m = msg.objects_._buffer[i];
     io::LogObject o;
-    o.id = m.id;
-    o.type = m.type;
-    for (int k = 0; k < 3; ++k) o.p[k] = m.position[k];
-    for (int k = 0; k < 4; ++k) o.q[k] = m.orientation[k];
-    o.closed = static_cast<std::int8_t>(m.closed < 0 ? -1 : (m.closed > 0 ? 1 : 0));
+    o.id = text_of(m.id_);
+    o.type = text_of(m.type_);
+    o.p = {m.pose_.position_.x_, m.pose_.position_.y_, m.pose_.position_.z_};
+    o.q = {m.pose_.orientation_.x_, m.pose_.orientation_.y_, m.pose_.orientation_.z_, m.pose_.orientation_.w_};
+    const auto closed = static_cast<std::int8_t>(m.closed_);
+    o.closed = static_cast<std::int8_t>(closed < 0 ? -1 : (closed > 0 ? 1 : 0));
     f.objects.push_back(std::move(o));
   }
+  f.removed.reserve(msg.removed_._length);
+  for (uint32_t i = 0; i < msg.removed_._length; ++i) f.removed.emplace_back(text_of(msg.removed_._buffer[i]));
   return f;
 }
 
@@ -246,7 +377,7 @@ std::vector<io::NamedTriplet> to_triplets(const dds_sequence_sg_msgs_msg_dds__Tr
   std::vector<io::NamedTriplet> out;
   out.reserve(seq._length);
   for (uint32_t i = 0; i < seq._length; ++i) {
-    out.push_back({seq._buffer[i].subject, seq._buffer[i].relation, seq._buffer[i].object});
+    out.push_back({seq._buffer[i].subject_, seq._buffer[i].relation_, seq._buffer[i].object_});
   }
   return out;
 }
@@ -255,14 +386,43 @@ void fill_triplets(std::span<const io::NamedTriplet> list, std::vector<sg_msgs_m
                    dds_sequence_sg_msgs_msg_dds__Triplet_& seq) {
   storage.resize(list.size());
   for (std::size_t i = 0; i < list.size(); ++i) {
-    copy_string(storage[i].subject, list[i].subject);
-    copy_string(storage[i].relation, list[i].relation);
-    copy_string(storage[i].object, list[i].object);
+    copy_string(storage[i].subject_, list[i].subject);
+    copy_string(storage[i].relation_, list[i].relation);
+    copy_string(storage[i].object_, list[i].object);
   }
   seq._maximum = static_cast<uint32_t>(storage.size());
   seq._length = static_cast<uint32_t>(storage.size());
   seq._buffer = storage.data();
   seq._release = false;
+}
+
+GraphSnapshot to_snapshot(const sg_msgs_msg_dds__SceneGraph_& msg) {
+  return GraphSnapshot{msg.run_id_, msg.cycle_, msg.event_number_, from_stamp(msg.header_.stamp_),
+                       to_triplets(msg.triplets_)};
+}
+
+GraphEvent to_event(const sg_msgs_msg_dds__SceneGraphEvent_& msg) {
+  return GraphEvent{msg.run_id_,           msg.event_number_,        msg.cycle_, from_stamp(msg.header_.stamp_),
+                    to_triplets(msg.added_), to_triplets(msg.removed_)};
+}
+
+const sg_msgs_msg_dds__SceneGraph_& SceneGraphMessage::fill(const GraphSnapshot& s) {
+  sample_.header_ = header(s.stamp_ns);
+  sample_.run_id_ = s.run_id;
+  sample_.cycle_ = s.cycle;
+  sample_.event_number_ = s.event_number;
+  fill_triplets(s.triplets, storage_, sample_.triplets_);
+  return sample_;
+}
+
+const sg_msgs_msg_dds__SceneGraphEvent_& SceneGraphEventMessage::fill(const GraphEvent& e) {
+  sample_.header_ = header(e.stamp_ns);
+  sample_.run_id_ = e.run_id;
+  sample_.event_number_ = e.event_number;
+  sample_.cycle_ = e.cycle;
+  fill_triplets(e.added, added_, sample_.added_);
+  fill_triplets(e.removed, removed_, sample_.removed_);
+  return sample_;
 }
 
 }  // namespace sg::dds

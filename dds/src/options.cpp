@@ -1,15 +1,34 @@
 #include "sg/dds/options.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <system_error>
+
+#include "sg/io/text.hpp"
 
 namespace sg::tools {
 
+// The cell is one token of its topics' ROS 2 names (/sg/<cell>/poses), so it
+// follows ROS 2's rules for a name token: letters, digits and '_', not
+// starting with a digit; and no "__", which ROS 2 reserves. At most 63
+// characters, the bound of the names in sg's messages.
 std::string check_cell_name(std::string_view cell) {
   if (cell.empty()) return "--cell needs a non-empty name";
+  const std::string quoted = "--cell '" + io::printable(cell) + "'";
   if (cell.size() > 63) {
-    return "--cell '" + std::string(cell) + "' is " + std::to_string(cell.size()) +
-           " characters long; a cell name has at most 63 (the bound of the DDS key)";
+    return quoted + " is " + std::to_string(cell.size()) + " characters long; a cell name has at most 63";
   }
+  const auto bad = std::find_if(cell.begin(), cell.end(), [](char c) {
+    return !(std::isalnum(static_cast<unsigned char>(c)) != 0 && static_cast<unsigned char>(c) < 0x80) && c != '_';
+  });
+  const std::string rule =
+      " (a cell name is part of its ROS 2 topic names, /sg/<cell>/...: letters, digits and '_', not starting with a "
+      "digit, no '__')";
+  if (bad != cell.end()) {
+    return quoted + " holds '" + io::printable(std::string_view(&*bad, 1)) + "'" + rule;
+  }
+  if (std::isdigit(static_cast<unsigned char>(cell.front())) != 0) return quoted + " starts with a digit" + rule;
+  if (cell.find("__") != std::string_view::npos) return quoted + " holds '__'" + rule;
   return "";
 }
 

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <iostream>
 
+#include "sg/pose.hpp"
+
 namespace sg::tools {
 namespace {
 
@@ -80,6 +82,7 @@ bool sleep_until(std::chrono::steady_clock::time_point deadline) {
 
 struct PosePublisher::Impl {
   PosePublisherOptions options;
+  std::string topic;  // rt/sg/<cell>/poses, for the messages
   dds::Participant participant;
   dds_entity_t writer = 0;
   dds::PoseArrayMessage message;
@@ -92,11 +95,21 @@ struct PosePublisher::Impl {
   double discovery_s = 0;
   std::string error;
 
-  Impl(PosePublisherOptions o, dds::Participant p) : options(std::move(o)), participant(std::move(p)) {}
+  Impl(PosePublisherOptions o, dds::Participant p)
+      : options(std::move(o)), topic(dds::topic_name(dds::Topic::kPoses, options.cell)), participant(std::move(p)) {}
 };
 
-Expected<PosePublisher> PosePublisher::create(PosePublisherOptions options) {
-  Expected<dds::Participant> participant = dds::Participant::create(options.dds_config);
+Expected<PosePublisher> PosePublisher::create(PosePublisherOptions options, bool* bad_config) {
+  if (options.source.empty()) {
+    options.source = options.tool;
+    std::replace_if(options.source.begin(), options.source.end(), [](char c) { return c == ' ' || c == '-'; }, '_');
+  }
+  // A name sgd would refuse makes every frame a refused one: say so at once.
+  if (options.source.size() > kMaxIdLength || !printable_utf8(options.source)) {
+    return Error{"the source name '" + options.source + "' is not printable UTF-8 of at most " +
+                 std::to_string(kMaxIdLength) + " bytes"};
+  }
+  Expected<dds::Participant> participant = dds::Participant::create(options.dds_config, options.cell, bad_config);
   if (!participant) return Error{participant.error().message};
   auto impl = std::make_unique<Impl>(std::move(options), std::move(participant.value()));
   Expected<dds_entity_t> writer = impl->participant.writer(dds::Topic::kPoses, kRetransmitDepth);
@@ -123,16 +136,16 @@ std::uint32_t PosePublisher::wait_for_readers() {
     while (matched_count(m.writer) == 0 && std::chrono::steady_clock::now() < deadline && !stop_requested()) {
       if (!said && std::chrono::steady_clock::now() >= say_at) {
         std::cerr << who << ": waiting up to " << seconds(m.options.reader_wait) << " s for a subscriber of "
-                  << dds::kPosesTopic << " (cell " << m.options.cell << ")...\n";
+                  << m.topic << "...\n";
         said = true;
       }
       sleep_until(std::min(deadline, std::chrono::steady_clock::now() + std::chrono::milliseconds(5)));
     }
     if (matched_count(m.writer) == 0) {
       if (!stop_requested()) {
-        std::cerr << who << ": warning: no subscriber of " << dds::kPosesTopic << " after "
+        std::cerr << who << ": warning: no subscriber of " << m.topic << " after "
                   << seconds(m.options.reader_wait)
-                  << " s; publishing anyway (is sgd or sg record running, with the same --dds-config?)\n";
+                  << " s; publishing anyway (is sgd or sg record running for this cell, with the same --dds-config?)\n";
       }
       m.readers = 0;
       return 0;
@@ -191,14 +204,14 @@ PosePublisher::Sent PosePublisher::publish_now(const io::LogFrame& frame) {
 
 PosePublisher::Sent PosePublisher::write(const io::LogFrame& frame) {
   Impl& m = *impl_;
-  if (const Expected<Ok> filled = m.message.fill(m.options.cell, m.sent + 1, frame); !filled) {
+  if (const Expected<Ok> filled = m.message.fill(m.options.source, m.sent + 1, frame); !filled) {
     m.error = "cannot publish a frame: " + filled.error().message;
     return Sent::kFailed;
   }
   const dds_return_t rc = dds_write(m.writer, &m.message.sample());
   m.last = std::chrono::steady_clock::now();
   if (rc != DDS_RETCODE_OK) {
-    m.error = "writing frame t=" + io::exact_seconds_text(frame.t_ns) + " to " + dds::kPosesTopic +
+    m.error = "writing frame t=" + io::exact_seconds_text(frame.t_ns) + " to " + m.topic +
               " failed: " + dds_strretcode(rc);
     return Sent::kFailed;
   }
@@ -224,5 +237,7 @@ double PosePublisher::elapsed_s() const noexcept {
 std::uint32_t PosePublisher::matched_readers() const noexcept { return impl_->readers; }
 double PosePublisher::discovery_s() const noexcept { return impl_->discovery_s; }
 const std::string& PosePublisher::error() const noexcept { return impl_->error; }
+const std::string& PosePublisher::topic() const noexcept { return impl_->topic; }
+const std::string& PosePublisher::source() const noexcept { return impl_->options.source; }
 
 }  // namespace sg::tools

@@ -28,9 +28,10 @@ Prints the latency from write to event received: p50, p99, max in us.
 text: 'sg-latency: N rounds, L lost; pose written -> event received: p50 ... us,
 p99 ... us, max ... us'; json: one object {"rounds", "lost", "p50_us",
 "p99_us", "max_us"}.
-Exit status 1: DDS failed, no sgd reads rt/sg/poses, or an event was lost.)";
+Exit status 1: DDS failed, no sgd reads rt/sg/<cell>/poses, or an event was lost.)";
 
 constexpr int kWarmupRounds = 20;  // discovery may still be settling
+constexpr const char* kSource = "sg_latency";  // the source_ of its samples
 
 struct Options {
   std::string cell;
@@ -60,7 +61,8 @@ struct Latencies {
   int lost = 0;            // rounds whose event did not come within 2 s
 };
 
-// The DDS side: a pose writer that sgd reads, a reader of its events.
+// The DDS side, on the cell's topics: a pose writer that sgd reads, a
+// reader of its events.
 struct Link {
   sg::dds::Participant participant;
   dds_entity_t writer;
@@ -68,15 +70,21 @@ struct Link {
 };
 
 std::optional<Link> connect(const Options& o) {
-  sg::Expected<sg::dds::Participant> p = sg::dds::Participant::create(o.dds_config);
+  sg::Expected<sg::dds::Participant> p = sg::dds::Participant::create(o.dds_config, o.cell);
   if (!p) {
     std::cerr << "sg-latency: " << p.error().message << '\n';
     return std::nullopt;
   }
   const auto writer = p->writer(sg::dds::Topic::kPoses);
   const auto events = p->reader(sg::dds::Topic::kEvents);
-  if (!writer || !events || !sg::dds::wait_for_reader(*writer, std::chrono::seconds(15))) {
-    std::cerr << "sg-latency: no sgd reads rt/sg/poses\n";
+  for (const auto* e : {&writer, &events}) {
+    if (!*e) {
+      std::cerr << "sg-latency: " << e->error().message << '\n';
+      return std::nullopt;
+    }
+  }
+  if (!sg::dds::wait_for_reader(*writer, std::chrono::seconds(15))) {
+    std::cerr << "sg-latency: no sgd reads " << sg::dds::topic_name(sg::dds::Topic::kPoses, o.cell) << '\n';
     return std::nullopt;
   }
   return Link{std::move(p.value()), *writer, *events};
@@ -84,15 +92,15 @@ std::optional<Link> connect(const Options& o) {
 
 // Writes `frame` and waits up to 2 s for sgd's event stamped with its time;
 // the time waited in us, or nullopt when it did not come.
-std::optional<double> one_round(const Link& link, const sg::dds::Waiter& waiter, const std::string& cell,
-                                const sg::io::LogFrame& frame, sg::dds::PoseArrayMessage& msg) {
+std::optional<double> one_round(const Link& link, const sg::dds::Waiter& waiter, const sg::io::LogFrame& frame,
+                                sg::dds::PoseArrayMessage& msg) {
   const auto written = std::chrono::steady_clock::now();
   dds_write(link.writer, &msg.sample());
   bool got = false;
   while (!got && std::chrono::steady_clock::now() - written < std::chrono::seconds(2)) {
     waiter.wait(std::chrono::milliseconds(100));
     sg::dds::take_each<sg_msgs_msg_dds__SceneGraphEvent_>(link.events, [&](const sg_msgs_msg_dds__SceneGraphEvent_& e) {
-      if (cell == e.cell && sg::dds::graph_stamp_ns(e.stamp) == frame.t_ns) got = true;
+      if (sg::dds::from_stamp(e.header_.stamp_) == frame.t_ns) got = true;
     });
   }
   if (!got) return std::nullopt;
@@ -110,11 +118,11 @@ std::optional<Latencies> measure(const Link& link, const Options& o) {
   for (int k = 0; k < o.rounds + kWarmupRounds; ++k) {
     sg::io::LogFrame& f = k % 2 == 0 ? tilted : upright;
     f.t_ns = std::int64_t{k} * sg::io::kNsPerSecond;
-    if (const sg::Expected<sg::Ok> filled = msg.fill(o.cell, static_cast<std::uint64_t>(k) + 1, f); !filled) {
+    if (const sg::Expected<sg::Ok> filled = msg.fill(kSource, static_cast<std::uint64_t>(k) + 1, f); !filled) {
       std::cerr << "sg-latency: " << filled.error().message << '\n';
       return std::nullopt;
     }
-    const std::optional<double> us = one_round(link, waiter, o.cell, f, msg);
+    const std::optional<double> us = one_round(link, waiter, f, msg);
     if (k >= kWarmupRounds) {
       if (us) {
         l.us.push_back(*us);

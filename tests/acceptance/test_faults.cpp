@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <thread>
 
 #include "sg/dds/dds_edge.hpp"
@@ -59,13 +60,20 @@ std::string cell_config(const TempDir& dir, const std::vector<std::pair<std::str
   return file.string();
 }
 
-// One participant for the whole process: Cyclone takes one domain config a
-// process. Each watcher deletes its own readers and writers.
-dds::Participant& participant() {
-  static Expected<dds::Participant> p = dds::Participant::create(std::filesystem::path(kDds));
-  if (!p) {
-    ADD_FAILURE() << p.error().message;
-    std::abort();
+// The participant of a cell, one at a time: Cyclone takes one domain config
+// a process, and a participant reads and writes the topics of one cell. Each
+// test has a cell of its own; its watchers and writers (which delete their
+// own readers and writers) are gone before the next test asks for another.
+dds::Participant& participant(const std::string& cell) {
+  static std::optional<dds::Participant> p;
+  if (!p || p->cell() != cell) {
+    p.reset();  // its domain first: the new one takes the same config
+    Expected<dds::Participant> made = dds::Participant::create(std::filesystem::path(kDds), cell);
+    if (!made) {
+      ADD_FAILURE() << made.error().message;
+      std::abort();
+    }
+    p.emplace(std::move(made.value()));
   }
   return *p;
 }
@@ -73,7 +81,7 @@ dds::Participant& participant() {
 // sgd's status of one cell, as a DDS reader in this process sees it.
 class StatusWatch {
  public:
-  explicit StatusWatch(std::string cell) : cell_(std::move(cell)), reader_(*participant().reader(dds::Topic::kStatus)) {}
+  explicit StatusWatch(const std::string& cell) : reader_(*participant(cell).reader(dds::Topic::kStatus)) {}
   ~StatusWatch() { dds_delete(reader_); }
   StatusWatch(const StatusWatch&) = delete;
   StatusWatch& operator=(const StatusWatch&) = delete;
@@ -81,10 +89,14 @@ class StatusWatch {
   bool poll() {
     bool fresh = false;
     dds::take_each<sg_msgs_msg_dds__Status_>(reader_, [&](const sg_msgs_msg_dds__Status_& st) {
-      if (cell_ != st.cell) return;
       last = st;
-      last.stale_objects = {};
-      stale.assign(st.stale_objects._buffer, st.stale_objects._buffer + st.stale_objects._length);
+      // The loaned sample's storage goes back to Cyclone: keep no pointer
+      // into it.
+      last.header_.frame_id_ = nullptr;
+      last.input_errors_by_reason_ = {};
+      last.sources_ = {};
+      last.stale_objects_ = {};
+      stale.assign(st.stale_objects_._buffer, st.stale_objects_._buffer + st.stale_objects_._length);
       std::sort(stale.begin(), stale.end());
       ++samples;
       fresh = true;
@@ -100,7 +112,6 @@ class StatusWatch {
   int samples = 0;
 
  private:
-  std::string cell_;
   dds_entity_t reader_ = 0;
 };
 
@@ -116,10 +127,9 @@ class GraphWatch {
     std::uint64_t event_number = 0, cycle = 0;
     Graph graph;
   };
-  explicit GraphWatch(std::string cell)
-      : cell_(std::move(cell)),
-        events_(*participant().reader(dds::Topic::kEvents, dds::Participant::kKeepAll)),
-        graph_(*participant().reader(dds::Topic::kSceneGraph)) {}
+  explicit GraphWatch(const std::string& cell)
+      : events_(*participant(cell).reader(dds::Topic::kEvents, dds::Participant::kKeepAll)),
+        graph_(*participant(cell).reader(dds::Topic::kSceneGraph)) {}
   ~GraphWatch() {
     dds_delete(events_);
     dds_delete(graph_);
@@ -128,12 +138,11 @@ class GraphWatch {
   GraphWatch& operator=(const GraphWatch&) = delete;
   void poll() {
     dds::take_each<sg_msgs_msg_dds__SceneGraphEvent_>(events_, [&](const sg_msgs_msg_dds__SceneGraphEvent_& m) {
-      if (cell_ == m.cell) events.push_back({m.event_number, m.cycle, dds::to_triplets(m.added), dds::to_triplets(m.removed)});
+      events.push_back({m.event_number_, m.cycle_, dds::to_triplets(m.added_), dds::to_triplets(m.removed_)});
     });
     dds::take_each<sg_msgs_msg_dds__SceneGraph_>(graph_, [&](const sg_msgs_msg_dds__SceneGraph_& m) {
-      if (cell_ != m.cell) return;
-      Snapshot s{m.event_number, m.cycle, {}};
-      for (const auto& t : dds::to_triplets(m.triplets)) s.graph.insert(fact_of(t));
+      Snapshot s{m.event_number_, m.cycle_, {}};
+      for (const auto& t : dds::to_triplets(m.triplets_)) s.graph.insert(fact_of(t));
       snapshots.push_back(std::move(s));
     });
   }
@@ -155,26 +164,24 @@ class GraphWatch {
   std::vector<Snapshot> snapshots;
 
  private:
-  std::string cell_;
   dds_entity_t events_ = 0, graph_ = 0;
 };
 
-// A pose source in this process: a raw writer of rt/sg/poses.
+// A pose source in this process: a raw writer of rt/sg/<cell>/poses.
 class PoseWriter {
  public:
-  explicit PoseWriter(std::string cell) : cell_(std::move(cell)), writer_(*participant().writer(dds::Topic::kPoses)) {}
+  explicit PoseWriter(const std::string& cell) : writer_(*participant(cell).writer(dds::Topic::kPoses)) {}
   ~PoseWriter() { dds_delete(writer_); }
   PoseWriter(const PoseWriter&) = delete;
   PoseWriter& operator=(const PoseWriter&) = delete;
   bool wait_for_sgd() { return dds::wait_for_reader(writer_, 15s); }
   void send(const io::LogFrame& frame) {
-    ASSERT_TRUE(msg_.fill(cell_, ++sequence_, frame));
+    ASSERT_TRUE(msg_.fill("test_faults", ++sequence_, frame));
     dds_write(writer_, &msg_.sample());
   }
   std::uint64_t sent() const { return sequence_; }
 
  private:
-  std::string cell_;
   dds_entity_t writer_ = 0;
   dds::PoseArrayMessage msg_;
   std::uint64_t sequence_ = 0;
@@ -207,10 +214,10 @@ TEST(Faults, AKilledPoseSourceIsReportedStaleAndARestartedOneHeals) {
   ASSERT_TRUE(eventually(
       [&] {
         status.poll();
-        return status.last.objects == 4 && status.last.frames_received > 100 && status.stale.empty();
+        return status.last.objects_ == 4 && status.last.frames_received_ > 100 && status.stale.empty();
       },
       15s))
-      << "objects " << status.last.objects << ", frames " << status.last.frames_received << "\n" << sgd.err()
+      << "objects " << status.last.objects_ << ", frames " << status.last.frames_received_ << "\n" << sgd.err()
       << source->err();
   source->signal(SIGKILL);
   const auto killed = Clock::now();
@@ -375,22 +382,22 @@ TEST(Overload, PosesTenTimesFasterThanTheCycle) {
   ASSERT_TRUE(eventually(
       [&] {
         status.poll();
-        return status.last.frames_received - before.frames_received >= source.sent() / 4 &&
-               status.last.stamp > before.stamp + 3.5;
+        return status.last.frames_received_ - before.frames_received_ >= source.sent() / 4 &&
+               dds::from_stamp(status.last.header_.stamp_) > dds::from_stamp(before.header_.stamp_) + 3'500'000'000;
       },
       10s));
-  const std::uint64_t received = status.last.frames_received - before.frames_received;
-  const std::uint64_t cycles = status.last.cycles - before.cycles;
-  const std::uint64_t overruns = status.last.overruns - before.overruns;
+  const std::uint64_t received = status.last.frames_received_ - before.frames_received_;
+  const std::uint64_t cycles = status.last.cycles_ - before.cycles_;
+  const std::uint64_t overruns = status.last.overruns_ - before.overruns_;
   EXPECT_LE(received, source.sent());
   EXPECT_GE(received, source.sent() / 4) << "frames_received " << received << " of " << source.sent();
   // No overrun from the rate: step() stays far below the period, and missed
   // periods (a loaded 2-core host can still cause a few) stay under 1 %.
-  EXPECT_LT(status.last.compute_p99_us, 0.5 * status.last.period_us);
+  EXPECT_LT(status.last.compute_p99_us_, 0.5 * status.last.period_us_);
   EXPECT_LE(overruns, std::max<std::uint64_t>(3, cycles / 100)) << overruns << " overruns in " << cycles << " cycles";
-  EXPECT_EQ(status.last.input_errors, 0u);
+  EXPECT_EQ(status.last.input_errors_, 0u);
   std::cerr << "1 kHz into 10 ms: " << source.sent() << " sent, " << received << " received, " << cycles
-            << " cycles, " << overruns << " overruns, step p99 " << status.last.compute_p99_us << " us\n";
+            << " cycles, " << overruns << " overruns, step p99 " << status.last.compute_p99_us_ << " us\n";
 }
 
 // More objects than [capacity] objects = 8: the ones beyond it are refused,
@@ -425,14 +432,14 @@ TEST(Overload, MoreObjectsThanCapacityAreRefusedAndTheRestStayCorrect) {
   ASSERT_TRUE(eventually(
       [&] {
         status.poll();
-        return status.last.objects == 8 && status.last.input_errors >= 100;
+        return status.last.objects_ == 8 && status.last.input_errors_ >= 100;
       },
       5s))
-      << "objects " << status.last.objects << ", input_errors " << status.last.input_errors;
+      << "objects " << status.last.objects_ << ", input_errors " << status.last.input_errors_;
   EXPECT_NE(sgd.err().find("('cube_8'): more objects than the cell's capacity.objects (8)"), std::string::npos)
       << sgd.err();
   // A ninth object in a frame of its own (room in the mailbox): refused too.
-  const std::uint64_t errors = status.last.input_errors;
+  const std::uint64_t errors = status.last.input_errors_;
   for (int k = 0; k < 50; ++k) {
     source.send(io::LogFrame{std::int64_t{1'000'000'000} + k * std::int64_t{10'000'000}, {cube("cube_9", 0.9, 0.025)}, 0});
     std::this_thread::sleep_for(10ms);
@@ -440,10 +447,10 @@ TEST(Overload, MoreObjectsThanCapacityAreRefusedAndTheRestStayCorrect) {
   ASSERT_TRUE(eventually(
       [&] {
         status.poll();
-        return status.last.input_errors >= errors + 10;
+        return status.last.input_errors_ >= errors + 10;
       },
       5s));
-  EXPECT_EQ(status.last.objects, 8u);
+  EXPECT_EQ(status.last.objects_, 8u);
   ASSERT_TRUE(eventually(
       [&] { return sgd.err().find("('cube_9'): more objects than the cell's capacity") != std::string::npos; }, 5s))
       << sgd.err();
@@ -509,11 +516,11 @@ TEST(Overload, AFullTripletPoolIsCountedAndWhatFitsIsTrue) {
   ASSERT_TRUE(eventually(
       [&] {
         status.poll();
-        return status.last.pool_used == 6 && status.last.pool_full > 0 && status.last.objects == 4;
+        return status.last.pool_used_ == 6 && status.last.pool_full_ > 0 && status.last.objects_ == 4;
       },
       5s))
-      << "pool " << status.last.pool_used << "/" << status.last.pool_capacity << ", full " << status.last.pool_full;
-  EXPECT_EQ(status.last.pool_capacity, 6u);
+      << "pool " << status.last.pool_used_ << "/" << status.last.pool_capacity_ << ", full " << status.last.pool_full_;
+  EXPECT_EQ(status.last.pool_capacity_, 6u);
   const Graph g = graph.current();
   EXPECT_EQ(g.size(), 6u) << show(g);
   const std::set<std::string> derived = {"graspable", "held", "blocked", "stacked"};

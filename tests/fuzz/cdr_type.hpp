@@ -1,4 +1,4 @@
-// The CDR form of rt/sg/poses samples outside a DDS participant: the same
+// The CDR form of rt/sg/<cell>/poses samples outside a DDS participant: the same
 // Cyclone marshalling (dds_stream_*) a reader runs on every sample it
 // receives, driven by the IDL's generated descriptor. For the fuzz target of
 // the DDS input path and for writing its seed corpus. Not product code.

@@ -1,9 +1,10 @@
-// Writes the seed corpus of fuzz_pose_sample: rt/sg/poses samples as CDR,
-// in the target's input form (encoding byte, 16-bit length, payload), from
-// frames of the thesis cell — well-formed, with bad numbers, unknown types,
-// a cell over capacity — in XCDR1 and XCDR2 (native byte order; the fuzzer
-// flips the byte-order bit itself). Run once
-// by hand; its output is kept in tests/fuzz/corpus/pose_sample/.
+// Writes the seed corpus of fuzz_pose_sample: rt/sg/<cell>/poses samples as
+// CDR, in the target's input form (encoding byte, 16-bit length, payload),
+// from frames of the thesis cell — well-formed, with bad numbers, unknown
+// types, names sgd refuses (too long, not printable UTF-8), removals, a cell
+// over capacity — in XCDR1 and XCDR2 (native byte order; the fuzzer flips
+// the byte-order bit itself). Run by hand whenever the message changes; its
+// output is kept in tests/fuzz/corpus/pose_sample/.
 //   sg_fuzz_make_seeds DIR
 
 #include <cmath>
@@ -21,6 +22,8 @@ namespace {
 
 using sg::io::LogFrame;
 using sg::io::LogObject;
+
+constexpr const char* kSource = "camera_1";
 
 std::vector<std::uint8_t> framed(const std::vector<std::uint8_t>& payload, std::uint8_t encoding) {
   std::vector<std::uint8_t> out = {encoding, static_cast<std::uint8_t>(payload.size() & 0xff),
@@ -59,6 +62,25 @@ int main(int argc, char** argv) {
   LogObject unknown = cube_2;
   unknown.id = "pyramid_1";
   unknown.type = "pyramid";
+  // Names are unbounded strings on the wire: sgd refuses the ones that are
+  // longer than 63 bytes or not printable UTF-8, object by object.
+  LogObject long_id = cube_2;
+  long_id.id = "cube_" + std::string(64, 'x');
+  LogObject bad_utf8 = cube_2;
+  bad_utf8.id = "cube_\xc3\x28";
+  LogObject control = cube_2;
+  control.id = "cube_\x1b[2J";
+  LogObject bad_type = cube_2;
+  bad_type.id = "cube_5";
+  bad_type.type = "cu\xff" "be";
+  // Removals: cube_2 leaves; cone_1 leaves and comes back in the same frame
+  // as a cube; an id never seen leaves.
+  LogFrame removal{20'000'000, {}, 0};
+  removal.removed = {"cube_2"};
+  LogObject cone_as_cube = cone_1;
+  cone_as_cube.type = "cube";
+  LogFrame comes_back{30'000'000, {cone_as_cube}, 0};
+  comes_back.removed = {"cone_1", "pyramid_9", ""};
   std::vector<std::pair<std::string, std::vector<LogFrame>>> seeds = {
       {"table", {LogFrame{0, {gripper, cube_1, cube_2, cone_1}, 0}}},
       {"stack_and_hold",
@@ -69,6 +91,9 @@ int main(int argc, char** argv) {
        {LogFrame{1'700'000'000'123'456'789, {gripper, cube_1, cube_2, cone_1}, 0},
         LogFrame{1'700'000'000'133'456'789, {grasping, held}, 0}, LogFrame{-1'500'000'000, {on_top}, 0}}},
       {"bad_values", {LogFrame{0, {cube_1, bad_nan, bad_q, unknown}, 0}}},
+      {"bad_names", {LogFrame{0, {cube_1, long_id, bad_utf8, control, bad_type}, 0}}},
+      {"removals", {LogFrame{0, {gripper, cube_1, cube_2, cone_1}, 0}, LogFrame{10'000'000, {cube_1}, 0}, removal,
+        comes_back}},
   };
   LogFrame many{0, {}, 0};
   for (int i = 0; i < 300; ++i) {  // more than the thesis cell's capacity
@@ -87,7 +112,7 @@ int main(int argc, char** argv) {
       std::uint64_t sequence = 0;
       for (const LogFrame& f : frames) {
         sg::dds::PoseArrayMessage msg;
-        if (const sg::Expected<sg::Ok> filled = msg.fill("thesis_cell", ++sequence, f); !filled) {
+        if (const sg::Expected<sg::Ok> filled = msg.fill(kSource, ++sequence, f); !filled) {
           std::cerr << name << ": " << filled.error().message << '\n';
           return 1;
         }
@@ -100,8 +125,12 @@ int main(int argc, char** argv) {
         std::vector<std::uint8_t> again = payload;
         sg_msgs_msg_dds__PoseArray_ back{};
         const bool ok = cdr.read(again, false, version, back);
-        const bool same = ok && back.objects._length == f.objects.size() && std::string(back.cell) == "thesis_cell" &&
-                          sg::dds::from_stamp(back.stamp) == f.t_ns;
+        bool same = ok && sg::dds::text_of(back.source_) == kSource && back.sequence_number_ == sequence;
+        if (same) {
+          const LogFrame read = sg::dds::to_frame(back);
+          same = read.t_ns == f.t_ns && read.objects.size() == f.objects.size() && read.removed == f.removed;
+          for (std::size_t i = 0; same && i < f.objects.size(); ++i) same = read.objects[i].id == f.objects[i].id;
+        }
         sg::fuzz::PoseArrayCdr::free_sample(back);
         if (!same) {
           std::cerr << name << ": a frame does not read back as written (XCDR" << version << ")\n";

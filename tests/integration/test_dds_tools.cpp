@@ -177,7 +177,7 @@ TEST(DdsTools, ReplayKeepsThePaceAndEpochStampsAndSkipsBadLines) {
     frames.push_back(f);
   }
   frames[1].t_ns += 100;  // between two doubles of that size
-  frames[2].removed = {"cube_7"};  // the pose topic cannot carry it: said, not dropped unseen
+  frames[2].removed = {"cube_7"};  // the pose topic carries removals: recorded as they were
   {
     std::ofstream log(dir / "log.jsonl");
     log << io::format_frame_line(frames[0]) << "\n{\"t\": 1700000000.2, \"objects\": [truncated\n"
@@ -197,7 +197,6 @@ TEST(DdsTools, ReplayKeepsThePaceAndEpochStampsAndSkipsBadLines) {
   EXPECT_TRUE(contains(replayed.err, "log.jsonl:5: t = 2200000000.0 s does not fit the pose message's stamp"))
       << replayed.err;
   EXPECT_TRUE(contains(replayed.err, "3 of 3 frames")) << replayed.err;
-  EXPECT_TRUE(contains(replayed.err, "log.jsonl:4: 1 frame(s) list removals")) << replayed.err;
   EXPECT_TRUE(contains(replayed.err, "(t 1700000000.123 to 1700000001.123)")) << replayed.err;
   // 1 s of log at twice the speed: the last frame goes out 0.5 s after the first.
   EXPECT_GE(elapsed, 0.5);
@@ -206,6 +205,7 @@ TEST(DdsTools, ReplayKeepsThePaceAndEpochStampsAndSkipsBadLines) {
   const std::string recorded = slurp(dir / "rec.jsonl");
   EXPECT_TRUE(contains(recorded, "{\"t\": 1700000000.123456789, ")) << recorded;
   EXPECT_TRUE(contains(recorded, "{\"t\": 1700000000.623456889, ")) << recorded;
+  EXPECT_TRUE(contains(recorded, "\"removed\": [\"cube_7\"]")) << "the removal went over DDS:\n" << recorded;
   EXPECT_TRUE(contains(recorder->err(), "t 1700000000.123 to 1700000001.123 (1.000 s)")) << recorder->err();
   // sgd took all three, every object.
   sgd.signal(SIGTERM);
@@ -214,17 +214,11 @@ TEST(DdsTools, ReplayKeepsThePaceAndEpochStampsAndSkipsBadLines) {
   EXPECT_TRUE(contains(sgd.err(), " 0 input errors")) << sgd.err();
 }
 
-// A SceneGraph_ sample as sgd writes it.
-void write_graph(dds_entity_t writer, const std::string& cell, std::uint64_t cycle,
-                 const std::vector<NamedTriplet>& triplets) {
-  sg_msgs_msg_dds__SceneGraph_ msg{};
-  dds::copy_string(msg.cell, cell);
-  msg.cycle = cycle;
-  msg.event_number = cycle;
-  msg.stamp = 0.01 * static_cast<double>(cycle);
-  std::vector<sg_msgs_msg_dds__Triplet_> storage;
-  dds::fill_triplets(triplets, storage, msg.triplets);
-  ASSERT_EQ(dds_write(writer, &msg), DDS_RETCODE_OK);
+// A SceneGraph_ sample as sgd writes it (run 1; event number = cycle).
+void write_graph(dds_entity_t writer, std::uint64_t cycle, const std::vector<NamedTriplet>& triplets) {
+  dds::SceneGraphMessage msg;
+  const dds::GraphSnapshot s{1, cycle, cycle, static_cast<std::int64_t>(cycle) * 10'000'000, triplets};
+  ASSERT_EQ(dds_write(writer, &msg.fill(s)), DDS_RETCODE_OK);
 }
 
 // The line of a node in sg dot's DOT output.
@@ -315,18 +309,22 @@ std::string node_line(const std::string& dot, const std::string& id) {
 TEST(DdsTools, DotRendersTheCurrentGraphAndEveryChange) {
   TempDir dir;
   const std::string cell = unique_cell("dot");
-  Expected<dds::Participant> participant = dds::Participant::create(kLoopback);
+  Expected<dds::Participant> participant = dds::Participant::create(kLoopback, cell);
   ASSERT_TRUE(participant) << participant.error().message;
   Expected<dds_entity_t> writer = participant->writer(dds::Topic::kSceneGraph);
   ASSERT_TRUE(writer) << writer.error().message;
+  Expected<dds::Participant> other = dds::Participant::create(kLoopback, unique_cell("dot_other"));
+  ASSERT_TRUE(other) << other.error().message;
+  Expected<dds_entity_t> other_writer = other->writer(dds::Topic::kSceneGraph);
+  ASSERT_TRUE(other_writer) << other_writer.error().message;
 
   // Written before any sg dot starts: each one below is a late joiner.
-  write_graph(*writer, unique_cell("dot_other"), 7, {{"intruder", "upright", "intruder"}});
+  write_graph(*other_writer, 7, {{"intruder", "upright", "intruder"}});
   const std::vector<NamedTriplet> graph = {{"gripper_1", "closed", "gripper_1"}, {"gripper_1", "holding", "cube_1"},
                                            {"cube_1", "upright", "cube_1"},      {"cube_1", "held", "cube_1"},
                                            {"cube_1", "stacked", "cube_1"},      {"cube_1", "on_top_of", "cube_2"},
                                            {"cube_2", "upright", "cube_2"},      {"cube_2", "blocked", "cube_2"}};
-  write_graph(*writer, cell, 1, graph);
+  write_graph(*writer, 1, graph);
 
   const ProcessResult dot =
       run_with_timeout(sg("dot --once --timeout 10 --out " + shell_quoted(dir / "graph.dot") + dds_flags(cell)), 30s);
@@ -374,10 +372,23 @@ TEST(DdsTools, DotRendersTheCurrentGraphAndEveryChange) {
   ASSERT_TRUE(has("\"cube_1\" -> \"cube_2\"")) << live.err();
   std::vector<NamedTriplet> next = graph;
   next.push_back({"cube_3", "on_top_of", "cube_1"});
-  write_graph(*writer, cell, 2, next);
+  write_graph(*writer, 2, next);
   EXPECT_TRUE(has("\"cube_3\" -> \"cube_1\" [label=\"on_top_of\"]")) << live.err();
+  // A peer that writes names no sgd would pass (invalid UTF-8, control
+  // characters, quotes and markup): the picture is drawn, the names shown
+  // escaped; sg echo's JSON stays valid JSON.
+  next.push_back({"bad\xff\xfe\x01\"<b>", "on_top_of", "cube_2"});
+  write_graph(*writer, 3, next);
+  EXPECT_TRUE(has("bad\\xFF\\xFE\\x01")) << slurp(dir / "live.dot") << live.err();
+  const ProcessResult echo = run_with_timeout(sg("echo --format json --timeout 1" + dds_flags(cell)), 30s);
+  ASSERT_EQ(echo.exit_code, 0) << echo.err;
+  ASSERT_FALSE(echo.out.empty()) << echo.err;
+  const nlohmann::json record = nlohmann::json::parse(echo.out.substr(0, echo.out.find('\n')));
+  EXPECT_EQ(record["triplets"].size(), next.size()) << echo.out;
+  const ProcessResult echo_text = run_with_timeout(sg("echo --timeout 1" + dds_flags(cell)), 30s);
+  EXPECT_TRUE(contains(echo_text.out, "(bad\\xFF\\xFE\\x01\"<b>, on_top_of, cube_2)")) << echo_text.out;
   ASSERT_EQ(live.wait_exit(20s), 0) << live.err();
-  EXPECT_TRUE(contains(live.err(), "2 pictures")) << live.err();
+  EXPECT_TRUE(contains(live.err(), "3 pictures")) << live.err();
 
   // Nothing half-written is left beside the pictures.
   for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
@@ -400,6 +411,15 @@ TEST(DdsTools, NothingToRecordOrRenderWithinTheTimeout) {
   EXPECT_EQ(dot.exit_code, 1) << dot.err;
   EXPECT_TRUE(contains(dot.err, "no scene graph of cell " + cell)) << dot.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "none.svg"));
+
+  // sg echo too ends at --timeout with nothing to follow (no sgd, or a
+  // mistyped --cell), and --at prints no graph it did not get.
+  const auto start = std::chrono::steady_clock::now();
+  const ProcessResult echo = run_with_timeout(sg("echo --at 1,2 --timeout 0.5" + dds_flags(cell)), 30s);
+  EXPECT_EQ(echo.exit_code, 1) << echo.err;
+  EXPECT_EQ(echo.out, "") << "a graph that never came was printed";
+  EXPECT_TRUE(contains(echo.err, "no scene graph of cell " + cell + " came within 0.5 s")) << echo.err;
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 10s);
 }
 
 // sg status: what sgd says of its cell, as an operator (or a test on

@@ -1,8 +1,10 @@
 // DDS Security end to end (docs/SECURITY.md): the files of
 // scripts/make-dds-security (made once by the ctest fixture
 // sg_security_make_files into SG_SECURITY_FILES), sgd with its identity, and
-// pose sources with and without the right to publish rt/sg/poses. What Cyclone
-// DDS 0.10.2 does with each is asserted, not assumed:
+// pose sources with and without the right to publish rt/sg/<cell>/poses (the
+// files grant the topics of every cell, rt/sg/*/poses: each test runs a cell
+// of its own under the one CA). What Cyclone DDS 0.10.2 does with each is
+// asserted, not assumed:
 // - an unauthenticated participant (no Security section) is never matched:
 //   sgd's reader takes none of its samples;
 // - an authenticated identity without the permission cannot create the writer
@@ -115,24 +117,23 @@ class SecuredCell {
   Background status_;
 };
 
-// Frames of the cell with an object of its own, `intruder_1`.
+// Frames of the cell with an object of its own, `intruder_1`, from a source
+// of its own name.
 class Intruder {
  public:
-  explicit Intruder(std::string cell) : cell_(std::move(cell)) {}
   void write_for(dds_entity_t writer, std::chrono::milliseconds how_long) {
     const auto end = std::chrono::steady_clock::now() + how_long;
     while (std::chrono::steady_clock::now() < end) {
       const io::LogFrame frame{static_cast<std::int64_t>(sequence_) * 10'000'000,
                                {{"intruder_1", "cube", {0.3, 0.3, 0.025}, {0, 0, 0, 1}, -1}},
                                0};
-      ASSERT_TRUE(msg_.fill(cell_, ++sequence_, frame));
+      ASSERT_TRUE(msg_.fill("intruder", ++sequence_, frame));
       EXPECT_EQ(dds_write(writer, &msg_.sample()), DDS_RETCODE_OK);
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   }
 
  private:
-  std::string cell_;
   std::uint64_t sequence_ = 0;
   dds::PoseArrayMessage msg_;
 };
@@ -169,11 +170,11 @@ TEST(DdsSecurity, AnUnauthenticatedParticipantNeverReachesSgd) {
     // network could run. Cyclone creates the writer (locally nothing is
     // checked); the secured sgd never matches it (its log at 'finest' says
     // "Non secure remote writer ... is not allowed").
-    Expected<dds::Participant> plain = dds::Participant::create(std::filesystem::path(kLoopback));
+    Expected<dds::Participant> plain = dds::Participant::create(std::filesystem::path(kLoopback), cell.name());
     ASSERT_TRUE(plain) << plain.error().message;
     const Expected<dds_entity_t> writer = plain->writer(dds::Topic::kPoses);
     ASSERT_TRUE(writer) << writer.error().message;
-    Intruder(cell.name()).write_for(*writer, std::chrono::milliseconds(2500));
+    Intruder().write_for(*writer, std::chrono::milliseconds(2500));
   }
   cell.expect_untouched();
   // sgd was listening all along: the permitted source's frames are counted,
@@ -197,14 +198,15 @@ TEST(DdsSecurity, AnAuthenticatedIdentityWithoutThePermissionCannotWritePoses) {
   const ProcessResult sim = run_with_timeout(
       publish_command("thesis_test1_stacking.toml", cell.name(), 20, config_of("rogue")), std::chrono::seconds(30));
   EXPECT_NE(sim.exit_code, 0);
-  EXPECT_NE(sim.err.find("cannot create a writer of rt/sg/poses: Not Allowed By Security"), std::string::npos)
+  EXPECT_NE(sim.err.find("cannot create a writer of rt/sg/" + cell.name() + "/poses: Not Allowed By Security"),
+            std::string::npos)
       << sim.err;
   EXPECT_EQ(sim.err.find("published"), std::string::npos) << sim.err;
   {
     // The API: the identity is authenticated and may join (it reads sgd's
     // status, as its permissions allow), but Cyclone refuses it a writer of
     // the poses, and a reader of them too.
-    Expected<dds::Participant> rogue = dds::Participant::create(config_of("rogue"));
+    Expected<dds::Participant> rogue = dds::Participant::create(config_of("rogue"), cell.name());
     ASSERT_TRUE(rogue) << rogue.error().message;
     const Expected<dds_entity_t> writer = rogue->writer(dds::Topic::kPoses);
     ASSERT_FALSE(writer);
@@ -217,8 +219,7 @@ TEST(DdsSecurity, AnAuthenticatedIdentityWithoutThePermissionCannotWritePoses) {
     bool seen = false;
     EXPECT_TRUE(eventually(
         [&] {
-          dds::take_each<sg_msgs_msg_dds__Status_>(
-              *status, [&](const sg_msgs_msg_dds__Status_& s) { seen = seen || cell.name() == s.cell; });
+          dds::take_each<sg_msgs_msg_dds__Status_>(*status, [&](const sg_msgs_msg_dds__Status_&) { seen = true; });
           return seen;
         },
         std::chrono::seconds(15)))
@@ -230,7 +231,7 @@ TEST(DdsSecurity, AnAuthenticatedIdentityWithoutThePermissionCannotWritePoses) {
 
 TEST(DdsSecurity, SelfSignedPermissionsAreRefusedBySgd) {
   // The rogue identity (its certificate from the cell's CA) with a CA of its
-  // own that signs it a permissions document granting rt/sg/poses, and the
+  // own that signs it a permissions document granting rt/sg/*/poses, and the
   // governance again. Locally its writer is then created; sgd validates the
   // remote permissions against the cell's permissions CA and refuses the
   // participant.
@@ -258,13 +259,13 @@ TEST(DdsSecurity, SelfSignedPermissionsAreRefusedBySgd) {
   SecuredCell cell("forged");
   cell.wait_until_serving();
   {
-    Expected<dds::Participant> rogue = dds::Participant::create(forged / "forged.xml");
+    Expected<dds::Participant> rogue = dds::Participant::create(forged / "forged.xml", cell.name());
     ASSERT_TRUE(rogue) << rogue.error().message;
     const Expected<dds_entity_t> writer = rogue->writer(dds::Topic::kPoses);
     ASSERT_TRUE(writer) << "its own (forged) permissions allow it locally: " << writer.error().message;
     EXPECT_FALSE(dds::wait_for_reader(*writer, std::chrono::milliseconds(2500)))
         << "no authenticated participant matches a writer whose permissions the cell's CA did not sign";
-    Intruder(cell.name()).write_for(*writer, std::chrono::milliseconds(500));
+    Intruder().write_for(*writer, std::chrono::milliseconds(500));
   }
   cell.expect_untouched();
   cell.stop();
@@ -278,9 +279,12 @@ TEST(DdsSecurity, ATamperedPermissionsDocumentStopsTheParticipant) {
   // longer verifies and Cyclone refuses to create the participant.
   TempDir dir;
   std::string signed_text = slurp(kFiles / "sgd" / "permissions.p7s");
-  const std::size_t at = signed_text.find("<topic>rt/sg/scene_graph</topic>");
+  const std::string from = "<topic>rt/sg/*/scene_graph</topic>";
+  std::string to = "<topic>rt/sg/*/poses</topic>";
+  to.resize(from.size(), ' ');  // the same length: only the signature tells
+  const std::size_t at = signed_text.find(from);
   ASSERT_NE(at, std::string::npos);
-  signed_text.replace(at, 32, "<topic>rt/sg/poses</topic>      ");
+  signed_text.replace(at, from.size(), to);
   std::ofstream(dir / "permissions.p7s") << signed_text;
   std::string config = slurp(config_of("sgd"));
   config = std::regex_replace(config, std::regex("<Permissions>[^<]*"),
@@ -314,7 +318,7 @@ std::map<std::string, std::pair<std::string, std::filesystem::file_time_type>> s
 TEST(DdsSecurity, TheScriptIsIdempotentAndKeepsKeysPrivate) {
   TempDir dir;
   const std::string make = std::string(SG_MAKE_DDS_SECURITY) + " " + shell_quoted(dir / "c") +
-                           " --cell line_7 --identities sgd,robot_2:source --days 30";
+                           " --cell line_7 --grant-cells line_7 --identities sgd,robot_2:source --days 30";
   const ProcessResult first = run(make);
   ASSERT_EQ(first.exit_code, 0) << first.err;
   EXPECT_EQ(mode_of(dir / "c" / "private"), 0700u);
@@ -324,8 +328,10 @@ TEST(DdsSecurity, TheScriptIsIdempotentAndKeepsKeysPrivate) {
   EXPECT_EQ(mode_of(dir / "c" / "robot_2.xml"), 0644u);
   const std::string grant = slurp(dir / "c" / "robot_2" / "permissions.xml");
   EXPECT_NE(grant.find("<subject_name>CN=robot_2,O=sg cell line_7</subject_name>"), std::string::npos) << grant;
-  EXPECT_NE(grant.find("<publish>\n          <topics>\n            <topic>rt/sg/poses</topic>"), std::string::npos)
+  EXPECT_NE(grant.find("<publish>\n          <topics>\n            <topic>rt/sg/line_7/poses</topic>"),
+            std::string::npos)
       << grant;
+  EXPECT_EQ(grant.find("rt/sg/*"), std::string::npos) << "--grant-cells names the cell alone: " << grant;
   const ProcessResult subject =
       run("openssl x509 -noout -subject -nameopt RFC2253 -in " + shell_quoted(dir / "c" / "robot_2" / "identity.pem"));
   EXPECT_EQ(subject.out, "subject=CN=robot_2,O=sg cell line_7\n");

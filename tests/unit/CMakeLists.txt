@@ -56,3 +56,15 @@ target_link_libraries(sg_plugin_h_c11 PRIVATE sg::plugin_api)
 set_target_properties(sg_plugin_h_c11 PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(sg_plugin_h_c11 PRIVATE -Wall -Wextra -Wpedantic $<$<BOOL:${SG_WERROR}>:-Werror>)
 add_test(NAME PluginHeader.CompilesAsC11WithTheDocumentedLayout COMMAND sg_plugin_h_c11)
+
+# sgd's parts that make no DDS call: the pose intake and the graph-stream
+# protocol, driven directly (no processes, no network).
+add_executable(sg_service_unit_tests test_pose_intake.cpp test_graph_stream.cpp)
+target_include_directories(sg_service_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_link_libraries(sg_service_unit_tests PRIVATE sgd_service sg_dds sg_io sg::core sg_warnings GTest::gtest_main
+                      Eigen3::Eigen ${CMAKE_DL_LIBS})
+target_compile_definitions(sg_service_unit_tests PRIVATE
+  SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+  SG_PLUGIN_DIR_FOR_TESTS="${SG_PLUGIN_OUTPUT_DIR}")
+add_dependencies(sg_service_unit_tests sg_plugins)
+gtest_discover_tests(sg_service_unit_tests)

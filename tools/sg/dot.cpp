@@ -28,6 +28,8 @@
 #include "sg/io/cli.hpp"
 #include "sg/io/command_line.hpp"
 #include "sg/dds/dds_edge.hpp"
+#include "sg/dds/graph_subscriber.hpp"
+#include "sg/io/text.hpp"
 #include "sg/io/graph_format.hpp"
 #include "sg/dds/options.hpp"
 #include "sg/dds/pose_publisher.hpp"
@@ -38,15 +40,16 @@ extern char** environ;
 namespace sg::tools {
 namespace {
 
-constexpr const char* kDescription = R"(Subscribes to the scene graph of a cell (rt/sg/scene_graph, transient-local:
-the current graph arrives at once, also when sgd started long before) and
-renders it with Graphviz: one node per object, its id on top and its
-attributes listed below it, and one labelled arrow per relation, subject ->
-object. Renders again on every new snapshot; each file is written beside
-FILE and renamed over it, so a viewer never sees half a picture.
-Exit 0 after at least one picture, 1 if none was made (no snapshot came, or
-Graphviz failed), 2 on bad arguments or an output directory that does not
-exist.)";
+constexpr const char* kDescription = R"(Follows the scene graph of a cell (rt/sg/<cell>/scene_graph, transient-local:
+the current graph arrives at once, also when sgd started long before; and its
+events) and renders it with Graphviz: one node per object, its id on top and
+its attributes listed below it, and one labelled arrow per relation, subject
+-> object. Renders again on every change; each file is written beside FILE
+and renamed over it, so a viewer never sees half a picture. Names that are
+not printable are drawn escaped (\xNN).
+Exit 0 after at least one picture, 1 if none was made (no graph came: it
+names the cells it saw; or Graphviz failed), 2 on bad arguments, an output
+directory that does not exist, or a DDS config Cyclone refuses.)";
 
 enum class OutputKind { kDot, kSvg, kPng };
 
@@ -97,9 +100,9 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
       ->option_text("FILE REQUIRED")
       ->required();
   app.add_flag("--once", o.once, "exit after the first picture");
-  add_cell_option(app, o.cell)->description("the cell; snapshots of other cells are ignored;\ndefault: thesis_cell");
+  add_cell_option(app, o.cell)->description("the cell; default: thesis_cell");
   app.add_option("--timeout", o.timeout_s,
-                 "exit after S seconds without a new snapshot (before\n"
+                 "exit after S seconds without a change (before\n"
                  "the first: S seconds after the start); default: run\n"
                  "until SIGINT or SIGTERM")
       ->option_text("S")
@@ -115,7 +118,7 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
 
 struct Snapshot {
   std::uint64_t cycle = 0;
-  std::int64_t stamp_ns = 0;  // dds::graph_stamp_ns()
+  std::int64_t stamp_ns = 0;  // the pose time the graph stands at
   std::vector<io::NamedTriplet> triplets;
 };
 
@@ -169,7 +172,14 @@ std::string to_dot(const std::string& cell, const Snapshot& s) {
   auto note = [&](const std::string& id) {
     if (attributes.emplace(id, std::vector<std::string>{}).second) objects.push_back(id);
   };
+  // Names from the stream may hold any bytes: escaped to printable UTF-8
+  // first (Graphviz refuses invalid UTF-8), then quoted for DOT and HTML.
+  std::vector<io::NamedTriplet> shown;
+  shown.reserve(s.triplets.size());
   for (const io::NamedTriplet& t : s.triplets) {
+    shown.push_back({io::printable(t.subject), io::printable(t.relation), io::printable(t.object)});
+  }
+  for (const io::NamedTriplet& t : shown) {
     note(t.subject);
     note(t.object);
     if (t.subject == t.object) attributes[t.subject].push_back(t.relation);
@@ -194,7 +204,7 @@ std::string to_dot(const std::string& cell, const Snapshot& s) {
     }
     d << "</TABLE>>];\n";
   }
-  for (const io::NamedTriplet& t : s.triplets) {
+  for (const io::NamedTriplet& t : shown) {
     if (t.subject == t.object) continue;
     d << "  " << dot_string(t.subject) << " -> " << dot_string(t.object) << " [label=" << dot_string(t.relation)
       << "];\n";
@@ -333,33 +343,37 @@ bool graphviz_runs(const Options& o) {
 struct Outcome {
   std::uint64_t renders = 0;
   std::optional<Snapshot> last_rendered;
-  std::set<std::string> other_cells;  // a few of the cells whose graphs were seen instead
-  bool failed = false;                // a picture could not be made (reported)
+  bool failed = false;  // a picture could not be made (reported)
 };
 
-// The newest snapshot of the cell the reader holds, if any; only that one
-// matters.
-std::optional<Snapshot> newest_snapshot(const Options& o, dds_entity_t reader, Outcome& outcome) {
-  std::optional<Snapshot> newest;
-  dds::take_each<sg_msgs_msg_dds__SceneGraph_>(reader, [&](const sg_msgs_msg_dds__SceneGraph_& m) {
-    if (o.cell != m.cell) {
-      if (outcome.other_cells.size() < 8) outcome.other_cells.insert(m.cell);
-      return;
+// The graph as the records of the stream leave it (a whole graph, then its
+// changes), in order of first appearance; true if it changed.
+bool apply_records(const std::vector<dds::GraphFollower::Record>& records, std::optional<Snapshot>& graph) {
+  for (const auto& r : records) {
+    if (r.kind == dds::GraphFollower::Record::Kind::kGraph || !graph) {
+      graph = Snapshot{r.cycle, r.stamp_ns, r.triplets};
+      if (r.kind == dds::GraphFollower::Record::Kind::kGraph) continue;
     }
-    newest = Snapshot{m.cycle, dds::graph_stamp_ns(m.stamp), dds::to_triplets(m.triplets)};
-  });
-  return newest;
+    auto& list = graph->triplets;
+    for (const auto& t : r.removed) list.erase(std::remove(list.begin(), list.end(), t), list.end());
+    list.insert(list.end(), r.added.begin(), r.added.end());
+    graph->cycle = r.cycle;
+    graph->stamp_ns = r.stamp_ns;
+  }
+  return !records.empty();
 }
 
-// Renders every new snapshot until stopped, after the first with --once, or
-// --timeout after the last.
-Outcome render_snapshots(const Options& o, const dds::Waiter& waiter, dds_entity_t reader) {
+// Renders the graph on every change until stopped, after the first picture
+// with --once, or --timeout after the last change. When changes come faster
+// than Graphviz renders, the newest graph is drawn, not every one.
+Outcome render_snapshots(const Options& o, dds::GraphSubscriber& subscriber) {
   using Clock = std::chrono::steady_clock;
   auto last_snapshot = Clock::now();
   const bool has_timeout = o.timeout_s.has_value();
   const auto timeout =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s.value_or(0)));
   Outcome outcome;
+  std::optional<Snapshot> graph;
   while (!stop_requested()) {
     const auto now = Clock::now();
     if (has_timeout && now - last_snapshot >= timeout) break;
@@ -368,11 +382,9 @@ Outcome render_snapshots(const Options& o, const dds::Waiter& waiter, dds_entity
       wait = std::min(wait, std::chrono::duration_cast<std::chrono::milliseconds>(last_snapshot + timeout - now) +
                                 std::chrono::milliseconds(1));
     }
-    waiter.wait(wait);
-    std::optional<Snapshot> newest = newest_snapshot(o, reader, outcome);
-    if (!newest) continue;
+    if (!apply_records(subscriber.poll(wait), graph)) continue;
     last_snapshot = Clock::now();
-    const std::string why = render(o, to_dot(o.cell, *newest));
+    const std::string why = render(o, to_dot(o.cell, *graph));
     if (!why.empty()) {
       if (stop_requested()) break;  // Ctrl-C reached Graphviz too
       std::cerr << "sg dot: " << why << '\n';
@@ -380,22 +392,24 @@ Outcome render_snapshots(const Options& o, const dds::Waiter& waiter, dds_entity
       return outcome;
     }
     ++outcome.renders;
-    outcome.last_rendered = std::move(newest);
+    outcome.last_rendered = graph;
     if (o.once) break;
   }
   return outcome;
 }
 
 // The summary on stderr, and the exit code.
-int report(const Options& o, const Outcome& outcome) {
+int report(const Options& o, const dds::Participant& participant, const Outcome& outcome) {
   if (outcome.renders == 0) {
     std::cerr << "sg dot: no scene graph of cell " << o.cell << " came";
     if (o.timeout_s && !stop_requested()) std::cerr << " within " << number_text(*o.timeout_s) << " s";
-    std::cerr << "; is sgd running for this cell, with the same --dds-config?";
-    if (!outcome.other_cells.empty()) {
-      std::string cells;
-      for (const std::string& c : outcome.other_cells) cells += (cells.empty() ? "" : ", ") + c;
-      std::cerr << " (graphs of other cells were seen: " << cells << ")";
+    const std::vector<std::string> cells = participant.cells_seen(std::chrono::milliseconds(200));
+    if (cells.empty()) {
+      std::cerr << "; is sgd running for this cell, with the same --dds-config?";
+    } else {
+      std::string list;
+      for (const std::string& c : cells) list += (list.empty() ? "" : ", ") + c;
+      std::cerr << "; cells whose graph is in this DDS domain: " << list;
     }
     std::cerr << '\n';
     return cli::kExitFailure;
@@ -410,20 +424,20 @@ int report(const Options& o, const Outcome& outcome) {
 int run(const Options& o) {
   if (!graphviz_runs(o)) return cli::kExitFailure;
   install_stop_handlers();
-  Expected<dds::Participant> participant = dds::Participant::create(o.dds_config);
+  bool bad_config = false;
+  Expected<dds::Participant> participant = dds::Participant::create(o.dds_config, o.cell, &bad_config);
   if (!participant) {
     std::cerr << "sg dot: " << participant.error().message << '\n';
-    return o.dds_config ? cli::kExitBadInput : cli::kExitFailure;
+    return bad_config ? cli::kExitBadInput : cli::kExitFailure;
   }
-  Expected<dds_entity_t> reader = participant->reader(dds::Topic::kSceneGraph);
-  if (!reader) {
-    std::cerr << "sg dot: " << reader.error().message << '\n';
+  Expected<dds::GraphSubscriber> subscriber = dds::GraphSubscriber::create(*participant);
+  if (!subscriber) {
+    std::cerr << "sg dot: " << subscriber.error().message << '\n';
     return cli::kExitFailure;
   }
-  const dds::Waiter waiter(*participant, {*reader});
-  const Outcome outcome = render_snapshots(o, waiter, *reader);
+  const Outcome outcome = render_snapshots(o, *subscriber);
   if (outcome.failed) return cli::kExitFailure;
-  return report(o, outcome);
+  return report(o, *participant, outcome);
 }
 
 }  // namespace

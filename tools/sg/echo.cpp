@@ -18,6 +18,8 @@
 #include "sg/io/cli.hpp"
 #include "sg/io/command_line.hpp"
 #include "sg/dds/dds_edge.hpp"
+#include "sg/dds/graph_subscriber.hpp"
+#include "sg/number_text.hpp"
 #include "sg/io/graph_format.hpp"
 #include "sg/dds/options.hpp"
 #include "sg/dds/pose_publisher.hpp"
@@ -30,12 +32,14 @@ graph (text: a 't=...' line and one '(s, rel, o)' line per triplet; json:
 {"t": ..., "cycle": ..., "triplets": [...]}), then one record per change
 (text: 't=... + (s, rel, o)' / 't=... - (...)' lines; json: {"t": ...,
 "cycle": ..., "added": [...], "removed": [...]}), as sg eval prints them.
-Times are the pose source's, as the graph topics carry them (seconds as
-doubles): to the microsecond.
-Exit status 1: DDS failed.)";
+Times are the pose sources', exactly (the graph topics carry them as ROS 2
+builtin_interfaces/Time). It follows one run of sgd; a restarted sgd's graph
+is followed once the old one is gone.
+Exit status: 1 when no graph came within --timeout (it names the cells it
+saw) or DDS failed; 2 on bad arguments or a DDS config Cyclone refuses.)";
 
 struct Options {
-  std::string cell = "thesis_cell";
+  std::string cell = dds::kDefaultCell;
   io::Format format = io::Format::kText;
   std::optional<double> timeout;
   std::optional<std::filesystem::path> dds_config;
@@ -73,21 +77,6 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
   return o;
 }
 
-struct Event {
-  std::uint64_t run_id = 0;
-  std::uint64_t cycle = 0;
-  std::int64_t stamp_ns = 0;  // dds::graph_stamp_ns()
-  std::vector<io::NamedTriplet> added, removed;
-};
-
-struct Snapshot {
-  std::uint64_t run_id = 0;
-  std::uint64_t cycle = 0;
-  std::uint64_t event_number = 0;
-  std::int64_t stamp_ns = 0;
-  std::vector<io::NamedTriplet> triplets;
-};
-
 // The graph as echo follows it, printed in a stable order: subjects in the
 // order they were first seen, their attributes before their relations.
 class LiveGraph {
@@ -122,62 +111,45 @@ class LiveGraph {
   std::map<std::string, std::size_t> ranks_;
 };
 
-// Follows the graph of one cell from its snapshots and events and prints
-// it: the events in order, healed from a snapshot on a gap or a new run.
+// Prints the records of the graph stream (sg/dds/graph_stream.hpp): the
+// whole graph first (and again after a gap or for a new run of sgd), then
+// each event's changes; with --at, the graph at each requested time.
 class Echo {
  public:
   explicit Echo(const Options& o) : o_(o) {}
 
-  // Takes what the readers hold and prints what follows from it. false:
-  // done (every --at time printed, or --timeout passed).
-  bool update(dds_entity_t graph_reader, dds_entity_t event_reader) {
-    dds::take_each<sg_msgs_msg_dds__SceneGraph_>(graph_reader,
-                                                 [&](const sg_msgs_msg_dds__SceneGraph_& m) { take_snapshot(m); });
-    dds::take_each<sg_msgs_msg_dds__SceneGraphEvent_>(
-        event_reader, [&](const sg_msgs_msg_dds__SceneGraphEvent_& m) { take_event(m); });
-    if (!started_) {
-      if (latest_) print_snapshot(*latest_);
-      return true;
+  // Prints what the records say. false: done (every --at time printed).
+  bool print(const std::vector<dds::GraphFollower::Record>& records) {
+    using Kind = dds::GraphFollower::Record::Kind;
+    for (const auto& r : records) {
+      if (r.kind == Kind::kGraph) {
+        if (o_.has_at) {
+          if (started_) print_until(r.stamp_ns);
+          graph_.reset(r.triplets);
+        } else {
+          io::write_graph(std::cout, o_.format, r.stamp_ns, r.triplets, r.cycle);
+        }
+        started_ = true;
+      } else if (o_.has_at) {
+        print_until(r.stamp_ns);
+        graph_.apply(r.added, r.removed);
+      } else {
+        io::write_changes(std::cout, o_.format, r.stamp_ns, r.cycle, r.added, r.removed);
+      }
     }
-    print_events();
-    heal_gap();
-    if (o_.has_at && started_ && next_at_ == o_.at.size()) return false;  // every requested time printed
-    return !(o_.timeout && std::chrono::duration<double>(std::chrono::steady_clock::now() - last_activity_).count() >
-                               *o_.timeout);
+    std::cout.flush();
+    return !(o_.has_at && started_ && next_at_ == o_.at.size());
   }
 
-  // With --at: the times not reached, with the last graph.
+  // With --at: the times the stream did not reach, with the last graph
+  // (sgd publishes on change only: a quiet stream is a graph that holds).
+  // Never a graph that did not come.
   void finish() {
-    if (o_.has_at) print_until(std::nullopt);
+    if (o_.has_at && started_) print_until(std::nullopt);
   }
+  [[nodiscard]] bool started() const noexcept { return started_; }
 
  private:
-  void take_snapshot(const sg_msgs_msg_dds__SceneGraph_& m) {
-    if (o_.cell != m.cell) return;
-    latest_ = Snapshot{m.run_id, m.cycle, m.event_number, dds::graph_stamp_ns(m.stamp), dds::to_triplets(m.triplets)};
-    if (started_ && m.run_id != following_) {
-      // A restarted sgd (a new run) numbers its events from 1 again, and
-      // its numbers may coincide with the old run's: start over from its
-      // snapshot, keeping only the new run's events.
-      printed_up_to_ = 0;
-      for (auto it = pending_.begin(); it != pending_.end();) {
-        it = it->second.run_id == m.run_id ? std::next(it) : pending_.erase(it);
-      }
-      started_ = false;
-    }
-  }
-
-  void take_event(const sg_msgs_msg_dds__SceneGraphEvent_& m) {
-    if (o_.cell != m.cell) return;
-    if (started_ && m.run_id != following_) {
-      // Another run's event: the old run's late ones are dropped; the new
-      // run's wait until its snapshot says a new run began.
-      if (!latest_ || latest_->run_id != m.run_id) return;
-    }
-    pending_[m.event_number] =
-        Event{m.run_id, m.cycle, dds::graph_stamp_ns(m.stamp), dds::to_triplets(m.added), dds::to_triplets(m.removed)};
-  }
-
   // With --at: the graph at every requested time the stream has now passed
   // (nullopt: every time left).
   void print_until(std::optional<std::int64_t> stamp_ns) {
@@ -187,89 +159,56 @@ class Echo {
     std::cout.flush();
   }
 
-  void print_snapshot(const Snapshot& s) {
-    if (o_.has_at) {
-      if (started_) print_until(s.stamp_ns);
-      graph_.reset(s.triplets);
-    } else {
-      io::write_graph(std::cout, o_.format, s.stamp_ns, s.triplets, s.cycle);
-    }
-    std::cout.flush();
-    printed_up_to_ = s.event_number;
-    following_ = s.run_id;
-    started_ = true;
-    pending_.erase(pending_.begin(), pending_.upper_bound(printed_up_to_));
-    last_activity_ = std::chrono::steady_clock::now();
-  }
-
-  // The pending events that follow the last one printed, in order.
-  void print_events() {
-    while (!pending_.empty() && pending_.begin()->first <= printed_up_to_) pending_.erase(pending_.begin());
-    while (!pending_.empty() && pending_.begin()->first == printed_up_to_ + 1) {
-      const Event& e = pending_.begin()->second;
-      if (o_.has_at) {
-        print_until(e.stamp_ns);
-        graph_.apply(e.added, e.removed);
-      } else {
-        io::write_changes(std::cout, o_.format, e.stamp_ns, e.cycle, e.added, e.removed);
-        std::cout.flush();
-      }
-      ++printed_up_to_;
-      pending_.erase(pending_.begin());
-      last_activity_ = std::chrono::steady_clock::now();
-      gap_since_.reset();
-    }
-  }
-
-  // A gap (events lost, or a reset in sgd): heal from the snapshot once it
-  // covers the missing events; if it never does, after a second anyway.
-  void heal_gap() {
-    const bool gap = (!pending_.empty()) || (latest_ && latest_->event_number > printed_up_to_);
-    if (!gap) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (!gap_since_) gap_since_ = now;
-    const bool covered = latest_ && latest_->event_number > printed_up_to_ &&
-                         (pending_.empty() || latest_->event_number + 1 >= pending_.begin()->first);
-    if ((covered && std::chrono::steady_clock::now() - *gap_since_ > std::chrono::milliseconds(200)) ||
-        std::chrono::steady_clock::now() - *gap_since_ > std::chrono::seconds(1)) {
-      if (latest_) print_snapshot(*latest_);
-      gap_since_.reset();
-    }
-  }
-
   const Options& o_;
-  std::optional<Snapshot> latest_;   // newest snapshot received
-  std::uint64_t printed_up_to_ = 0;  // the last event number the output reflects
-  std::uint64_t following_ = 0;      // the run of sgd the output follows (SceneGraph_.run_id)
   bool started_ = false;
-  std::map<std::uint64_t, Event> pending_;
-  std::chrono::steady_clock::time_point last_activity_ = std::chrono::steady_clock::now();
-  std::optional<std::chrono::steady_clock::time_point> gap_since_;
   LiveGraph graph_;
   std::size_t next_at_ = 0;
 };
 
 // Prints the cell's graph until stopped, --timeout or (with --at) every time printed.
 int run(const Options& o) {
-  Expected<dds::Participant> participant = dds::Participant::create(o.dds_config);
+  bool bad_config = false;
+  Expected<dds::Participant> participant = dds::Participant::create(o.dds_config, o.cell, &bad_config);
   if (!participant) {
     std::cerr << "sg echo: " << participant.error().message << '\n';
-    return cli::kExitFailure;
+    return bad_config ? cli::kExitBadInput : cli::kExitFailure;
   }
-  auto graph_reader = participant->reader(dds::Topic::kSceneGraph);
-  auto event_reader = participant->reader(dds::Topic::kEvents);
-  if (!graph_reader || !event_reader) {
-    std::cerr << "sg echo: " << (graph_reader ? event_reader.error() : graph_reader.error()).message << '\n';
+  Expected<dds::GraphSubscriber> subscriber = dds::GraphSubscriber::create(*participant);
+  if (!subscriber) {
+    std::cerr << "sg echo: " << subscriber.error().message << '\n';
     return cli::kExitFailure;
   }
   install_stop_handlers();
-  const dds::Waiter waiter(*participant, {*graph_reader, *event_reader});
   Echo echo(o);
+  // --timeout counts from the start too: with no sgd for the cell, or a
+  // mistyped --cell, the tool ends and says so.
+  auto last_record = std::chrono::steady_clock::now();
   while (!stop_requested()) {
-    waiter.wait(std::chrono::milliseconds(50));
-    if (!echo.update(*graph_reader, *event_reader)) break;
+    const auto records = subscriber->poll(std::chrono::milliseconds(50));
+    if (!records.empty()) last_record = std::chrono::steady_clock::now();
+    if (!echo.print(records)) break;
+    if (o.timeout && std::chrono::duration<double>(std::chrono::steady_clock::now() - last_record).count() > *o.timeout) {
+      break;
+    }
   }
   echo.finish();
+  if (!echo.started() && !stop_requested()) {
+    std::cerr << "sg echo: no scene graph of cell " << o.cell << " came within " << number_text(*o.timeout) << " s";
+    const std::vector<std::string> cells = participant->cells_seen(std::chrono::milliseconds(200));
+    if (!cells.empty()) {
+      std::string list;
+      for (const std::string& c : cells) list += (list.empty() ? "" : ", ") + c;
+      std::cerr << "; cells whose graph is in this DDS domain: " << list;
+    } else {
+      std::cerr << "; is sgd running for this cell, with the same --dds-config?";
+    }
+    std::cerr << '\n';
+    return cli::kExitFailure;
+  }
+  if (!subscriber->follower().other_runs().empty()) {
+    std::cerr << "sg echo: warning: another sgd published a graph of cell " << o.cell
+              << " while the one followed ran; only the one followed was printed\n";
+  }
   return cli::kExitOk;
 }
 

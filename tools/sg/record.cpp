@@ -1,6 +1,7 @@
-// sg record: writes the live pose stream of a cell (rt/sg/poses) as a pose
-// log (docs/SEMANTICS.md "Pose log"), one line per sample, flushed as it comes, so that the log is
-// whole up to the last frame however the recorder ends.
+// sg record: writes the live pose stream of a cell (rt/sg/<cell>/poses, every
+// source of the cell) as a pose log (docs/SEMANTICS.md "Pose log"), one line
+// per sample, flushed as it comes, so that the log is whole up to the last
+// frame however the recorder ends.
 
 #include <cerrno>
 #include <chrono>
@@ -8,8 +9,8 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <set>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <unordered_set>
 #include <variant>
@@ -20,22 +21,26 @@
 #include "sg/io/pose_log.hpp"
 #include "sg/dds/options.hpp"
 #include "sg/dds/pose_publisher.hpp"
+#include "sg/io/text.hpp"
 #include "sg/io/time_text.hpp"
 #include "sg/number_text.hpp"
 
 namespace sg::tools {
 namespace {
 
-constexpr const char* kDescription = R"(Subscribes to the pose stream rt/sg/poses and writes every frame of one cell
-as a pose log (JSON Lines, docs/SEMANTICS.md "Pose log"; t = the sample's
-stamp, written exactly to the nanosecond, epoch times too), one line per
-frame, flushed at once. Ends on SIGINT or SIGTERM, or with --timeout; prints
-a summary on stderr. Play the log back with 'sg replay', evaluate it with
-'sg eval'.
+constexpr const char* kDescription = R"(Subscribes to the pose stream of one cell, rt/sg/<cell>/poses, and writes
+every frame of every source of the cell as a pose log (JSON Lines,
+docs/SEMANTICS.md "Pose log"; t = the sample's stamp, written exactly to the
+nanosecond, epoch times too; "removed" = the ids the frame removes), one line
+per frame, flushed at once. Ends on SIGINT or SIGTERM, or with --timeout;
+prints a summary on stderr. Play the log back with 'sg replay', evaluate it
+with 'sg eval'.
 The reader keeps every sample (keep-all history), so a recorder misses no
-frame a reliable source sent; gaps in a source's sequence numbers are
-counted in the summary. Exit 0 when the recording ended normally, 1 on a
-DDS or write failure, 2 on bad arguments or an output that cannot be opened.)";
+frame a reliable source sent; gaps in a source's sequence numbers and stamps
+that go back within a source (sources told apart by the samples' source
+name) are warned of and counted in the summary. Exit 0 when the recording
+ended normally, 1 on a DDS or write failure, 2 on bad arguments or an output
+that cannot be opened.)";
 
 struct Options {
   std::string out;
@@ -54,7 +59,7 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
   app.add_option("--out", o.out, "the log to write (truncated); '-' for standard output")
       ->option_text("LOG.jsonl REQUIRED")
       ->required();
-  add_cell_option(app, o.cell)->description("the cell to record; frames of other cells are ignored;\ndefault: thesis_cell");
+  add_cell_option(app, o.cell)->description("the cell to record (its topic rt/sg/<cell>/poses);\ndefault: thesis_cell");
   app.add_option("--timeout", o.timeout_s,
                  "end after S seconds without a frame of the cell (before\n"
                  "the first frame: S seconds after the start); default:\n"
@@ -67,25 +72,51 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
   return o;
 }
 
+// One source of the cell, told apart from the others by the samples'
+// source name (a source that restarts keeps its name).
+struct SourceTally {
+  std::uint64_t frames = 0;
+  std::uint64_t last_sequence = 0;
+  std::int64_t last_t_ns = 0;
+  std::uint64_t missed = 0;     // gaps in its sequence numbers
+  std::uint64_t backwards = 0;  // frames whose stamp is before its previous one
+};
+
 // What the summary says.
 struct Tally {
   std::uint64_t frames = 0;
   std::unordered_set<std::string> objects;
   std::int64_t first_t_ns = 0, last_t_ns = 0;
-  std::uint64_t backwards = 0;                                   // frames whose stamp is before the previous one
-  std::uint64_t missed = 0;                                      // sequence-number gaps, summed over sources
-  std::map<dds_instance_handle_t, std::uint64_t> last_sequence;  // per source (writer)
-  std::set<std::string> other_cells;
-  std::uint64_t other_frames = 0;
+  // Frames before a frame already written, of any source: the log is no
+  // longer in time order there, and sg eval and sg replay skip them.
+  std::uint64_t out_of_order = 0;
+  std::map<std::string, SourceTally, std::less<>> sources;
+  std::uint64_t untracked_frames = 0;  // of sources beyond kMaxSources
 };
+
+// Sources whose sequence numbers and stamps are checked; the names come
+// from the peers, so their number is bounded (sgd's status lists at most
+// 256 sources too).
+constexpr std::size_t kMaxSources = 256;
+
+// "'a' 3, 'b' 1": the sources whose `count` is not 0.
+std::string sources_text(const std::map<std::string, SourceTally, std::less<>>& sources,
+                         std::uint64_t SourceTally::*count) {
+  std::string out;
+  for (const auto& [name, t] : sources) {
+    if (t.*count == 0) continue;
+    out += (out.empty() ? "" : ", ") + ("'" + io::printable(name) + "' " + std::to_string(t.*count));
+  }
+  return out;
+}
 
 // Writes the frames of the cell from a keep-all reader to the log and
 // tallies them for the summary.
 class Recorder {
  public:
-  Recorder(const Options& o, dds_entity_t reader, std::ostream& out) : o_(o), reader_(reader), out_(out) {}
+  Recorder(dds_entity_t reader, std::ostream& out) : reader_(reader), out_(out) {}
 
-  // Takes what is there; returns the number of frames of the cell written.
+  // Takes what is there; returns the number of frames written.
   std::uint64_t drain() {
     constexpr int kBatch = 64;
     void* samples[kBatch] = {nullptr};
@@ -95,8 +126,8 @@ class Recorder {
       const dds_return_t n = dds_take(reader_, samples, infos, kBatch, kBatch);
       if (n <= 0) break;
       for (dds_return_t k = 0; k < n && !write_failed_; ++k) {
-        if (!infos[k].valid_data) continue;  // a source went away (unregistered): no frame
-        if (record(infos[k], *static_cast<const sg_msgs_msg_dds__PoseArray_*>(samples[k]))) ++written;
+        if (!infos[k].valid_data) continue;  // a writer went away: no frame
+        if (record(*static_cast<const sg_msgs_msg_dds__PoseArray_*>(samples[k]))) ++written;
       }
       dds_return_loan(reader_, samples, n);
     }
@@ -107,20 +138,11 @@ class Recorder {
   [[nodiscard]] const Tally& tally() const { return tally_; }
 
  private:
-  // Writes one sample if it is of the cell; whether it was.
-  bool record(const dds_sample_info_t& info, const sg_msgs_msg_dds__PoseArray_& msg) {
-    if (o_.cell != msg.cell) {
-      ++tally_.other_frames;
-      if (tally_.other_cells.size() < 8) tally_.other_cells.insert(msg.cell);
-      return false;
-    }
-    const auto [it, first] = tally_.last_sequence.emplace(info.publication_handle, msg.sequence_number);
-    if (!first) {
-      if (msg.sequence_number > it->second + 1) tally_.missed += msg.sequence_number - it->second - 1;
-      it->second = msg.sequence_number;
-    }
+  // Writes one sample; whether it was written.
+  bool record(const sg_msgs_msg_dds__PoseArray_& msg) {
     const io::LogFrame frame = dds::to_frame(msg);
-    note_time(frame.t_ns);
+    note_source(dds::text_of(msg.source_), msg.sequence_number_, frame.t_ns);
+    note_time(dds::text_of(msg.source_), frame.t_ns);
     for (const io::LogObject& obj : frame.objects) tally_.objects.insert(obj.id);
     out_ << io::format_frame_line(frame) << '\n' << std::flush;
     if (!out_) {
@@ -131,26 +153,67 @@ class Recorder {
     return true;
   }
 
-  // The span of the stamps, and a warning the first time one goes back.
-  void note_time(std::int64_t t_ns) {
-    if (tally_.frames == 0) {
-      tally_.first_t_ns = tally_.last_t_ns = t_ns;
-    } else if (t_ns < tally_.last_t_ns) {
-      if (tally_.backwards == 0) {
-        std::cerr << "sg record: warning: a frame's stamp t=" << io::exact_seconds_text(t_ns)
-                  << " is before the previous one (" << io::exact_seconds_text(tally_.last_t_ns)
-                  << "); written as received, but sg eval and sg replay skip such frames "
-                  << "(two sources in one cell, or a source restarted?)\n";
+  // The source's sequence numbers (a gap: frames it sent that this
+  // recorder did not get) and its stamps (going back: a warning, the first
+  // time for each source).
+  void note_source(std::string_view name, std::uint64_t sequence, std::int64_t t_ns) {
+    auto it = tally_.sources.find(name);
+    if (it == tally_.sources.end()) {
+      if (tally_.sources.size() >= kMaxSources) {
+        ++tally_.untracked_frames;
+        return;
       }
-      ++tally_.backwards;
+      it = tally_.sources.emplace(std::string(name), SourceTally{}).first;
     }
-    tally_.last_t_ns = std::max(tally_.last_t_ns, t_ns);
+    SourceTally& s = it->second;
+    if (s.frames > 0) {
+      if (sequence > s.last_sequence + 1) s.missed += sequence - s.last_sequence - 1;
+      if (t_ns < s.last_t_ns) {
+        if (s.backwards == 0) {
+          std::cerr << "sg record: warning: source '" << io::printable(name) << "': a frame's stamp t="
+                    << io::exact_seconds_text(t_ns) << " is before its previous one ("
+                    << io::exact_seconds_text(s.last_t_ns)
+                    << "); written as received, but sg eval and sg replay skip such frames "
+                    << "(did the source restart?)\n";
+        }
+        ++s.backwards;
+      }
+    }
+    ++s.frames;
+    s.last_sequence = sequence;
+    s.last_t_ns = t_ns;
   }
 
-  const Options& o_;
+  // The span of the stamps; a warning the first time a frame comes before
+  // one of another source already written (within a source, note_source()
+  // warns).
+  void note_time(std::string_view source, std::int64_t t_ns) {
+    if (tally_.frames == 0) {
+      tally_.first_t_ns = tally_.last_t_ns = t_ns;
+      last_source_ = source;
+      return;
+    }
+    if (t_ns < tally_.last_t_ns) {
+      if (!warned_order_ && source != last_source_) {
+        warned_order_ = true;
+        std::cerr << "sg record: warning: a frame of source '" << io::printable(source)
+                  << "' (t=" << io::exact_seconds_text(t_ns) << ") is before one of source '"
+                  << io::printable(last_source_) << "' already written (t=" << io::exact_seconds_text(tally_.last_t_ns)
+                  << "); written as received, but sg eval and sg replay skip frames that go back "
+                  << "(do the sources' clocks differ?)\n";
+      }
+      ++tally_.out_of_order;
+      return;
+    }
+    tally_.last_t_ns = t_ns;
+    last_source_ = source;
+  }
+
   dds_entity_t reader_;
   std::ostream& out_;
   Tally tally_;
+  std::string last_source_;  // of the latest stamp written
+  bool warned_order_ = false;
   bool write_failed_ = false;
 };
 
@@ -178,33 +241,69 @@ void record_until_done(const Options& o, const dds::Waiter& waiter, Recorder& re
 }
 
 // The summary and the warnings, on stderr.
-void print_summary(const Options& o, const Tally& tally, double wall_s, dds_entity_t reader) {
+void print_summary(const Options& o, const Tally& tally, double wall_s, const dds::Participant& participant,
+                   dds_entity_t reader) {
   std::string summary = "sg record: " + std::to_string(tally.frames) + " frames, " +
                         std::to_string(tally.objects.size()) + " objects";
   if (tally.frames > 0) {
     summary += ", t " + io::fixed_seconds_text(tally.first_t_ns, 3) + " to " +
                io::fixed_seconds_text(tally.last_t_ns, 3) + " (" +
                io::fixed_seconds_text(tally.last_t_ns - tally.first_t_ns, 3) + " s)";
+    // The first few names: enough to see which sources came.
+    constexpr std::size_t kNamed = 8;
+    std::string names;
+    std::size_t named = 0;
+    for (const auto& [name, t] : tally.sources) {
+      if (named++ == kNamed) break;
+      names += (names.empty() ? "'" : ", '") + io::printable(name) + "'";
+    }
+    if (tally.sources.size() > kNamed || tally.untracked_frames > 0) names += ", ...";
+    const std::string n = tally.untracked_frames > 0 ? "over " + std::to_string(kMaxSources)
+                                                     : std::to_string(tally.sources.size());
+    summary += ", from " + n + (n == "1" ? " source (" : " sources (") + names + ")";
   }
   summary += " of cell " + o.cell + " in " + fixed_text(wall_s, 3) + " s -> " + (o.to_stdout() ? "stdout" : o.out);
   if (stop_requested()) summary += " (stopped by signal)";
   if (o.timeout_s && !stop_requested()) summary += " (nothing for " + fixed_text(*o.timeout_s, 3) + " s)";
   std::cerr << summary << '\n';
-  if (tally.missed > 0) {
-    std::cerr << "sg record: warning: " << tally.missed
-              << " frames missing (gaps in the sources' sequence numbers): the source sent them before this "
-                 "recorder was matched, or its writer dropped them\n";
+  std::uint64_t missed = 0, backwards = 0;
+  for (const auto& [name, t] : tally.sources) {
+    missed += t.missed;
+    backwards += t.backwards;
   }
-  if (tally.backwards > 0) std::cerr << "sg record: warning: " << tally.backwards << " frames went back in time\n";
+  if (missed > 0) {
+    std::cerr << "sg record: warning: " << missed << " frames missing (gaps in the sources' sequence numbers: "
+              << sources_text(tally.sources, &SourceTally::missed)
+              << "): the source sent them before this recorder was matched, or its writer dropped them\n";
+  }
+  if (backwards > 0) {
+    std::cerr << "sg record: warning: " << backwards << " frames went back in time within their source ("
+              << sources_text(tally.sources, &SourceTally::backwards) << ")\n";
+  }
+  // Every frame that went back within its source is out of order too: say
+  // more only when other sources' frames interleave out of order.
+  if (tally.out_of_order > backwards) {
+    std::cerr << "sg record: warning: in all, " << tally.out_of_order
+              << " frames are before a frame written earlier: the log is not in time order there\n";
+  }
+  if (tally.untracked_frames > 0) {
+    std::cerr << "sg record: warning: more than " << kMaxSources << " sources; the sequence numbers and stamps of "
+              << tally.untracked_frames << " frames of the others were not checked\n";
+  }
   dds_sample_lost_status_t lost{};
   if (dds_get_sample_lost_status(reader, &lost) == DDS_RETCODE_OK && lost.total_count > 0) {
     std::cerr << "sg record: warning: Cyclone DDS reported " << lost.total_count << " samples lost\n";
   }
-  if (tally.frames == 0 && !tally.other_cells.empty()) {
+  if (tally.frames == 0) {
+    // The participant ran all along: discovery is done, the wait is short.
     std::string cells;
-    for (const std::string& c : tally.other_cells) cells += (cells.empty() ? "" : ", ") + c;
-    std::cerr << "sg record: " << tally.other_frames << " frames of other cells were seen (" << cells
-              << "); is --cell right?\n";
+    for (const std::string& c : participant.cells_seen(std::chrono::milliseconds(500))) {
+      if (c != o.cell) cells += (cells.empty() ? "" : ", ") + io::printable(c);
+    }
+    if (!cells.empty()) {
+      std::cerr << "sg record: nothing came on " << dds::topic_name(dds::Topic::kPoses, o.cell)
+                << ", but sgd runs for cells " << cells << " in this domain: is --cell right?\n";
+    }
   }
 }
 
@@ -221,13 +320,14 @@ int run(const Options& o) {
   }
   std::ostream& out = o.to_stdout() ? std::cout : file;
   install_stop_handlers();
-  Expected<dds::Participant> participant = dds::Participant::create(o.dds_config);
+  bool bad_config = false;
+  Expected<dds::Participant> participant = dds::Participant::create(o.dds_config, o.cell, &bad_config);
   if (!participant) {
     std::cerr << "sg record: " << participant.error().message << '\n';
-    return o.dds_config ? cli::kExitBadInput : cli::kExitFailure;
+    return bad_config ? cli::kExitBadInput : cli::kExitFailure;
   }
-  // Keep-all: the topic's keep-last-1 would let a burst overwrite frames
-  // before they are taken.
+  // Keep-all: the topic's keep-last history would let a burst overwrite
+  // frames before they are taken.
   Expected<dds_entity_t> reader = participant->reader(dds::Topic::kPoses, dds::Participant::kKeepAll);
   if (!reader) {
     std::cerr << "sg record: " << reader.error().message << '\n';
@@ -235,9 +335,10 @@ int run(const Options& o) {
   }
   const dds::Waiter waiter(*participant, {*reader});
   const std::string where = o.to_stdout() ? std::string("standard output") : o.out;
-  std::cerr << "sg record: recording cell " << o.cell << " from " << dds::kPosesTopic << " to " << where << '\n';
+  std::cerr << "sg record: recording cell " << o.cell << " from " << dds::topic_name(dds::Topic::kPoses, o.cell)
+            << " to " << where << '\n';
   const auto started = Clock::now();
-  Recorder recorder(o, *reader, out);
+  Recorder recorder(*reader, out);
   record_until_done(o, waiter, recorder);
   out.flush();
   if (recorder.write_failed() || !out) {
@@ -245,7 +346,8 @@ int run(const Options& o) {
               << std::generic_category().message(errno) << ")\n";
     return cli::kExitFailure;
   }
-  print_summary(o, recorder.tally(), std::chrono::duration<double>(Clock::now() - started).count(), *reader);
+  print_summary(o, recorder.tally(), std::chrono::duration<double>(Clock::now() - started).count(), *participant,
+                *reader);
   return cli::kExitOk;
 }
 

@@ -1,5 +1,6 @@
-// sg replay: publishes a pose log (docs/SEMANTICS.md "Pose log") on rt/sg/poses at the log's own
-// pace, as a live source would, for sgd, sg record or any subscriber.
+// sg replay: publishes a pose log (docs/SEMANTICS.md "Pose log") on a cell's
+// rt/sg/<cell>/poses at the log's own pace, as a live source would, for sgd,
+// sg record or any subscriber.
 
 #include <algorithm>
 #include <iostream>
@@ -19,12 +20,13 @@
 namespace sg::tools {
 namespace {
 
-constexpr const char* kDescription = R"(Publishes a pose log (JSON Lines, docs/SEMANTICS.md "Pose log") on
-rt/sg/poses at its own pace: the frame at time t goes out (t - t0) / X
-seconds after the first, on a steady clock with absolute deadlines, one sample per frame with an
-increasing sequence number and stamp = t, exactly (integer nanoseconds from
-the log's text, epoch times too). Exits after the last frame, once the
-subscribers acknowledged it.
+constexpr const char* kDescription = R"(Publishes a pose log (JSON Lines, docs/SEMANTICS.md "Pose log") on the
+cell's rt/sg/<cell>/poses at its own pace: the frame at time t goes out
+(t - t0) / X seconds after the first, on a steady clock with absolute
+deadlines, one sample per frame as source sg_replay, with an increasing
+sequence number, stamp = t, exactly (integer nanoseconds from the log's
+text, epoch times too), and the frame's "removed" ids. Exits after the last
+frame, once the subscribers acknowledged it.
 Before the first frame it waits up to 10 s for a subscriber (sgd, sg record)
 so that a subscriber started just before does not miss the start; without
 one it warns and plays anyway. Bad frames and objects in the log are
@@ -49,7 +51,7 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
   app.add_option("--speed", o.publisher.speed, "play X times faster (X > 0); default: 1, real time")
       ->option_text("X")
       ->check(cli::positive_number());
-  add_cell_option(app, o.publisher.cell)->description("the cell key of every sample; default: thesis_cell");
+  add_cell_option(app, o.publisher.cell)->description("the cell whose poses topic it writes; default: thesis_cell");
   add_dds_config_option(app, o.publisher.dds_config);
   if (const auto exit = line.parse(argc, argv)) return *exit;
   return o;
@@ -79,23 +81,12 @@ std::optional<std::vector<io::LogFrame>> load_frames(const std::filesystem::path
   return std::move(*frames);
 }
 
-// The pose topic has no field for removals yet: say so rather than drop
-// them unseen.
-void warn_of_removals(const std::filesystem::path& log, const std::vector<io::LogFrame>& frames) {
-  const auto lists = [](const io::LogFrame& f) { return !f.removed.empty(); };
-  const auto with_removals = std::count_if(frames.begin(), frames.end(), lists);
-  if (with_removals == 0) return;
-  const auto first = std::find_if(frames.begin(), frames.end(), lists);
-  std::cerr << "sg replay: " << log.string() << ":" << first->line << ": " << with_removals
-            << " frame(s) list removals (\"removed\"), which the pose topic does not carry: those objects stay "
-               "in the cell; sg eval takes them\n";
-}
-
 void print_summary(const Options& o, const PosePublisher& publisher, const std::vector<io::LogFrame>& frames,
                    std::size_t issues) {
   std::string s = "sg replay: " + std::to_string(publisher.frames_sent()) + " of " + std::to_string(frames.size()) +
                   " frames of " + o.log.string() + " (t " + io::fixed_seconds_text(frames.front().t_ns, 3) +
-                  " to " + io::fixed_seconds_text(frames.back().t_ns, 3) + ") as cell " + o.publisher.cell +
+                  " to " + io::fixed_seconds_text(frames.back().t_ns, 3) + ") on " + publisher.topic() +
+                  " as source " + publisher.source() +
                   " at speed " + number_text(o.publisher.speed, 3) + " in " + fixed_text(publisher.elapsed_s(), 3) +
                   " s (latest frame " + fixed_text(publisher.worst_lateness_s() * 1000, 3) + " ms after its time), " +
                   std::to_string(publisher.matched_readers()) + " subscribers (first matched after " +
@@ -110,16 +101,16 @@ int run(const Options& o) {
   std::size_t issues = 0;
   const std::optional<std::vector<io::LogFrame>> frames = load_frames(o.log, issues);
   if (!frames) return cli::kExitBadInput;
-  warn_of_removals(o.log, *frames);
   if (frames->empty()) {
     std::cerr << "sg replay: " << o.log.string() << ": no valid frame to publish\n";
     return cli::kExitBadInput;
   }
   install_stop_handlers();
-  Expected<PosePublisher> publisher = PosePublisher::create(o.publisher);
+  bool bad_config = false;
+  Expected<PosePublisher> publisher = PosePublisher::create(o.publisher, &bad_config);
   if (!publisher) {
     std::cerr << "sg replay: " << publisher.error().message << '\n';
-    return o.publisher.dds_config ? cli::kExitBadInput : cli::kExitFailure;
+    return bad_config ? cli::kExitBadInput : cli::kExitFailure;
   }
   publisher->wait_for_readers();
   for (const io::LogFrame& frame : *frames) {

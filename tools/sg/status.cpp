@@ -1,14 +1,17 @@
-// sg status: prints sgd's status of a cell (rt/sg/status, once a second):
-// cycles, overruns, step() time, input errors, pool use, stale objects and
-// what the real-time set-up obtained — what an operator looks at first when
-// a cell misbehaves, and what a test on another host reads.
+// sg status: prints sgd's status of a cell (rt/sg/<cell>/status, once a
+// second): which sgd (run, host, pid), cycles, overruns, step() time, frames
+// and their sources, input errors, objects, pool use, stale objects and what
+// the real-time set-up obtained — what an operator looks at first when a
+// cell misbehaves, and what a test on another host reads.
 
 #include <chrono>
+#include <cstring>
 #include <iomanip>
 #include <iostream>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <variant>
 
 #include <nlohmann/json.hpp>
@@ -18,22 +21,27 @@
 #include "sg/dds/options.hpp"
 #include "sg/dds/dds_edge.hpp"
 #include "sg/io/graph_format.hpp"
+#include "sg/io/text.hpp"
 #include "sg/dds/pose_publisher.hpp"
 
 namespace sg::tools {
 namespace {
 
-constexpr const char* kDescription = R"(Prints the status sgd publishes for a cell once a second (rt/sg/status):
-one line per status sample. text:
-  'cell=... t=... cycles=... overruns=... step_us=p50/p99/max
-   input_errors=... frames=... pool=used/capacity pool_full=...
-   stale=a,b,... realtime="..."'
-json: one object a line with the fields of sg_msgs Status_ (docs/DDS.md),
-"stale_objects" as an array of ids.
+constexpr const char* kDescription = R"(Prints the status sgd publishes for a cell once a second
+(rt/sg/<cell>/status): one line per status sample. text:
+  'cell=... t=... up=... run=... host=... pid=... cycles=... overruns=...
+   step_us=p50/p99/max input_errors=... frames=... lost=... sources=...
+   objects=... retired=... pool=used/capacity pool_full=... stale=a,b,...
+   realtime="..."'
+(t: the status's wall-clock stamp, up: seconds since sgd started; names a
+peer sent are shown with unprintable bytes as \xNN). json: one object a
+line with the fields of sg_msgs Status_ (docs/DDS.md) and "cell"; "stamp"
+in seconds, "input_errors_by_reason" and "sources" as arrays of objects,
+"stale_objects" as an array of ids (invalid UTF-8 replaced by U+FFFD).
 Exit status 1: DDS failed or no sample came within --timeout.)";
 
 struct Options {
-  std::string cell = "thesis_cell";
+  std::string cell = dds::kDefaultCell;
   io::Format format = io::Format::kText;
   std::optional<double> timeout;
   std::optional<std::filesystem::path> dds_config;
@@ -57,51 +65,114 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
   return o;
 }
 
-void write_status(std::ostream& out, io::Format format, const sg_msgs_msg_dds__Status_& s) {
+// A bounded string field of a received sample, up to its NUL or its bound
+// (Cyclone checks the bound; the NUL is not trusted here).
+template <std::size_t N>
+std::string_view bounded(const char (&s)[N]) {
+  return {s, strnlen(s, N)};
+}
+
+double seconds_of(const builtin_interfaces_msg_dds__Time_& stamp) {
+  return static_cast<double>(dds::from_stamp(stamp)) / 1e9;
+}
+
+nlohmann::json status_json(const std::string& cell, const sg_msgs_msg_dds__Status_& s) {
+  nlohmann::json j = {{"cell", cell},
+                      {"stamp", seconds_of(s.header_.stamp_)},
+                      {"run_id", s.run_id_},
+                      {"host", bounded(s.host_)},
+                      {"pid", s.pid_},
+                      {"uptime_s", s.uptime_s_},
+                      {"cycles", s.cycles_},
+                      {"overruns", s.overruns_},
+                      {"period_us", s.period_us_},
+                      {"compute_p50_us", s.compute_p50_us_},
+                      {"compute_p99_us", s.compute_p99_us_},
+                      {"compute_max_us", s.compute_max_us_},
+                      {"frames_received", s.frames_received_},
+                      {"frames_lost", s.frames_lost_},
+                      {"frames_rejected", s.frames_rejected_},
+                      {"input_errors", s.input_errors_},
+                      {"changes_dropped", s.changes_dropped_},
+                      {"objects", s.objects_},
+                      {"objects_removed", s.objects_removed_},
+                      {"objects_retired", s.objects_retired_},
+                      {"pool_used", s.pool_used_},
+                      {"pool_capacity", s.pool_capacity_},
+                      {"pool_full", s.pool_full_},
+                      {"incompatible_qos", s.incompatible_qos_},
+                      {"realtime", bounded(s.realtime_)}};
+  nlohmann::json by_reason = nlohmann::json::array();
+  for (std::uint32_t i = 0; i < s.input_errors_by_reason_._length; ++i) {
+    const sg_msgs_msg_dds__InputErrorCount_& e = s.input_errors_by_reason_._buffer[i];
+    by_reason.push_back(nlohmann::json::object({{"reason", bounded(e.reason_)}, {"count", e.count_}}));
+  }
+  j["input_errors_by_reason"] = std::move(by_reason);
+  nlohmann::json sources = nlohmann::json::array();
+  for (std::uint32_t i = 0; i < s.sources_._length; ++i) {
+    const sg_msgs_msg_dds__SourceStatus_& src = s.sources_._buffer[i];
+    sources.push_back(nlohmann::json::object({{"name", bounded(src.name_)},
+                       {"frames", src.frames_},
+                       {"frames_lost", src.frames_lost_},
+                       {"frames_refused", src.frames_refused_},
+                       {"objects_refused", src.objects_refused_},
+                       {"last_sequence_number", src.last_sequence_number_},
+                       {"last_stamp", seconds_of(src.last_stamp_)},
+                       {"age_s", src.age_s_}}));
+  }
+  j["sources"] = std::move(sources);
+  nlohmann::json stale = nlohmann::json::array();
+  for (std::uint32_t i = 0; i < s.stale_objects_._length; ++i) stale.push_back(bounded(s.stale_objects_._buffer[i]));
+  j["stale_objects"] = std::move(stale);
+  return j;
+}
+
+void write_status(std::ostream& out, io::Format format, const std::string& cell, const sg_msgs_msg_dds__Status_& s) {
   if (format == io::Format::kJson) {
-    nlohmann::json j = {{"cell", s.cell},
-                        {"stamp", s.stamp},
-                        {"cycles", s.cycles},
-                        {"overruns", s.overruns},
-                        {"period_us", s.period_us},
-                        {"compute_p50_us", s.compute_p50_us},
-                        {"compute_p99_us", s.compute_p99_us},
-                        {"compute_max_us", s.compute_max_us},
-                        {"input_errors", s.input_errors},
-                        {"frames_received", s.frames_received},
-                        {"frames_dropped", s.frames_dropped},
-                        {"changes_dropped", s.changes_dropped},
-                        {"objects", s.objects},
-                        {"pool_used", s.pool_used},
-                        {"pool_capacity", s.pool_capacity},
-                        {"pool_full", s.pool_full},
-                        {"realtime", s.realtime}};
-    nlohmann::json stale = nlohmann::json::array();
-    for (std::uint32_t i = 0; i < s.stale_objects._length; ++i) stale.push_back(s.stale_objects._buffer[i]);
-    j["stale_objects"] = std::move(stale);
-    out << j.dump() << '\n';
+    // The strings came from a peer: invalid UTF-8 becomes U+FFFD instead of
+    // an exception, so that every line is valid JSON.
+    out << status_json(cell, s).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
     return;
   }
   std::ostringstream line;
-  line << std::fixed << std::setprecision(3) << "cell=" << s.cell << " t=" << s.stamp << " cycles=" << s.cycles
-       << " overruns=" << s.overruns << std::setprecision(1) << " step_us=" << s.compute_p50_us << '/'
-       << s.compute_p99_us << '/' << s.compute_max_us << " input_errors=" << s.input_errors
-       << " frames=" << s.frames_received << " objects=" << s.objects << " pool=" << s.pool_used << '/'
-       << s.pool_capacity << " pool_full=" << s.pool_full << " stale=";
-  for (std::uint32_t i = 0; i < s.stale_objects._length; ++i) line << (i ? "," : "") << s.stale_objects._buffer[i];
-  if (s.stale_objects._length == 0) line << '-';
-  line << " realtime=\"" << s.realtime << '"';
+  line << "cell=" << cell << " t=" << io::fixed_seconds_text(dds::from_stamp(s.header_.stamp_), 3) << std::fixed
+       << std::setprecision(1) << " up=" << s.uptime_s_ << " run=" << s.run_id_
+       << " host=" << io::printable(bounded(s.host_)) << " pid=" << s.pid_ << " cycles=" << s.cycles_
+       << " overruns=" << s.overruns_ << " step_us=" << s.compute_p50_us_ << '/' << s.compute_p99_us_ << '/'
+       << s.compute_max_us_ << " input_errors=" << s.input_errors_ << " frames=" << s.frames_received_
+       << " lost=" << s.frames_lost_ << " sources=" << s.sources_._length << " objects=" << s.objects_
+       << " retired=" << s.objects_retired_ << " pool=" << s.pool_used_ << '/' << s.pool_capacity_
+       << " pool_full=" << s.pool_full_ << " stale=";
+  for (std::uint32_t i = 0; i < s.stale_objects_._length; ++i) {
+    line << (i ? "," : "") << io::printable(bounded(s.stale_objects_._buffer[i]));
+  }
+  if (s.stale_objects_._length == 0) line << '-';
+  line << " realtime=\"" << io::printable(bounded(s.realtime_)) << '"';
   out << line.str() << '\n';
+}
+
+// Why nothing came, on stderr: the cells whose sgd does run, if another.
+void say_none_came(const Options& o, const dds::Participant& participant) {
+  std::string cells;
+  for (const std::string& c : participant.cells_seen(std::chrono::milliseconds(500))) {
+    if (c != o.cell) cells += (cells.empty() ? "" : ", ") + io::printable(c);
+  }
+  std::cerr << "sg status: no status of cell '" << o.cell << "' within " << *o.timeout << " s ";
+  if (cells.empty()) {
+    std::cerr << "(is sgd running for this cell, with the same --dds-config?)\n";
+  } else {
+    std::cerr << "(sgd runs for cells " << cells << " in this domain: is --cell right?)\n";
+  }
 }
 
 // Prints each status sample of the cell until stopped, --once or --timeout.
 int run(const Options& o) {
-  const std::string& cell = o.cell;
   const std::optional<double>& timeout = o.timeout;
-  Expected<dds::Participant> participant = dds::Participant::create(o.dds_config);
+  bool bad_config = false;
+  Expected<dds::Participant> participant = dds::Participant::create(o.dds_config, o.cell, &bad_config);
   if (!participant) {
     std::cerr << "sg status: " << participant.error().message << '\n';
-    return cli::kExitFailure;
+    return bad_config ? cli::kExitBadInput : cli::kExitFailure;
   }
   auto reader = participant->reader(dds::Topic::kStatus);
   if (!reader) {
@@ -116,8 +187,8 @@ int run(const Options& o) {
     waiter.wait(std::chrono::milliseconds(100));
     bool done = false;
     dds::take_each<sg_msgs_msg_dds__Status_>(*reader, [&](const sg_msgs_msg_dds__Status_& s) {
-      if (done || cell != s.cell) return;
-      write_status(std::cout, o.format, s);
+      if (done) return;
+      write_status(std::cout, o.format, o.cell, s);
       ++printed;
       last_sample = std::chrono::steady_clock::now();
       if (o.once) done = true;
@@ -126,8 +197,7 @@ int run(const Options& o) {
     if (done) break;
     if (timeout && std::chrono::duration<double>(std::chrono::steady_clock::now() - last_sample).count() > *timeout) {
       if (printed == 0) {
-        std::cerr << "sg status: no status of cell '" << cell << "' within " << *timeout
-                  << " s (is sgd running for this cell, with the same --dds-config?)\n";
+        say_none_came(o, *participant);
         return cli::kExitFailure;
       }
       break;

@@ -2,7 +2,9 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <future>
 
 #include "sg/io/time_text.hpp"
@@ -55,19 +57,35 @@ void CycleLoop::stop() {
   if (thread_.joinable()) thread_.join();
 }
 
+bool CycleLoop::push(ChangeRecord::Kind kind, std::uint64_t cycle, std::int64_t stamp_ns, const Triplet& t) noexcept {
+  ChangeRecord rec;
+  rec.kind = kind;
+  rec.cycle = cycle;
+  rec.stamp_ns = stamp_ns;
+  if (kind == ChangeRecord::kAdded || kind == ChangeRecord::kRemoved) {
+    rec.relation = t.relation;
+    rec.subject_appearance = state_.object(t.subject).appearance;
+    rec.object_appearance = state_.object(t.object).appearance;
+    const std::string_view s = state_.object_id(t.subject), o = state_.object_id(t.object);
+    std::memcpy(rec.subject.data(), s.data(), std::min(s.size(), kMaxIdLength));
+    std::memcpy(rec.object.data(), o.data(), std::min(o.size(), kMaxIdLength));
+  }
+  return changes_.push(rec);
+}
+
 void CycleLoop::emit(const StepResult& r, std::int64_t stamp_ns) noexcept {
   const TripletPool& pool = state_.triplets();
   if (reset_due_) {
     // The whole graph, if it fits now; else try again next cycle.
     if (changes_.free_slots() < std::size_t{pool.size()} + 2) return;
-    changes_.push({ChangeRecord::kReset, r.cycle, stamp_ns, {}});
+    push(ChangeRecord::kReset, r.cycle, stamp_ns, {});
     for (std::uint32_t i = 0; i < state_.slot_count(); ++i) {
       const ObjectIndex x(i);
       for (TripletSlot t = pool.first_as_subject(x); t.valid(); t = pool.next_as_subject(t)) {
-        changes_.push({ChangeRecord::kAdded, r.cycle, stamp_ns, {pool.subject(t), pool.relation(t), pool.object(t)}});
+        push(ChangeRecord::kAdded, r.cycle, stamp_ns, {pool.subject(t), pool.relation(t), pool.object(t)});
       }
     }
-    changes_.push({ChangeRecord::kEndOfCycle, r.cycle, stamp_ns, {}});
+    push(ChangeRecord::kEndOfCycle, r.cycle, stamp_ns, {});
     reset_due_ = false;
     return;
   }
@@ -77,9 +95,9 @@ void CycleLoop::emit(const StepResult& r, std::int64_t stamp_ns) noexcept {
     reset_due_ = true;
     return;
   }
-  for (const Triplet& t : r.added) changes_.push({ChangeRecord::kAdded, r.cycle, stamp_ns, t});
-  for (const Triplet& t : r.removed) changes_.push({ChangeRecord::kRemoved, r.cycle, stamp_ns, t});
-  changes_.push({ChangeRecord::kEndOfCycle, r.cycle, stamp_ns, {}});
+  for (const Triplet& t : r.added) push(ChangeRecord::kAdded, r.cycle, stamp_ns, t);
+  for (const Triplet& t : r.removed) push(ChangeRecord::kRemoved, r.cycle, stamp_ns, t);
+  push(ChangeRecord::kEndOfCycle, r.cycle, stamp_ns, {});
 }
 
 void CycleLoop::run() noexcept {

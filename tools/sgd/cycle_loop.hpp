@@ -4,6 +4,7 @@
 // start-up. The I/O thread reads the counters and drains the queues.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <thread>
@@ -18,13 +19,19 @@ namespace sg::service {
 
 // One entry of the change queue. A cycle's changes are pushed whole or not
 // at all, closed by kEndOfCycle; after a drop, the next cycle with room
-// pushes kReset and the whole graph, so the reader converges.
+// pushes kReset and the whole graph, so the reader converges. A triplet
+// carries its objects' ids, copied on the cycle thread: by the time the I/O
+// thread reads the record, an object that left may have given its slot to
+// another.
 struct ChangeRecord {
   enum Kind : std::uint8_t { kAdded, kRemoved, kEndOfCycle, kReset };
   Kind kind = kEndOfCycle;
   std::uint64_t cycle = 0;
   std::int64_t stamp_ns = 0;  // the newest pose's time in this cycle (the source's clock), exactly
-  Triplet triplet{};
+  RelationId relation{};
+  std::uint64_t subject_appearance = 0, object_appearance = 0;  // ObjectSlot::appearance: the stable order
+  std::array<char, kMaxIdLength + 1> subject{};  // NUL-terminated
+  std::array<char, kMaxIdLength + 1> object{};
 };
 
 struct CycleCounters {
@@ -58,6 +65,7 @@ class CycleLoop {
  private:
   void run() noexcept;  // REAL-TIME: the cycle thread's body
   void emit(const StepResult& r, std::int64_t stamp_ns) noexcept;
+  bool push(ChangeRecord::Kind kind, std::uint64_t cycle, std::int64_t stamp_ns, const Triplet& t) noexcept;
 
   SceneState& state_;
   long period_ns_;

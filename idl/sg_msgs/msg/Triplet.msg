@@ -1,3 +1,5 @@
+# One fact of the scene graph, (subject, relation, object).
 string<=63 subject
 string<=63 relation
-string<=63 object        # = subject for attributes
+# = subject for attributes
+string<=63 object

@@ -1,6 +1,6 @@
 // sg-sim: plays a scripted scenario and writes a pose log (docs/SEMANTICS.md
 // "Pose log", "Commands"), or
-// publishes it over DDS at real pace (--publish, rt/sg/poses).
+// publishes it over DDS at real pace (--publish, rt/sg/<cell>/poses).
 // Exit status: 0 success; 1 the output could not be written (or DDS failed);
 // 2 a bad command line, scenario, cell or DDS config (the message names the
 // file and line).
@@ -74,14 +74,14 @@ void add_output_options(CLI::App& app, Options& o) {
                          ->option_text("LOG.jsonl");
   CLI::Option* publish = app.add_flag(
       "--publish", o.publish,
-      "instead of --out: publish the frames on rt/sg/poses at real pace\n"
+      "instead of --out: publish the frames on rt/sg/<cell>/poses at real pace\n"
       "(frame k at start + k / (rate * speed), steady clock, absolute deadlines),\n"
-      "one sample per frame with an increasing sequence number and stamp = the\n"
-      "frame's t; first wait up to 10 s for a subscriber (sgd, sg record), exit\n"
-      "after the last frame once it is acknowledged");
+      "one sample per frame as source sg_sim, with an increasing sequence number\n"
+      "and stamp = the frame's t; first wait up to 10 s for a subscriber (sgd,\n"
+      "sg record), exit after the last frame once it is acknowledged");
   out->excludes(publish);
   sg::tools::add_cell_option(app, o.cell)
-      ->description("with --publish: the cell key of the samples (default: thesis_cell)")
+      ->description("with --publish: the cell whose poses topic it writes (default: thesis_cell)")
       ->needs(publish);
   app.add_option("--speed", o.speed, "with --publish: play X times faster than real time (default: 1)")
       ->option_text("X")
@@ -266,10 +266,11 @@ int publish(sg::sim::FrameSource& player, const Options& o) {
   popt.cell = o.cell;
   popt.speed = o.speed;
   popt.dds_config = o.dds_config;
-  sg::Expected<sg::tools::PosePublisher> publisher = sg::tools::PosePublisher::create(popt);
+  bool bad_config = false;
+  sg::Expected<sg::tools::PosePublisher> publisher = sg::tools::PosePublisher::create(popt, &bad_config);
   if (!publisher) {
     std::cerr << "sg-sim: " << publisher.error().message << '\n';
-    return o.dds_config ? kExitBadInput : kExitOutput;
+    return bad_config ? kExitBadInput : kExitOutput;
   }
   publisher->wait_for_readers();
   bool stopped = false;
@@ -281,7 +282,7 @@ int publish(sg::sim::FrameSource& player, const Options& o) {
             << " frames, 0 to " << sg::number_text(player.end_time()) << " s at " << sg::number_text(sc.rate_hz)
             << " Hz, speed " << sg::number_text(popt.speed) << ", in " << sg::fixed_text(publisher->elapsed_s(), 3)
             << " s (latest frame " << sg::fixed_text(publisher->worst_lateness_s() * 1000, 3)
-            << " ms after its time) on " << sg::dds::kPosesTopic << " as cell " << popt.cell << ", "
+            << " ms after its time) on " << publisher->topic() << " as source " << publisher->source() << ", "
             << publisher->matched_readers() << " subscribers (first matched after "
             << sg::fixed_text(publisher->discovery_s() * 1000, 3) << " ms)" << (stopped ? " (stopped by signal)" : "")
             << '\n';

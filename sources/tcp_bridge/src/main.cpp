@@ -1,6 +1,6 @@
 // sg-bridge-tcp: a TCP client of a pose server (a PyRep/CoppeliaSim script,
 // a robot controller) that streams frames of numbers; publishes each good
-// frame as a PoseArray on rt/sg/poses. Protocol, map, status and exit codes:
+// frame as a PoseArray on rt/sg/<cell>/poses. Protocol, map, status and exit codes:
 // docs/BRIDGE.md. Not real-time code: one thread, DDS and sockets.
 
 #include <algorithm>
@@ -40,9 +40,10 @@ constexpr const char* kTool = "sg-bridge-tcp";
 
 constexpr const char* kDescription = R"(Connects as a TCP client to a server that streams frames of numbers (per
 object x y z, rotations about x y z, and for grippers a state; docs/BRIDGE.md)
-and publishes each good frame as poses on rt/sg/poses (DDS), stamped with its
-time field read exactly to the nanosecond (Unix epoch times too), or without
-one with the time since the bridge started. Bad, oversized and truncated
+and publishes each good frame as poses of a cell on rt/sg/<cell>/poses (DDS),
+as source sg_bridge_tcp, stamped with its time field read exactly to the
+nanosecond (Unix epoch times too), or without one with the time since the
+bridge started. Bad, oversized and truncated
 frames are reported and skipped; a lost connection is retried with
 exponential back-off. It connects only to the address given. A status line
 on stderr every --status-interval seconds.
@@ -130,7 +131,8 @@ void add_timing_options(CLI::App& app, Options& o) {
   seconds("--status-interval", o.status_interval_s, 0,
           "a status line every S seconds (default 5; 0: only on changes of state)");
   seconds("--reader-wait", o.reader_wait_s, 0,
-          "before connecting, wait up to S s for a subscriber of rt/sg/poses (default 2)");
+          "before connecting, wait up to S s for a subscriber of rt/sg/<cell>/poses\n"
+          "(default 2)");
 }
 
 // Options from argv; an exit code instead when the tool must stop here.
@@ -141,7 +143,8 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
   CLI::App& app = line.app();
   add_stream_options(app, o);
   add_timing_options(app, o);
-  sg::tools::add_cell_option(app, o.publisher.cell)->description("the cell key of the samples (default: thesis_cell)");
+  sg::tools::add_cell_option(app, o.publisher.cell)
+      ->description("the cell whose poses topic it writes (default: thesis_cell)");
   sg::tools::add_dds_config_option(app, o.publisher.dds_config)
       ->description("a Cyclone DDS config (e.g. config/dds/loopback.xml); default:\n"
                     "CYCLONEDDS_URI or Cyclone's own defaults");
@@ -222,7 +225,8 @@ class Bridge {
   }
 
   int run() {
-    say("publishing cell " + o_.publisher.cell + " on rt/sg/poses from " + o_.endpoint->str() + " (" +
+    say("publishing on " + publisher_.topic() + " as source " + publisher_.source() + " from " +
+        o_.endpoint->str() + " (" +
         std::to_string(map_.objects.size()) + " objects, " + std::to_string(map_.numbers) + " numbers a frame, " +
         (o_.framing == Framing::kNewline ? "newline" : "length-prefixed") + " framing, at most " +
         std::to_string(deframer_.max_payload()) + " bytes a frame, euler " + map_.euler_name + ")");
@@ -444,10 +448,11 @@ int run(Options o) {
   sg::tools::install_stop_handlers();
   o.publisher.reader_wait = std::chrono::milliseconds(static_cast<long>(o.reader_wait_s * 1000));
   o.publisher.ack_wait = 300ms;  // a live stream: the last frame matters little, a quick stop more
-  sg::Expected<sg::tools::PosePublisher> publisher = sg::tools::PosePublisher::create(o.publisher);
+  bool bad_config = false;
+  sg::Expected<sg::tools::PosePublisher> publisher = sg::tools::PosePublisher::create(o.publisher, &bad_config);
   if (!publisher) {
     std::cerr << kTool << ": " << publisher.error().message << '\n';
-    return sg::cli::kExitFailure;
+    return bad_config ? sg::cli::kExitBadInput : sg::cli::kExitFailure;
   }
   if (o.reader_wait_s > 0) publisher->wait_for_readers();
   Bridge bridge(std::move(o), std::move(*map), std::move(publisher.value()));

@@ -12,8 +12,8 @@
 
 namespace sg::tools {
 
-// "" if `cell` can be a cell key (1 to 63 characters: the IDL bound),
-// else the reason.
+// "" if `cell` can name a cell: a ROS 2 name token (it is part of the cell's
+// topic names, /sg/<cell>/...) of 1 to 63 characters; else the reason.
 std::string check_cell_name(std::string_view cell);
 
 // A --dds-config FILE that exists, or the reason it is unusable ("" if fine).

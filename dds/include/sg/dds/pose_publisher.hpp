@@ -33,31 +33,39 @@ bool sleep_until(std::chrono::steady_clock::time_point deadline);
 
 struct PosePublisherOptions {
   std::string tool;                                 // "sg-sim", "sg replay": prefixes every message
-  std::string cell = dds::kDefaultCell;             // the key of every sample
+  // The source_ of every sample, as sgd counts and checks it: printable
+  // UTF-8, at most 63 bytes. Empty: the tool's name with '_' for ' ' and
+  // '-' ("sg replay" -> "sg_replay", "sg-sim" -> "sg_sim").
+  std::string source;
+  std::string cell = dds::kDefaultCell;             // whose poses topic it writes (rt/sg/<cell>/poses)
   double speed = 1.0;                               // > 0: the stream runs this many times faster
   std::optional<std::filesystem::path> dds_config;  // nullopt: CYCLONEDDS_URI or Cyclone's defaults
   std::chrono::milliseconds reader_wait{10000};     // the longest wait for a first matched reader
   std::chrono::milliseconds ack_wait{2000};         // the longest wait for acknowledgements at the end
 };
 
-// One writer of rt/sg/poses (reliable, volatile) and the clock that paces it.
+// One writer of the cell's poses topic, rt/sg/<cell>/poses (reliable,
+// volatile), and the clock that paces it.
 //   - publish(): frame k goes out at start + (t_k - t_0) / speed on the
 //     steady clock, where start is the moment of the first publish(); the
 //     difference is taken in integer nanoseconds, exact from any origin.
 //     Frames are never skipped and never bunched to catch up beyond what
-//     lateness forces; each sample has the next sequence number (1, 2, ...)
-//     and stamp = the frame's t_ns, exactly (dds::to_stamp).
-//   - The writer keeps kRetransmitDepth unacknowledged samples (the topic's
-//     own QoS keeps 1): a reader that matched a moment after the writer
-//     did — discovery is not symmetric — still gets the first frames
-//     retransmitted; sgd's keep-last-1 reader is unaffected.
+//     lateness forces; each sample has options.source, the next sequence
+//     number (1, 2, ...), stamp = the frame's t_ns, exactly (dds::to_stamp),
+//     and the frame's removals.
+//   - The writer keeps kRetransmitDepth unacknowledged samples, whatever
+//     depth the topic's QoS gives: a reader that matched a moment after the
+//     writer did — discovery is not symmetric — still gets the first frames
+//     retransmitted.
 class PosePublisher {
  public:
   static constexpr std::int32_t kRetransmitDepth = 1024;
 
-  // Creates the participant and the writer. Fails with a message naming the
-  // DDS config when there is one.
-  static Expected<PosePublisher> create(PosePublisherOptions options);
+  // Creates the participant of options.cell and the writer. Fails with a
+  // message naming the DDS config when there is one, or when options.source
+  // is longer than 63 bytes (sgd would refuse every frame).
+  // `bad_config` as dds::Participant::create says it.
+  static Expected<PosePublisher> create(PosePublisherOptions options, bool* bad_config = nullptr);
 
   PosePublisher(PosePublisher&&) noexcept;
   PosePublisher& operator=(PosePublisher&&) noexcept;
@@ -102,6 +110,10 @@ class PosePublisher {
   // How long wait_for_readers() waited for the first match, seconds.
   [[nodiscard]] double discovery_s() const noexcept;
   [[nodiscard]] const std::string& error() const noexcept;
+  // What the summaries name: rt/sg/<cell>/poses, and the source's name
+  // (options.source, or the one made from the tool's).
+  [[nodiscard]] const std::string& topic() const noexcept;
+  [[nodiscard]] const std::string& source() const noexcept;
 
  private:
   struct Impl;

@@ -1,0 +1,3 @@
+# Time: seconds and nanoseconds, ROS 2's builtin_interfaces/Time.
+int32 sec
+uint32 nanosec

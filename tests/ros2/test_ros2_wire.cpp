@@ -1,0 +1,791 @@
+// sg on the wire as ROS 2 sees it, with no ROS 2 distribution installed:
+// (1) an endpoint made the way rmw_cyclonedds makes its own
+// (rmw_style_endpoint.hpp) and sgd, in another process, match in both
+// directions; its poses drive the thesis stacking scene to state 7 and it
+// receives the graph (also as a late joiner), the numbered events and the
+// status; (2) the serialised samples sgd writes decode, with the .msg files sg
+// ships, by a ROS 2 CDR deserialiser sg did not write (Foxglove's
+// @foxglove/rosmsg + @foxglove/rosmsg2-serialization, under Node); and poses
+// that Foxglove's serialiser encodes drive sgd.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <thread>
+
+#include "rmw_style_endpoint.hpp"
+#include "sg/io/pose_log.hpp"
+#include "sg_msgs.h"
+#include "thesis_states.hpp"
+
+namespace sg::test {
+namespace {
+
+using ros2::QosProfile;
+using ros2::RmwStyleEndpoint;
+using Bytes = std::vector<std::uint8_t>;
+using namespace std::chrono_literals;
+
+const std::filesystem::path kSourceDir = SG_SOURCE_DIR;
+const std::filesystem::path kDds = kSourceDir / "config/dds/loopback.xml";
+const std::filesystem::path kIdl = kSourceDir / "idl";
+const std::filesystem::path kNodeDir = kSourceDir / "tests/ros2/node";
+// The poses go out at this many times the scene's speed (29 s of scene in
+// under 3 s); sgd takes the scene's time from the stamps.
+constexpr double kSpeed = 10.0;
+constexpr const char* kSource = "ros2_node";
+
+std::string cell_for(const std::string& test) { return "ros2_" + test + "_" + std::to_string(getpid()); }
+
+// --- sgd -------------------------------------------------------------------
+
+class Sgd {
+ public:
+  explicit Sgd(const std::string& name)
+      : cell_(cell_for(name)),
+        process_(bin("sgd") + " --cell " + cell_ + " --dds-config " + shell_quoted(kDds)) {}
+  [[nodiscard]] const std::string& cell() const { return cell_; }
+  Background& process() { return process_; }
+  // Its pid (Background runs it through `exec`, but does not say the pid):
+  // the process whose command line is sgd with this test's cell.
+  int pid() const {
+    for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+      const std::string name = entry.path().filename().string();
+      if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+      std::string cmdline = slurp(entry.path() / "cmdline");
+      std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+      if (cmdline.find("sgd --cell " + cell_ + " ") != std::string::npos) return std::stoi(name);
+    }
+    return -1;
+  }
+  void stop() {
+    process_.signal(SIGTERM);
+    EXPECT_EQ(process_.wait_exit(3s), 0) << process_.err();
+  }
+
+ private:
+  std::string cell_;
+  Background process_;
+};
+
+// --- the rmw-style endpoint on one cell's topics ------------------------------
+
+std::string ros_topic(const std::string& cell, const char* leaf) { return "/sg/" + cell + "/" + leaf; }
+
+struct CellTopics {
+  explicit CellTopics(RmwStyleEndpoint& ep, const std::string& cell)
+      : poses(ep.topic(ros_topic(cell, "poses"), sg_msgs_msg_dds__PoseArray__desc)),
+        graph(ep.topic(ros_topic(cell, "scene_graph"), sg_msgs_msg_dds__SceneGraph__desc)),
+        events(ep.topic(ros_topic(cell, "scene_graph_events"), sg_msgs_msg_dds__SceneGraphEvent__desc)),
+        status(ep.topic(ros_topic(cell, "status"), sg_msgs_msg_dds__Status__desc)),
+        diagnostics(ep.topic("/diagnostics", diagnostic_msgs_msg_dds__DiagnosticArray__desc)) {}
+  dds_entity_t poses, graph, events, status, diagnostics;
+};
+
+// The ROS 2 QoS a node asks for on each topic: poses with the default profile;
+// the graph and the status latched (reliable, transient-local, depth 1);
+// events reliable with room for a burst of them (a subscriber that keeps up
+// needs little; 256 as sg's own writer keeps).
+const QosProfile kPosesQos = QosProfile::ros_default();
+const QosProfile kGraphQos = QosProfile::latched(1);
+const QosProfile kEventsQos{false, 256, true, false};
+const QosProfile kStatusQos = QosProfile::latched(1);
+const QosProfile kDiagnosticsQos = QosProfile::ros_default();
+
+// Takes every valid sample of type T (loaned) from `reader`.
+template <typename T, typename F>
+void take_all(dds_entity_t reader, F&& fn) {
+  constexpr int kBatch = 16;
+  void* samples[kBatch] = {nullptr};
+  dds_sample_info_t infos[kBatch];
+  while (true) {
+    const dds_return_t n = dds_take(reader, samples, infos, kBatch, kBatch);
+    if (n <= 0) return;
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (infos[i].valid_data) fn(*static_cast<const T*>(samples[i]));
+    }
+    dds_return_loan(reader, samples, n);
+  }
+}
+
+std::string fact(const char* s, const char* r, const char* o) {
+  return std::strcmp(s, o) == 0 ? std::string(s) + " " + r : std::string(s) + " " + r + " " + o;
+}
+Graph facts_of(const dds_sequence_sg_msgs_msg_dds__Triplet_& seq) {
+  Graph g;
+  for (uint32_t i = 0; i < seq._length; ++i) g.insert(fact(seq._buffer[i].subject_, seq._buffer[i].relation_, seq._buffer[i].object_));
+  return g;
+}
+std::int64_t ns_of(const builtin_interfaces_msg_dds__Time_& t) { return std::int64_t{t.sec_} * 1000000000 + t.nanosec_; }
+
+struct GraphSample {
+  std::uint64_t run_id = 0, cycle = 0, event_number = 0;
+  std::int64_t stamp_ns = 0;
+  std::string frame_id;
+  Graph facts;
+};
+GraphSample graph_of(const sg_msgs_msg_dds__SceneGraph_& m) {
+  return {m.run_id_, m.cycle_, m.event_number_, ns_of(m.header_.stamp_), m.header_.frame_id_, facts_of(m.triplets_)};
+}
+struct EventSample {
+  std::uint64_t run_id = 0, event_number = 0, cycle = 0;
+  std::int64_t stamp_ns = 0;
+  Graph added, removed;
+};
+EventSample event_of(const sg_msgs_msg_dds__SceneGraphEvent_& m) {
+  return {m.run_id_, m.event_number_, m.cycle_, ns_of(m.header_.stamp_), facts_of(m.added_), facts_of(m.removed_)};
+}
+struct StatusSample {
+  std::uint64_t run_id = 0, frames_received = 0, input_errors = 0, incompatible_qos = 0, cycles = 0;
+  std::int32_t pid = 0;
+  std::int64_t stamp_ns = 0;
+  std::string host, frame_id;
+  std::optional<sg_msgs_msg_dds__SourceStatus_> source;  // kSource's
+};
+StatusSample status_of(const sg_msgs_msg_dds__Status_& m) {
+  StatusSample s{m.run_id_, m.frames_received_, m.input_errors_, m.incompatible_qos_, m.cycles_,
+                 m.pid_,    ns_of(m.header_.stamp_), m.host_, m.header_.frame_id_, std::nullopt};
+  for (uint32_t i = 0; i < m.sources_._length; ++i) {
+    if (std::string(m.sources_._buffer[i].name_) == kSource) s.source = m.sources_._buffer[i];
+  }
+  return s;
+}
+
+// --- the stacking scene's frames -----------------------------------------------
+
+std::vector<io::LogFrame> stacking_frames(const TempDir& dir) {
+  const std::filesystem::path log = dir / "poses.jsonl";
+  const ProcessResult sim = run(bin("sg-sim") + " --scenario " +
+                                shell_quoted(scenario_path("thesis_test1_stacking.toml")) + " --out " + shell_quoted(log));
+  EXPECT_EQ(sim.exit_code, 0) << sim.err;
+  std::vector<io::LogIssue> issues;
+  Expected<std::vector<io::LogFrame>> frames = io::read_pose_log(log, issues);
+  EXPECT_TRUE(frames && !frames->empty() && issues.empty());
+  return frames ? *frames : std::vector<io::LogFrame>{};
+}
+
+// A PoseArray_ of one frame as a ROS 2 node would fill it (the strings
+// point into `frame`).
+struct PoseArrayFill {
+  std::vector<sg_msgs_msg_dds__ObjectPose_> objects;
+  std::vector<char*> removed;
+  sg_msgs_msg_dds__PoseArray_ msg{};
+  PoseArrayFill(io::LogFrame& frame, std::uint64_t sequence_number) {
+    static char kWorld[] = "world";
+    static char kSourceName[] = "ros2_node";
+    std::int64_t sec = frame.t_ns / 1000000000, nsec = frame.t_ns % 1000000000;
+    if (nsec < 0) nsec += 1000000000, --sec;
+    msg.header_.stamp_ = {static_cast<std::int32_t>(sec), static_cast<std::uint32_t>(nsec)};
+    msg.header_.frame_id_ = kWorld;
+    msg.source_ = kSourceName;
+    msg.sequence_number_ = sequence_number;
+    for (io::LogObject& o : frame.objects) {
+      sg_msgs_msg_dds__ObjectPose_ p{};
+      p.id_ = o.id.data();
+      p.type_ = o.type.data();
+      p.pose_.position_ = {o.p[0], o.p[1], o.p[2]};
+      p.pose_.orientation_ = {o.q[0], o.q[1], o.q[2], o.q[3]};
+      p.closed_ = static_cast<std::uint8_t>(o.closed);  // int8 on the wire, -1 = CLOSED_UNKNOWN
+      objects.push_back(p);
+    }
+    for (std::string& r : frame.removed) removed.push_back(r.data());
+    msg.objects_ = {static_cast<uint32_t>(objects.size()), static_cast<uint32_t>(objects.size()), objects.data(), false};
+    msg.removed_ = {static_cast<uint32_t>(removed.size()), static_cast<uint32_t>(removed.size()), removed.data(), false};
+  }
+};
+
+// Calls write(i) for frames 0..n-1 at kSpeed times the pace of their stamps,
+// and idle() in between.
+template <typename Write, typename Idle>
+void paced(const std::vector<std::int64_t>& stamps_ns, Write&& write, Idle&& idle) {
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < stamps_ns.size(); ++i) {
+    const auto due = start + std::chrono::nanoseconds(
+                                 static_cast<std::int64_t>(static_cast<double>(stamps_ns[i] - stamps_ns[0]) / kSpeed));
+    if (i % 25 == 0) idle();
+    std::this_thread::sleep_until(due);
+    write(i);
+  }
+  idle();
+}
+
+// Waits until every endpoint has matched a peer; says which did not.
+void expect_matched(std::initializer_list<std::pair<const char*, dds_entity_t>> writers,
+                    std::initializer_list<std::pair<const char*, dds_entity_t>> readers, Sgd& sgd) {
+  const bool all = eventually(
+      [&] {
+        for (const auto& [name, w] : writers) if (ros2::matched_readers(w) < 1) return false;
+        for (const auto& [name, r] : readers) if (ros2::matched_writers(r) < 1) return false;
+        return true;
+      },
+      20s);
+  std::string which;
+  for (const auto& [name, w] : writers) if (ros2::matched_readers(w) < 1) which += std::string(" ") + name;
+  for (const auto& [name, r] : readers) if (ros2::matched_writers(r) < 1) which += std::string(" ") + name;
+  ASSERT_TRUE(all) << "not matched with sgd within 20 s:" << which << "\nsgd said:\n" << sgd.process().err();
+}
+
+// The type name and data representations a matched remote endpoint announced.
+struct Peer {
+  std::string topic, type;
+  std::vector<dds_data_representation_id_t> representations;
+  dds_durability_kind_t durability = DDS_DURABILITY_VOLATILE;
+  dds_reliability_kind_t reliability = DDS_RELIABILITY_BEST_EFFORT;
+};
+std::vector<Peer> peers(dds_entity_t entity, bool of_writer) {
+  dds_instance_handle_t handles[16];
+  const dds_return_t n = of_writer ? dds_get_matched_subscriptions(entity, handles, 16)
+                                   : dds_get_matched_publications(entity, handles, 16);
+  std::vector<Peer> out;
+  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, 16); ++i) {
+    dds_builtintopic_endpoint_t* e = of_writer ? dds_get_matched_subscription_data(entity, handles[i])
+                                               : dds_get_matched_publication_data(entity, handles[i]);
+    if (e == nullptr) continue;
+    Peer p{e->topic_name, e->type_name, {}, DDS_DURABILITY_VOLATILE, DDS_RELIABILITY_BEST_EFFORT};
+    uint32_t nrep = 0;
+    dds_data_representation_id_t* reps = nullptr;
+    if (dds_qget_data_representation(e->qos, &nrep, &reps)) {
+      p.representations.assign(reps, reps + nrep);
+      dds_free(reps);
+    }
+    dds_qget_durability(e->qos, &p.durability);
+    dds_duration_t blocking = 0;
+    dds_qget_reliability(e->qos, &p.reliability, &blocking);
+    out.push_back(p);
+    dds_builtintopic_free_endpoint(e);
+  }
+  return out;
+}
+
+// --- Node and Foxglove ------------------------------------------------------------
+
+// Fails the test (never skips it) when Node or the npm packages are missing.
+void require_node() {
+  const ProcessResult node = run("node --version");
+  ASSERT_EQ(node.exit_code, 0) << "Node.js is missing (`node --version` failed: " << node.err
+                               << "). scripts/install-deps installs it (Debian packages nodejs, npm) and runs "
+                                  "`npm ci` in tests/ros2/node.";
+  ASSERT_TRUE(std::filesystem::exists(kNodeDir / "node_modules/@foxglove/rosmsg2-serialization/package.json") &&
+              std::filesystem::exists(kNodeDir / "node_modules/@foxglove/rosmsg/package.json"))
+      << "the npm packages of tests/ros2/node are not installed: run `npm ci` in " << kNodeDir
+      << " (scripts/install-deps does, when npm is there).";
+}
+
+std::string node_script(const std::string& args) {
+  return "node " + shell_quoted(kNodeDir / "ros2_wire.mjs") + " " + args;
+}
+
+void write_file(const std::filesystem::path& p, const Bytes& bytes) {
+  std::ofstream out(p, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+}
+
+Graph facts_of_json(const nlohmann::json& triplets) {
+  Graph g;
+  for (const auto& t : triplets) {
+    g.insert(fact(t.at("subject").get<std::string>().c_str(), t.at("relation").get<std::string>().c_str(),
+                  t.at("object").get<std::string>().c_str()));
+  }
+  return g;
+}
+std::int64_t ns_of_json(const nlohmann::json& stamp) {
+  return stamp.at("sec").get<std::int64_t>() * 1000000000 + stamp.at("nanosec").get<std::int64_t>();
+}
+
+// ===================================================================================
+
+// The endpoint's topics are what rmw_cyclonedds would make: keyless, no type
+// information, XCDR1 only, rosidl's type names and ROS 2's topic names.
+TEST(Ros2Wire, EndpointTopicsAreMadeAsRmwCycloneddsMakesThem) {
+  RmwStyleEndpoint ep(kDds);
+  CellTopics topics(ep, "thesis_cell");
+  const dds_topic_descriptor_t& d = ep.descriptor_of(topics.poses);
+  EXPECT_EQ(d.m_nkeys, 0u);
+  EXPECT_EQ(d.m_flagset & DDS_TOPIC_XTYPES_METADATA, 0u);
+  EXPECT_EQ(d.type_information.sz, 0u);
+  EXPECT_EQ(d.type_mapping.sz, 0u);
+  EXPECT_STREQ(d.m_typename, "sg_msgs::msg::dds_::PoseArray_");
+  EXPECT_NE(sg_msgs_msg_dds__PoseArray__desc.m_flagset & DDS_TOPIC_XTYPES_METADATA, 0u)
+      << "idlc's own descriptor carries type information (what the copy drops)";
+  char name[128];
+  ASSERT_GE(dds_get_name(topics.poses, name, sizeof name), 0);
+  EXPECT_STREQ(name, "rt/sg/thesis_cell/poses");
+  ASSERT_GE(dds_get_name(topics.diagnostics, name, sizeof name), 0);
+  EXPECT_STREQ(name, "rt/diagnostics");
+  ASSERT_GE(dds_get_type_name(topics.graph, name, sizeof name), 0);
+  EXPECT_STREQ(name, "sg_msgs::msg::dds_::SceneGraph_");
+  const dds_entity_t w = ep.writer(topics.poses, kPosesQos);
+  const dds_entity_t r = ep.reader(topics.graph, kGraphQos);
+  EXPECT_EQ(ros2::data_representations(w), std::vector<dds_data_representation_id_t>{DDS_DATA_REPRESENTATION_XCDR1});
+  EXPECT_EQ(ros2::data_representations(r), std::vector<dds_data_representation_id_t>{DDS_DATA_REPRESENTATION_XCDR1});
+  dds_typeinfo_t* info = nullptr;
+  EXPECT_NE(dds_get_typeinfo(topics.poses, &info), DDS_RETCODE_OK) << "the topic announces type information";
+  if (info != nullptr) dds_free_typeinfo(info);
+}
+
+// Without sgd: the endpoint against a participant made as sg's DDS layer
+// makes its own (idlc's descriptor as it is, with type information; XCDR1
+// writer), in this process. Raw CDR out of dds_takecdr is the 4-byte
+// encapsulation header and the sample; raw CDR into dds_writecdr arrives as
+// the sample; bytes Cyclone cannot read are refused.
+TEST(Ros2Wire, EndpointRoundTripsSerializedSamplesWithAnIdlcPeer) {
+  RmwStyleEndpoint ep(kDds);
+  const std::string cell = cell_for("roundtrip");
+  CellTopics topics(ep, cell);
+  const dds_entity_t peer = dds_create_participant(0, nullptr, nullptr);
+  ASSERT_GT(peer, 0);
+  const dds_entity_t peer_poses = dds_create_topic(peer, &sg_msgs_msg_dds__PoseArray__desc,
+                                                   ("rt/sg/" + cell + "/poses").c_str(), nullptr, nullptr);
+  ASSERT_GT(peer_poses, 0);
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 64);
+  const dds_data_representation_id_t xcdr1[] = {DDS_DATA_REPRESENTATION_XCDR1};
+  dds_qset_data_representation(q, 1, xcdr1);
+  const dds_entity_t peer_writer = dds_create_writer(peer, peer_poses, q, nullptr);
+  const dds_data_representation_id_t both[] = {DDS_DATA_REPRESENTATION_XCDR1, DDS_DATA_REPRESENTATION_XCDR2};
+  dds_qset_data_representation(q, 2, both);
+  const dds_entity_t peer_reader = dds_create_reader(peer, peer_poses, q, nullptr);
+  dds_delete_qos(q);
+  ASSERT_GT(peer_writer, 0);
+  ASSERT_GT(peer_reader, 0);
+  const dds_entity_t raw_reader = ep.reader(topics.poses, QosProfile{false, 64, true, false});
+  const dds_entity_t raw_writer = ep.writer(topics.poses, kPosesQos);
+  ASSERT_TRUE(eventually([&] { return ros2::matched_readers(peer_writer) >= 1 && ros2::matched_writers(peer_reader) >= 1 &&
+                                      ros2::matched_readers(raw_writer) >= 1; }, 10s));
+
+  io::LogFrame frame{1'500'000'000, {{"cube_1", "cube", {0.1, 0.2, 0.025}, {0, 0, 0, 1}, -1}}, 0, {"cone_9"}};
+  PoseArrayFill fill(frame, 7);
+  ASSERT_EQ(dds_write(peer_writer, &fill.msg), DDS_RETCODE_OK);
+  std::vector<Bytes> got;
+  ASSERT_TRUE(eventually([&] {
+    for (Bytes& b : RmwStyleEndpoint::take_serialized(raw_reader)) got.push_back(std::move(b));
+    return !got.empty();
+  }, 5s));
+  const Bytes& b = got.front();
+  ASSERT_GE(b.size(), 16u);
+  EXPECT_EQ(b[0], 0x00);
+  EXPECT_EQ(b[1], 0x01) << "CDR_LE (XCDR1, little-endian) encapsulation";
+  std::int32_t sec = 0;
+  std::uint32_t nanosec = 0;
+  std::memcpy(&sec, &b[4], 4);
+  std::memcpy(&nanosec, &b[8], 4);
+  EXPECT_EQ(sec, 1);
+  EXPECT_EQ(nanosec, 500000000u);
+
+  // Back through the raw writer: the peer reads it as a sample (its own
+  // writer's sample arrives there too; pick ours by sequence number).
+  take_all<sg_msgs_msg_dds__PoseArray_>(peer_reader, [](const auto&) {});
+  Bytes changed = b;
+  const std::uint64_t seq = 4242;
+  // After the 4-byte encapsulation header, CDR offsets: stamp 0-7,
+  // frame_id "world" 8-17 (length, 6 bytes), source "ros2_node" 20-33, then
+  // sequence_number aligned to 8: at 40, byte 44 of the message.
+  std::memcpy(&changed[44], &seq, 8);
+  RmwStyleEndpoint::write_serialized(raw_writer, changed);
+  std::optional<io::LogFrame> echoed;
+  std::uint64_t echoed_seq = 0;
+  std::string echoed_source;
+  ASSERT_TRUE(eventually([&] {
+    take_all<sg_msgs_msg_dds__PoseArray_>(peer_reader, [&](const sg_msgs_msg_dds__PoseArray_& m) {
+      if (m.sequence_number_ != seq) return;
+      echoed_seq = m.sequence_number_;
+      echoed_source = m.source_;
+      io::LogFrame f;
+      f.t_ns = ns_of(m.header_.stamp_);
+      for (uint32_t i = 0; i < m.objects_._length; ++i) {
+        const auto& o = m.objects_._buffer[i];
+        f.objects.push_back({o.id_, o.type_, {o.pose_.position_.x_, o.pose_.position_.y_, o.pose_.position_.z_},
+                             {o.pose_.orientation_.x_, o.pose_.orientation_.y_, o.pose_.orientation_.z_, o.pose_.orientation_.w_},
+                             static_cast<std::int8_t>(o.closed_)});
+      }
+      for (uint32_t i = 0; i < m.removed_._length; ++i) f.removed.emplace_back(m.removed_._buffer[i]);
+      echoed = f;
+    });
+    return echoed.has_value();
+  }, 5s));
+  EXPECT_EQ(echoed_source, "ros2_node");
+  EXPECT_EQ(echoed->t_ns, 1'500'000'000);
+  ASSERT_EQ(echoed->objects.size(), 1u);
+  EXPECT_EQ(echoed->objects[0].id, "cube_1");
+  EXPECT_EQ(echoed->objects[0].p[1], 0.2);
+  EXPECT_EQ(echoed->objects[0].closed, -1);
+  EXPECT_EQ(echoed->removed, std::vector<std::string>{"cone_9"});
+
+  // A string length running past the end: Cyclone's reader of the type refuses it.
+  Bytes broken = b;
+  const std::uint32_t huge = 100000;
+  std::memcpy(&broken[12], &huge, 4);  // frame_id's length
+  EXPECT_THROW(RmwStyleEndpoint::write_serialized(raw_writer, broken), std::runtime_error);
+  dds_delete(peer);
+}
+
+// (1) The rmw-style endpoint publishes the stacking scene (typed samples,
+// Cyclone's CDR of idlc's ops, announced the rmw way) to sgd and follows the
+// graph, the events and the status to state 7.
+TEST(Ros2Wire, RmwStyleEndpointDrivesSgdToState7) {
+  TempDir dir;
+  std::vector<io::LogFrame> frames = stacking_frames(dir);
+  ASSERT_FALSE(frames.empty());
+  Sgd sgd("state7");
+  RmwStyleEndpoint ep(kDds);
+  CellTopics topics(ep, sgd.cell());
+  const dds_entity_t poses = ep.writer(topics.poses, kPosesQos);
+  const dds_entity_t graph = ep.reader(topics.graph, kGraphQos);
+  const dds_entity_t events = ep.reader(topics.events, kEventsQos);
+  const dds_entity_t status = ep.reader(topics.status, kStatusQos);
+  expect_matched({{"poses writer", poses}}, {{"scene_graph reader", graph}, {"events reader", events}, {"status reader", status}}, sgd);
+  if (HasFatalFailure()) return;
+
+  std::vector<GraphSample> graphs;
+  std::vector<EventSample> evs;
+  std::vector<StatusSample> statuses;
+  auto drain = [&] {
+    take_all<sg_msgs_msg_dds__SceneGraph_>(graph, [&](const auto& m) { graphs.push_back(graph_of(m)); });
+    take_all<sg_msgs_msg_dds__SceneGraphEvent_>(events, [&](const auto& m) { evs.push_back(event_of(m)); });
+    take_all<sg_msgs_msg_dds__Status_>(status, [&](const auto& m) { statuses.push_back(status_of(m)); });
+  };
+  // sgd's first graph (empty, before any pose) reaches a subscriber that
+  // matched: transient-local.
+  ASSERT_TRUE(eventually([&] { drain(); return !graphs.empty(); }, 15s)) << sgd.process().err();
+
+  std::vector<std::int64_t> stamps;
+  for (const auto& f : frames) stamps.push_back(f.t_ns);
+  paced(stamps, [&](std::size_t i) {
+    PoseArrayFill fill(frames[i], i + 1);
+    ASSERT_EQ(dds_write(poses, &fill.msg), DDS_RETCODE_OK);
+  }, drain);
+  const std::uint64_t n = frames.size();
+  const bool done = eventually([&] {
+    drain();
+    return !graphs.empty() && graphs.back().facts == kTest1.back() && !statuses.empty() && statuses.back().source &&
+           statuses.back().source->frames_ == n;
+  }, 30s);
+  ASSERT_TRUE(done) << "last graph:\n" << (graphs.empty() ? std::string("(none)") : show(graphs.back().facts))
+                    << "statuses: " << statuses.size() << "\nsgd said:\n" << sgd.process().err();
+
+  // The events: one run, numbered 1, 2, 3, ... without gaps, and from the
+  // first snapshot they replay the scene through all seven states to the
+  // last snapshot.
+  const GraphSample& first = graphs.front();
+  const GraphSample& last = graphs.back();
+  EXPECT_NE(last.run_id, 0u);
+  EXPECT_EQ(last.frame_id, "world");
+  ASSERT_FALSE(evs.empty());
+  Evaluation replay;
+  Graph g = first.facts;
+  std::uint64_t expected_number = first.event_number + 1;
+  for (const EventSample& e : evs) {
+    EXPECT_EQ(e.run_id, last.run_id);
+    if (e.event_number <= first.event_number) continue;  // already folded into the first snapshot
+    EXPECT_EQ(e.event_number, expected_number) << "a gap in the event numbers";
+    expected_number = e.event_number + 1;
+    for (const auto& f : e.removed) EXPECT_EQ(g.erase(f), 1u) << f;
+    for (const auto& f : e.added) EXPECT_TRUE(g.insert(f).second) << f;
+    replay.graphs.emplace_back(static_cast<double>(e.stamp_ns) * 1e-9, g);
+  }
+  EXPECT_EQ(evs.front().event_number, 1u) << "the endpoint matched before the first pose: it saw every event";
+  EXPECT_EQ(evs.back().event_number, last.event_number);
+  EXPECT_EQ(evs.back().stamp_ns, last.stamp_ns) << "the graph and its last event stand after the same cycle";
+  EXPECT_EQ(evs.back().cycle, last.cycle);
+  EXPECT_EQ(g, kTest1.back());
+  expect_passes_through(replay, kTest1);
+
+  // The status decodes: this run, this sgd, our source's frames all taken.
+  const StatusSample& st = statuses.back();
+  EXPECT_NE(st.run_id, 0u);
+  EXPECT_EQ(st.run_id, last.run_id);
+  EXPECT_EQ(st.pid, sgd.pid());
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  EXPECT_EQ(st.host, host);
+  EXPECT_EQ(st.frame_id, "");
+  EXPECT_GT(st.cycles, 0u);
+  EXPECT_EQ(st.frames_received, n);
+  EXPECT_EQ(st.input_errors, 0u);
+  EXPECT_EQ(st.incompatible_qos, 0u) << "sgd saw an endpoint of its cell whose QoS it cannot match";
+  ASSERT_TRUE(st.source.has_value());
+  EXPECT_EQ(st.source->frames_lost_, 0u);
+  EXPECT_EQ(st.source->frames_refused_, 0u);
+  EXPECT_EQ(st.source->objects_refused_, 0u);
+  EXPECT_EQ(st.source->last_sequence_number_, n);
+  EXPECT_EQ(ns_of(st.source->last_stamp_), frames.back().t_ns);
+
+  // Matched both ways, and what each side announced: sgd's reader of the
+  // poses and its writers take our type names and XCDR1.
+  const std::vector<Peer> poses_readers = peers(poses, true);
+  ASSERT_EQ(poses_readers.size(), 1u) << "sgd's reader of the poses, and no other";
+  for (const Peer& p : poses_readers) {
+    EXPECT_EQ(p.topic, "rt/sg/" + sgd.cell() + "/poses");
+    EXPECT_EQ(p.type, "sg_msgs::msg::dds_::PoseArray_");
+    EXPECT_EQ(p.reliability, DDS_RELIABILITY_RELIABLE);
+    EXPECT_NE(std::find(p.representations.begin(), p.representations.end(), DDS_DATA_REPRESENTATION_XCDR1),
+              p.representations.end());
+  }
+  const std::vector<Peer> graph_writers = peers(graph, false);
+  ASSERT_EQ(graph_writers.size(), 1u);
+  EXPECT_EQ(graph_writers[0].type, "sg_msgs::msg::dds_::SceneGraph_");
+  EXPECT_EQ(graph_writers[0].durability, DDS_DURABILITY_TRANSIENT_LOCAL);
+  EXPECT_EQ(graph_writers[0].representations, std::vector<dds_data_representation_id_t>{DDS_DATA_REPRESENTATION_XCDR1})
+      << "rmw_cyclonedds reads XCDR1 only";
+  const std::vector<Peer> event_writers = peers(events, false), status_writers = peers(status, false);
+  ASSERT_EQ(event_writers.size(), 1u);
+  ASSERT_EQ(status_writers.size(), 1u);
+  EXPECT_EQ(event_writers[0].type, "sg_msgs::msg::dds_::SceneGraphEvent_");
+  EXPECT_EQ(status_writers[0].type, "sg_msgs::msg::dds_::Status_");
+  EXPECT_EQ(status_writers[0].durability, DDS_DURABILITY_TRANSIENT_LOCAL);
+  EXPECT_GE(ros2::matched_readers(poses), 1);
+  EXPECT_GE(ros2::matched_writers(graph), 1);
+
+  // A node that joins now gets the current graph at once (transient-local).
+  RmwStyleEndpoint late(kDds);
+  const dds_entity_t late_graph =
+      late.reader(late.topic(ros_topic(sgd.cell(), "scene_graph"), sg_msgs_msg_dds__SceneGraph__desc), kGraphQos);
+  std::vector<GraphSample> late_graphs;
+  ASSERT_TRUE(eventually([&] {
+    take_all<sg_msgs_msg_dds__SceneGraph_>(late_graph, [&](const auto& m) { late_graphs.push_back(graph_of(m)); });
+    return !late_graphs.empty();
+  }, 15s));
+  EXPECT_EQ(late_graphs.size(), 1u);
+  EXPECT_EQ(late_graphs.front().facts, kTest1.back());
+  EXPECT_EQ(late_graphs.front().event_number, last.event_number);
+  EXPECT_EQ(late_graphs.front().run_id, last.run_id);
+  sgd.stop();
+}
+
+// (2a) sgd's serialised samples, taken as rmw_cyclonedds takes them
+// (dds_takecdr), decode with Foxglove's ROS 2 reader from the shipped .msg
+// files, field for field as the typed samples say.
+TEST(Ros2Wire, FoxgloveDecodesSgdSamples) {
+  require_node();
+  if (HasFatalFailure()) return;
+  TempDir dir;
+  std::vector<io::LogFrame> frames = stacking_frames(dir);
+  ASSERT_GT(frames.size(), 100u);
+  frames.resize(100);  // the scene's first second: state 1
+  Sgd sgd("foxglove_decode");
+  RmwStyleEndpoint ep(kDds);
+  CellTopics topics(ep, sgd.cell());
+  const dds_entity_t poses = ep.writer(topics.poses, kPosesQos);
+  // Each topic twice: typed (what the sample says) and serialised.
+  const dds_entity_t graph = ep.reader(topics.graph, kGraphQos), graph_raw = ep.reader(topics.graph, kGraphQos);
+  const dds_entity_t events = ep.reader(topics.events, kEventsQos), events_raw = ep.reader(topics.events, kEventsQos);
+  const dds_entity_t status = ep.reader(topics.status, kStatusQos), status_raw = ep.reader(topics.status, kStatusQos);
+  const dds_entity_t diag_raw = ep.reader(topics.diagnostics, QosProfile{false, 64, true, false});
+  expect_matched({{"poses writer", poses}},
+                 {{"scene_graph reader", graph_raw}, {"events reader", events_raw}, {"status reader", status_raw},
+                  {"diagnostics reader", diag_raw}},
+                 sgd);
+  if (HasFatalFailure()) return;
+
+  std::vector<GraphSample> graphs;
+  std::vector<EventSample> evs;
+  std::vector<StatusSample> statuses;
+  std::vector<Bytes> raw_graphs, raw_events, raw_statuses, raw_diags;
+  auto append = [](std::vector<Bytes>& to, std::vector<Bytes> from) {
+    for (Bytes& b : from) to.push_back(std::move(b));
+  };
+  auto drain = [&] {
+    take_all<sg_msgs_msg_dds__SceneGraph_>(graph, [&](const auto& m) { graphs.push_back(graph_of(m)); });
+    take_all<sg_msgs_msg_dds__SceneGraphEvent_>(events, [&](const auto& m) { evs.push_back(event_of(m)); });
+    take_all<sg_msgs_msg_dds__Status_>(status, [&](const auto& m) { statuses.push_back(status_of(m)); });
+    append(raw_graphs, RmwStyleEndpoint::take_serialized(graph_raw));
+    append(raw_events, RmwStyleEndpoint::take_serialized(events_raw));
+    append(raw_statuses, RmwStyleEndpoint::take_serialized(status_raw));
+    append(raw_diags, RmwStyleEndpoint::take_serialized(diag_raw));
+  };
+  std::vector<std::int64_t> stamps;
+  for (const auto& f : frames) stamps.push_back(f.t_ns);
+  paced(stamps, [&](std::size_t i) {
+    PoseArrayFill fill(frames[i], i + 1);
+    ASSERT_EQ(dds_write(poses, &fill.msg), DDS_RETCODE_OK);
+  }, drain);
+  // Until the graph is state 1, an event has come, and a status (and a
+  // diagnostics array, sgd writes both once a second) that counted all 100 frames.
+  const bool ready = eventually([&] {
+    drain();
+    return !graphs.empty() && graphs.back().facts == kTest1.front() && !raw_graphs.empty() && !raw_events.empty() &&
+           !statuses.empty() && statuses.back().source && statuses.back().source->frames_ == frames.size() &&
+           !raw_statuses.empty() && !raw_diags.empty();
+  }, 20s);
+  ASSERT_TRUE(ready) << "graphs " << graphs.size() << ", events " << raw_events.size() << ", statuses "
+                     << raw_statuses.size() << ", diagnostics " << raw_diags.size() << "\nsgd said:\n" << sgd.process().err();
+
+  // One of each to files, decoded in one run of the script. The
+  // diagnostics topic is the domain's (other sgds may write there): all of
+  // them, ours picked by content.
+  std::string args = shell_quoted(kIdl);
+  auto add = [&](const char* type, const std::string& name, const Bytes& b) {
+    write_file(dir / name, b);
+    args += std::string(" ") + type + ":" + shell_quoted(dir / name);
+  };
+  add("sg_msgs/SceneGraph", "graph.cdr", raw_graphs.back());
+  add("sg_msgs/SceneGraphEvent", "event.cdr", raw_events.front());
+  add("sg_msgs/Status", "status.cdr", raw_statuses.back());
+  for (std::size_t i = 0; i < raw_diags.size() && i < 16; ++i) {
+    add("diagnostic_msgs/DiagnosticArray", "diagnostics_" + std::to_string(i) + ".cdr", raw_diags[i]);
+  }
+  const ProcessResult decoded = run(node_script("decode " + args));
+  ASSERT_EQ(decoded.exit_code, 0) << decoded.err;
+  if (std::getenv("SG_ROS2_DUMP") != nullptr) std::cerr << decoded.out;  // to see what Foxglove made of them
+  std::vector<nlohmann::json> out;
+  std::istringstream lines(decoded.out);
+  for (std::string line; std::getline(lines, line);) out.push_back(nlohmann::json::parse(line));
+  ASSERT_GE(out.size(), 4u) << decoded.out;
+  for (const auto& j : out) {
+    // Cyclone pads a sample to a multiple of 4 bytes; nothing else is left over.
+    EXPECT_LE(j["bytes"].get<int>() - j["bytes_read"].get<int>(), 3) << j.dump();
+  }
+
+  // The graph: as the typed sample with its event number says, state 1.
+  const nlohmann::json& jg = out[0]["message"];
+  const auto typed_graph = std::find_if(graphs.begin(), graphs.end(), [&](const GraphSample& s) {
+    return std::to_string(s.event_number) == jg["event_number"].get<std::string>();
+  });
+  ASSERT_NE(typed_graph, graphs.end()) << jg.dump();
+  EXPECT_EQ(facts_of_json(jg["triplets"]), kTest1.front());
+  EXPECT_EQ(facts_of_json(jg["triplets"]), typed_graph->facts);
+  EXPECT_EQ(jg["run_id"].get<std::string>(), std::to_string(typed_graph->run_id));
+  EXPECT_NE(jg["run_id"].get<std::string>(), "0");
+  EXPECT_EQ(jg["cycle"].get<std::string>(), std::to_string(typed_graph->cycle));
+  EXPECT_EQ(ns_of_json(jg["header"]["stamp"]), typed_graph->stamp_ns);
+  EXPECT_EQ(jg["header"]["frame_id"], "world");
+
+  // The first event: number 1, what the first frame added.
+  const nlohmann::json& je = out[1]["message"];
+  const auto typed_event = std::find_if(evs.begin(), evs.end(), [&](const EventSample& s) {
+    return std::to_string(s.event_number) == je["event_number"].get<std::string>();
+  });
+  ASSERT_NE(typed_event, evs.end()) << je.dump();
+  EXPECT_EQ(je["event_number"], "1");
+  EXPECT_EQ(je["run_id"].get<std::string>(), jg["run_id"].get<std::string>());
+  EXPECT_EQ(facts_of_json(je["added"]), typed_event->added);
+  EXPECT_EQ(facts_of_json(je["removed"]), typed_event->removed);
+  EXPECT_FALSE(typed_event->added.empty());
+  EXPECT_EQ(ns_of_json(je["header"]["stamp"]), typed_event->stamp_ns);
+  EXPECT_GE(ns_of_json(je["header"]["stamp"]), frames.front().t_ns);
+  EXPECT_LE(ns_of_json(je["header"]["stamp"]), frames.back().t_ns);
+  EXPECT_EQ(je["cycle"].get<std::string>(), std::to_string(typed_event->cycle));
+
+  // The status: this sgd, this run, our source.
+  const nlohmann::json& js = out[2]["message"];
+  const auto typed_status = std::find_if(statuses.begin(), statuses.end(), [&](const StatusSample& s) {
+    return s.stamp_ns == ns_of_json(js["header"]["stamp"]);
+  });
+  ASSERT_NE(typed_status, statuses.end()) << js.dump();
+  EXPECT_EQ(js["run_id"].get<std::string>(), jg["run_id"].get<std::string>());
+  EXPECT_EQ(js["pid"].get<int>(), sgd.pid());
+  EXPECT_EQ(js["host"].get<std::string>(), typed_status->host);
+  EXPECT_EQ(js["header"]["frame_id"], "");
+  EXPECT_EQ(js["cycles"].get<std::string>(), std::to_string(typed_status->cycles));
+  EXPECT_EQ(js["frames_received"].get<std::string>(), std::to_string(typed_status->frames_received));
+  bool ours = false;
+  for (const auto& s : js["sources"]) {
+    if (s["name"] != kSource) continue;
+    ours = true;
+    EXPECT_EQ(s["last_sequence_number"].get<std::string>(), std::to_string(typed_status->source->last_sequence_number_));
+    EXPECT_EQ(ns_of_json(s["last_stamp"]), ns_of(typed_status->source->last_stamp_));
+    EXPECT_EQ(s["age_s"].get<double>(), typed_status->source->age_s_);
+  }
+  EXPECT_TRUE(ours) << js.dump();
+  EXPECT_TRUE(js["stale_objects"].is_array());
+
+  // The diagnostics: sgd's array names its cell (or its pid) somewhere.
+  std::optional<nlohmann::json> diag;
+  std::string all_diags;
+  for (std::size_t i = 3; i < out.size(); ++i) {
+    const std::string text = out[i]["message"].dump();
+    all_diags += text + "\n";
+    if (text.find(sgd.cell()) != std::string::npos) diag = out[i]["message"];
+  }
+  ASSERT_TRUE(diag.has_value()) << "no DiagnosticArray names cell " << sgd.cell() << ":\n" << all_diags;
+  ASSERT_FALSE((*diag)["status"].empty());
+  for (const auto& s : (*diag)["status"]) {
+    EXPECT_LE(s["level"].get<int>(), 3) << s.dump();
+    EXPECT_FALSE(s["name"].get<std::string>().empty());
+    for (const auto& kv : s["values"]) EXPECT_TRUE(kv.contains("key") && kv.contains("value"));
+  }
+  EXPECT_GT(ns_of_json((*diag)["header"]["stamp"]), 0);
+  bool pid_named = false;  // and it is this sgd's (its pid among the values)
+  for (const auto& s : (*diag)["status"]) {
+    for (const auto& kv : s["values"]) pid_named |= kv["key"] == "pid" && kv["value"] == std::to_string(sgd.pid());
+  }
+  EXPECT_TRUE(pid_named) << diag->dump();
+  sgd.stop();
+}
+
+// (2b) Poses serialised by Foxglove's ROS 2 writer, written as they are
+// (rmw_publish_serialized_message's way), drive sgd to state 7.
+TEST(Ros2Wire, FoxgloveEncodedPosesDriveSgd) {
+  require_node();
+  if (HasFatalFailure()) return;
+  TempDir dir;
+  const std::vector<io::LogFrame> frames = stacking_frames(dir);
+  ASSERT_FALSE(frames.empty());
+  const ProcessResult encoded = run(node_script("encode " + shell_quoted(kIdl) + " " + shell_quoted(dir / "poses.jsonl") +
+                                                " " + shell_quoted(dir / "frames.bin") + " " + kSource));
+  ASSERT_EQ(encoded.exit_code, 0) << encoded.err;
+  std::vector<Bytes> messages;
+  {
+    std::ifstream in(dir / "frames.bin", std::ios::binary);
+    std::uint32_t len = 0;
+    while (in.read(reinterpret_cast<char*>(&len), 4)) {
+      Bytes b(len);
+      in.read(reinterpret_cast<char*>(b.data()), len);
+      messages.push_back(std::move(b));
+    }
+  }
+  ASSERT_EQ(messages.size(), frames.size()) << encoded.out;
+  std::vector<std::int64_t> stamps;
+  for (const Bytes& b : messages) {
+    ASSERT_GE(b.size(), 12u);
+    EXPECT_EQ(b[1], 0x01) << "Foxglove writes CDR_LE";
+    std::int32_t sec = 0;
+    std::uint32_t nanosec = 0;
+    std::memcpy(&sec, &b[4], 4);
+    std::memcpy(&nanosec, &b[8], 4);
+    stamps.push_back(std::int64_t{sec} * 1000000000 + nanosec);
+  }
+  EXPECT_EQ(stamps.back(), frames.back().t_ns);
+
+  Sgd sgd("foxglove_poses");
+  RmwStyleEndpoint ep(kDds);
+  CellTopics topics(ep, sgd.cell());
+  const dds_entity_t poses = ep.writer(topics.poses, kPosesQos);
+  const dds_entity_t graph = ep.reader(topics.graph, kGraphQos);
+  const dds_entity_t status = ep.reader(topics.status, kStatusQos);
+  expect_matched({{"poses writer", poses}}, {{"scene_graph reader", graph}, {"status reader", status}}, sgd);
+  if (HasFatalFailure()) return;
+  std::optional<GraphSample> last;
+  std::optional<StatusSample> st;
+  auto drain = [&] {
+    take_all<sg_msgs_msg_dds__SceneGraph_>(graph, [&](const auto& m) { last = graph_of(m); });
+    take_all<sg_msgs_msg_dds__Status_>(status, [&](const auto& m) { st = status_of(m); });
+  };
+  paced(stamps, [&](std::size_t i) { RmwStyleEndpoint::write_serialized(poses, messages[i]); }, drain);
+  const std::uint64_t n = messages.size();
+  const bool done = eventually([&] {
+    drain();
+    return last && last->facts == kTest1.back() && st && st->source && st->source->frames_ == n;
+  }, 30s);
+  ASSERT_TRUE(done) << "last graph:\n" << (last ? show(last->facts) : std::string("(none)")) << "\nsgd said:\n"
+                    << sgd.process().err();
+  EXPECT_GT(last->stamp_ns, frames.front().t_ns);
+  EXPECT_LE(last->stamp_ns, frames.back().t_ns);
+  EXPECT_EQ(st->input_errors, 0u);
+  EXPECT_EQ(st->source->frames_lost_, 0u);
+  EXPECT_EQ(st->source->frames_refused_, 0u);
+  EXPECT_EQ(st->source->objects_refused_, 0u);
+  EXPECT_EQ(st->source->last_sequence_number_, n);
+  sgd.stop();
+}
+
+}  // namespace
+}  // namespace sg::test

@@ -1,0 +1,398 @@
+#include "io_loop.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <iostream>
+#include <random>
+#include <thread>
+
+#include "sg/dds/pose_publisher.hpp"
+#include "sg/io/text.hpp"
+#include "sg/number_text.hpp"
+
+namespace sg::service {
+namespace {
+
+double seconds_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+std::string hex(std::uint64_t v) {
+  char out[19];
+  std::snprintf(out, sizeof out, "0x%016llx", static_cast<unsigned long long>(v));
+  return out;
+}
+
+// The QoS policy Cyclone names in an incompatible-QoS status.
+const char* policy_name(dds_qos_policy_id_t id) {
+  switch (id) {
+    case DDS_DURABILITY_QOS_POLICY_ID: return "durability";
+    case DDS_DEADLINE_QOS_POLICY_ID: return "deadline";
+    case DDS_LATENCYBUDGET_QOS_POLICY_ID: return "latency budget";
+    case DDS_OWNERSHIP_QOS_POLICY_ID: return "ownership";
+    case DDS_LIVELINESS_QOS_POLICY_ID: return "liveliness";
+    case DDS_RELIABILITY_QOS_POLICY_ID: return "reliability (a best-effort writer, or a reliable reader of a best-effort topic)";
+    case DDS_DESTINATIONORDER_QOS_POLICY_ID: return "destination order";
+    case DDS_PRESENTATION_QOS_POLICY_ID: return "presentation";
+    case DDS_DATA_REPRESENTATION_QOS_POLICY_ID: return "data representation (XCDR1/XCDR2)";
+    default: return "a QoS policy";
+  }
+}
+
+// Says the first few lines of a kind, then every thousandth: the log must
+// not drown the cell.
+bool worth_saying(std::uint64_t n) { return n <= 20 || n % 1000 == 0; }
+
+}  // namespace
+
+Identity new_identity() {
+  Identity id;
+  std::random_device device;
+  const std::uint64_t r = (static_cast<std::uint64_t>(device()) << 32) ^ device() ^
+                          static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+  id.run_id = r == 0 ? 1 : r;
+  std::array<char, 256> host{};
+  if (gethostname(host.data(), host.size() - 1) == 0) id.host = host.data();
+  id.pid = static_cast<std::int32_t>(getpid());
+  id.started_wall_ns = dds::wall_clock_ns();
+  return id;
+}
+
+std::string describe(const OtherSgd& o) {
+  return "sgd pid " + std::to_string(o.pid) + " on host '" + io::printable(o.host) + "', running for " +
+         fixed_text(o.uptime_s, 1) + " s (run " + hex(o.run_id) + ")";
+}
+
+std::optional<OtherSgd> find_other_sgd(dds_entity_t status_reader, std::uint64_t own_run_id,
+                                       std::chrono::milliseconds discovery) {
+  const auto start = Clock::now();
+  dds_subscription_matched_status_t matched{};
+  while (Clock::now() - start < discovery) {
+    if (dds_get_subscription_matched_status(status_reader, &matched) == DDS_RETCODE_OK && matched.current_count > 0) {
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (matched.current_count == 0) return std::nullopt;
+  // A status writer is there: its transient-local sample comes at once; a
+  // live sgd sends the next within a second.
+  std::optional<OtherSgd> first;
+  const auto deadline = Clock::now() + std::chrono::milliseconds(2500);
+  while (Clock::now() < deadline) {
+    std::optional<OtherSgd> fresh;
+    dds::take_each<sg_msgs_msg_dds__Status_>(status_reader, [&](const sg_msgs_msg_dds__Status_& s) {
+      if (s.run_id_ == own_run_id) return;
+      const OtherSgd o{s.run_id_, s.host_, s.pid_, s.uptime_s_};
+      if (!first) {
+        first = o;
+      } else if (o.run_id == first->run_id && o.uptime_s > first->uptime_s) {
+        fresh = o;
+      }
+    });
+    if (fresh) return fresh;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (first) {
+    std::cerr << "sgd: warning: " << describe(*first)
+              << " sent no status for 2.5 s: it is gone (its DDS lease has not run out yet); taking over the cell\n";
+  }
+  return std::nullopt;
+}
+
+IoLoop::IoLoop(const Service& s)
+    : s_(s),
+      waiter_(s.participant, {s.endpoints.poses}),
+      intake_(s.model, s.loop.mailbox(),
+              [this](const std::string& line) {
+                ++log_lines_;
+                if (worth_saying(log_lines_)) {
+                  std::cerr << "sgd: " << line << (log_lines_ == 20 ? " (further reports: every 1000th)" : "") << '\n';
+                }
+              }),
+      publisher_(s.identity.run_id),
+      next_status_(s.started),
+      next_retire_(s.started) {}
+
+int IoLoop::run() {
+  // The I/O thread wakes on poses, and at least twice a cycle to drain the
+  // change queue: the cycle thread makes no system call to wake it.
+  const auto drain_every = std::chrono::microseconds(
+      std::clamp<long>(static_cast<long>(s_.model.config().period_s * 1e6 / 2), 200, 5000));
+  while (!tools::stop_requested()) {
+    if (publisher_.snapshot_due()) publish_snapshot();  // first: the empty graph, event 0 (sgd is up)
+    waiter_.wait(drain_every);
+    take_poses();
+    s_.loop.mailbox().publish();
+    const auto now = Clock::now();
+    if (now >= next_retire_) {
+      intake_.retire(now);
+      s_.loop.mailbox().publish();
+      next_retire_ = now + std::chrono::milliseconds(100);
+    }
+    drain_changes();
+    if (publisher_.snapshot_due()) publish_snapshot();
+    if (now >= next_status_) {
+      watch_qos();
+      publish_status();
+      next_status_ += std::chrono::seconds(1);
+      if (older_sgd_found()) return 1;
+    }
+  }
+  return 0;
+}
+
+void IoLoop::take_poses() {
+  const auto now = Clock::now();
+  dds::take_each<sg_msgs_msg_dds__PoseArray_>(
+      s_.endpoints.poses, [&](const sg_msgs_msg_dds__PoseArray_& msg) { intake_.take(msg, now); });
+}
+
+IoLoop::Change IoLoop::change_of(const ChangeRecord& rec) const {
+  const bool attribute = rec.subject_appearance == rec.object_appearance;
+  return {Key{rec.subject_appearance, !attribute, rec.relation.value(), rec.object_appearance},
+          io::NamedTriplet{rec.subject.data(), s_.model.relation(rec.relation).name, rec.object.data()}};
+}
+
+void IoLoop::drain_changes() {
+  ChangeRecord rec;
+  auto names = [](std::vector<Change>& list) {
+    std::sort(list.begin(), list.end(), [](const Change& a, const Change& b) { return a.first < b.first; });
+    std::vector<io::NamedTriplet> out;
+    out.reserve(list.size());
+    for (Change& c : list) out.push_back(std::move(c.second));
+    list.clear();
+    return out;
+  };
+  while (s_.loop.changes().pop(rec)) {
+    switch (rec.kind) {
+      case ChangeRecord::kReset:
+        graph_.clear();
+        added_.clear();
+        removed_.clear();
+        publisher_.reset();  // a gap: subscribers heal from the snapshot
+        break;
+      case ChangeRecord::kAdded: {
+        Change c = change_of(rec);
+        graph_.insert_or_assign(c.first, c.second);
+        added_.push_back(std::move(c));
+        break;
+      }
+      case ChangeRecord::kRemoved: {
+        Change c = change_of(rec);
+        graph_.erase(c.first);
+        removed_.push_back(std::move(c));
+        break;
+      }
+      case ChangeRecord::kEndOfCycle: {
+        std::vector<io::NamedTriplet> added = names(added_), removed = names(removed_);
+        if (const std::optional<dds::GraphEvent> ev =
+                publisher_.end_cycle(rec.cycle, rec.stamp_ns, std::move(added), std::move(removed))) {
+          dds_write(s_.endpoints.events, &event_message_.fill(*ev));
+        }
+        break;
+      }
+    }
+  }
+}
+
+void IoLoop::publish_snapshot() {
+  std::vector<io::NamedTriplet> all;
+  all.reserve(graph_.size());
+  for (const auto& [key, t] : graph_) all.push_back(t);
+  dds_write(s_.endpoints.graph, &graph_message_.fill(publisher_.snapshot(std::move(all))));
+}
+
+void IoLoop::watch_qos() {
+  auto report = [&](const char* who, std::int32_t count, std::uint32_t policy) {
+    std::cerr << "sgd: " << count << (count == 1 ? " endpoint" : " endpoints") << " of " << who
+              << " cannot match sgd's: incompatible " << policy_name(static_cast<dds_qos_policy_id_t>(policy))
+              << " (docs/DDS.md lists each topic's QoS)\n";
+  };
+  dds_requested_incompatible_qos_status_t req{};
+  if (dds_get_requested_incompatible_qos_status(s_.endpoints.poses, &req) == DDS_RETCODE_OK && req.total_count_change > 0) {
+    incompatible_qos_ += static_cast<std::uint64_t>(req.total_count_change);
+    report(dds::topic_name(dds::Topic::kPoses, s_.cell).c_str(), req.total_count_change, req.last_policy_id);
+  }
+  const std::pair<dds_entity_t, dds::Topic> writers[] = {{s_.endpoints.graph, dds::Topic::kSceneGraph},
+                                                         {s_.endpoints.events, dds::Topic::kEvents},
+                                                         {s_.endpoints.status, dds::Topic::kStatus},
+                                                         {s_.endpoints.diagnostics, dds::Topic::kDiagnostics}};
+  for (const auto& [writer, topic] : writers) {
+    dds_offered_incompatible_qos_status_t off{};
+    if (dds_get_offered_incompatible_qos_status(writer, &off) == DDS_RETCODE_OK && off.total_count_change > 0) {
+      incompatible_qos_ += static_cast<std::uint64_t>(off.total_count_change);
+      report(dds::topic_name(topic, s_.cell).c_str(), off.total_count_change, off.last_policy_id);
+    }
+  }
+  dds_sample_lost_status_t lost{};
+  if (dds_get_sample_lost_status(s_.endpoints.poses, &lost) == DDS_RETCODE_OK) cyclone_lost_ = lost.total_count;
+  dds_sample_rejected_status_t rejected{};
+  if (dds_get_sample_rejected_status(s_.endpoints.poses, &rejected) == DDS_RETCODE_OK) {
+    cyclone_rejected_ = rejected.total_count;
+  }
+}
+
+void IoLoop::publish_status() {
+  const auto& c = s_.loop.counters();
+  const auto now = Clock::now();
+  // step()'s compute times since the last status: p50, p99, max in us.
+  std::vector<std::uint32_t> ns;
+  std::uint32_t v = 0;
+  while (s_.loop.compute_ns().pop(v)) ns.push_back(v);
+  std::sort(ns.begin(), ns.end());
+  auto pct = [&](double p) {
+    return ns.empty() ? 0.0
+                      : ns[std::min(ns.size() - 1, static_cast<std::size_t>(p * static_cast<double>(ns.size())))] /
+                            1000.0;
+  };
+
+  sg_msgs_msg_dds__Status_ msg{};
+  msg.header_ = dds::header(dds::wall_clock_ns(), false);
+  msg.run_id_ = s_.identity.run_id;
+  dds::copy_string(msg.host_, s_.identity.host);
+  msg.pid_ = s_.identity.pid;
+  msg.uptime_s_ = seconds_between(s_.started, now);
+  msg.cycles_ = c.cycles.load();
+  msg.overruns_ = c.overruns.load();
+  msg.period_us_ = s_.model.config().period_s * 1e6;
+  msg.compute_p50_us_ = pct(0.5);
+  msg.compute_p99_us_ = pct(0.99);
+  msg.compute_max_us_ = ns.empty() ? 0.0 : ns.back() / 1000.0;
+  msg.frames_received_ = intake_.frames_received();
+  msg.frames_lost_ = intake_.frames_lost() + cyclone_lost_;
+  msg.frames_rejected_ = cyclone_rejected_;
+  // What the cycle refused beyond the intake's checks (a race for the last
+  // free slot) counts too.
+  const std::uint64_t in_cycle = c.input_errors.load();
+  msg.input_errors_ = intake_.refused_total() + in_cycle;
+  std::vector<sg_msgs_msg_dds__InputErrorCount_> reasons;
+  for (std::size_t i = 0; i < intake_.refused().size(); ++i) {
+    if (intake_.refused()[i] == 0) continue;
+    sg_msgs_msg_dds__InputErrorCount_ r{};
+    dds::copy_string(r.reason_, refusal_name(static_cast<Refusal>(i)));
+    r.count_ = intake_.refused()[i];
+    reasons.push_back(r);
+  }
+  if (in_cycle > 0) {
+    sg_msgs_msg_dds__InputErrorCount_ r{};
+    dds::copy_string(r.reason_, "refused_in_cycle");
+    r.count_ = in_cycle;
+    reasons.push_back(r);
+  }
+  msg.input_errors_by_reason_ = {static_cast<uint32_t>(reasons.size()), static_cast<uint32_t>(reasons.size()),
+                                 reasons.data(), false};
+  msg.changes_dropped_ = c.changes_dropped.load();
+  msg.objects_ = c.objects.load();
+  msg.objects_removed_ = intake_.objects_removed();
+  msg.objects_retired_ = intake_.objects_retired();
+  msg.pool_used_ = c.pool_used.load();
+  msg.pool_capacity_ = s_.model.config().max_triplets;
+  msg.pool_full_ = c.pool_full.load();
+  msg.incompatible_qos_ = incompatible_qos_;
+  std::vector<sg_msgs_msg_dds__SourceStatus_> sources;
+  for (const auto& [name, src] : intake_.sources()) {
+    sg_msgs_msg_dds__SourceStatus_ m{};
+    dds::copy_string(m.name_, name);
+    m.frames_ = src.frames;
+    m.frames_lost_ = src.frames_lost;
+    m.frames_refused_ = src.frames_refused;
+    m.objects_refused_ = src.objects_refused;
+    m.last_sequence_number_ = src.last_sequence_number;
+    m.last_stamp_ = dds::clamped_stamp(src.last_stamp_ns);
+    m.age_s_ = seconds_between(src.last_seen, now);
+    sources.push_back(m);
+  }
+  msg.sources_ = {static_cast<uint32_t>(sources.size()), static_cast<uint32_t>(sources.size()), sources.data(), false};
+  const std::vector<std::string> stale_ids = intake_.stale(now);
+  std::vector<std::array<char, 64>> stale(stale_ids.size());
+  for (std::size_t i = 0; i < stale_ids.size(); ++i) {
+    std::memcpy(stale[i].data(), stale_ids[i].data(), std::min<std::size_t>(stale_ids[i].size(), 63));
+  }
+  msg.stale_objects_ = {static_cast<uint32_t>(stale.size()), static_cast<uint32_t>(stale.size()),
+                        reinterpret_cast<char(*)[64]>(stale.data()), false};
+  dds::copy_string(msg.realtime_, s_.realtime);
+  dds_write(s_.endpoints.status, &msg);
+
+  // The same for ROS 2's diagnostics tools (rqt_runtime_monitor, the
+  // diagnostic aggregator): one DiagnosticStatus, its level from what grew
+  // since the last one.
+  const bool lost_changes = msg.pool_full_ > last_pool_full_ || msg.changes_dropped_ > last_changes_dropped_;
+  const bool warn = msg.overruns_ > last_overruns_ || msg.input_errors_ > last_input_errors_ || !stale.empty() ||
+                    incompatible_qos_ > 0;
+  std::string summary = lost_changes ? "triplets or changes lost (capacity.triplets too small?)"
+                        : warn       ? "running, with problems: see the values"
+                                     : "running";
+  last_pool_full_ = msg.pool_full_;
+  last_changes_dropped_ = msg.changes_dropped_;
+  last_overruns_ = msg.overruns_;
+  last_input_errors_ = msg.input_errors_;
+  const std::vector<std::pair<std::string, std::string>> values = {
+      {"cycles", std::to_string(msg.cycles_)},
+      {"overruns", std::to_string(msg.overruns_)},
+      {"period_us", number_text(msg.period_us_)},
+      {"compute_p99_us", number_text(msg.compute_p99_us_)},
+      {"frames_received", std::to_string(msg.frames_received_)},
+      {"frames_lost", std::to_string(msg.frames_lost_)},
+      {"input_errors", std::to_string(msg.input_errors_)},
+      {"objects", std::to_string(msg.objects_)},
+      {"stale_objects", std::to_string(stale.size())},
+      {"objects_retired", std::to_string(msg.objects_retired_)},
+      {"pool_used", std::to_string(msg.pool_used_) + "/" + std::to_string(msg.pool_capacity_)},
+      {"sources", std::to_string(sources.size())},
+      {"run_id", hex(s_.identity.run_id)},
+      {"pid", std::to_string(s_.identity.pid)},
+      {"realtime", s_.realtime}};
+  std::vector<std::string> texts;  // the strings the sample points to
+  texts.reserve(2 * values.size() + 3);
+  std::vector<diagnostic_msgs_msg_dds__KeyValue_> kv(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    texts.push_back(values[i].first);
+    kv[i].key_ = texts.back().data();
+    texts.push_back(values[i].second);
+    kv[i].value_ = texts.back().data();
+  }
+  texts.push_back("sg/" + s_.cell + ": sgd");
+  diagnostic_msgs_msg_dds__DiagnosticStatus_ st{};
+  st.level_ = lost_changes ? 2 : (warn ? 1 : 0);  // DiagnosticStatus ERROR, WARN, OK
+  st.name_ = texts.back().data();
+  texts.push_back(summary);
+  st.message_ = texts.back().data();
+  texts.push_back(s_.identity.host);
+  st.hardware_id_ = texts.back().data();
+  st.values_ = {static_cast<uint32_t>(kv.size()), static_cast<uint32_t>(kv.size()), kv.data(), false};
+  diagnostic_msgs_msg_dds__DiagnosticArray_ diag{};
+  diag.header_ = msg.header_;
+  diag.status_ = {1, 1, &st, false};
+  dds_write(s_.endpoints.diagnostics, &diag);
+}
+
+bool IoLoop::older_sgd_found() {
+  bool leave = false;
+  dds::take_each<sg_msgs_msg_dds__Status_>(s_.endpoints.status_reader, [&](const sg_msgs_msg_dds__Status_& s) {
+    if (s.run_id_ == s_.identity.run_id || leave) return;
+    const OtherSgd other{s.run_id_, s.host_, s.pid_, s.uptime_s_};
+    const std::int64_t other_started =
+        dds::from_stamp(s.header_.stamp_) - static_cast<std::int64_t>(s.uptime_s_ * 1e9);
+    const bool other_older = other_started < s_.identity.started_wall_ns ||
+                             (other_started == s_.identity.started_wall_ns && other.run_id < s_.identity.run_id);
+    if (other_older) {
+      std::cerr << "sgd: cell '" << s_.cell << "' is served by an older " << describe(other)
+                << "; this sgd, started later, stops\n";
+      leave = true;
+    } else {
+      std::cerr << "sgd: warning: another " << describe(other) << " serves cell '" << s_.cell
+                << "'; it started later and will stop\n";
+    }
+  });
+  return leave;
+}
+
+void IoLoop::report_stop() const {
+  const auto& c = s_.loop.counters();
+  std::cerr << "sgd: stopped after " << c.cycles.load() << " cycles (" << c.overruns.load() << " overruns), "
+            << intake_.frames_received() << " frames, " << publisher_.event_number() << " events, "
+            << intake_.refused_total() + c.input_errors.load() << " input errors\n";
+}
+
+}  // namespace sg::service
