@@ -5,6 +5,7 @@
 #include <system_error>
 
 #include "sg/io/text.hpp"
+#include "sg/pose.hpp"
 
 namespace sg::tools {
 
@@ -50,6 +51,18 @@ CLI::Option* add_cell_option(CLI::App& app, std::string& cell) {
       "NAME");
   return app.add_option("--cell", cell, "the cell (default: " + cell + ")")
       ->check(kCellName)
+      ->option_text("NAME");
+}
+
+CLI::Option* add_source_option(CLI::App& app, std::string& source, const std::string& default_name) {
+  static const CLI::Validator kSourceName(
+      [](const std::string& v) -> std::string {
+        if (v.size() > 63 || !printable_utf8(v)) return "'" + io::printable(v) + "' is not printable UTF-8 of at most 63 bytes";
+        return "";
+      },
+      "NAME");
+  return app.add_option("--source", source, "the source's name in every frame (default: " + default_name + ")")
+      ->check(kSourceName)
       ->option_text("NAME");
 }
 

@@ -52,6 +52,7 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
       ->option_text("X")
       ->check(cli::positive_number());
   add_cell_option(app, o.publisher.cell)->description("the cell whose poses topic it writes; default: thesis_cell");
+  add_source_option(app, o.publisher.source, "sg_replay");
   add_dds_config_option(app, o.publisher.dds_config);
   if (const auto exit = line.parse(argc, argv)) return *exit;
   return o;

@@ -343,23 +343,26 @@ void IoLoop::publish_status() {
       {"run_id", hex(s_.identity.run_id)},
       {"pid", std::to_string(s_.identity.pid)},
       {"realtime", s_.realtime}};
-  std::vector<std::string> texts;  // the strings the sample points to
-  texts.reserve(2 * values.size() + 3);
-  std::vector<diagnostic_msgs_msg_dds__KeyValue_> kv(values.size());
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    texts.push_back(values[i].first);
-    kv[i].key_ = texts.back().data();
-    texts.push_back(values[i].second);
-    kv[i].value_ = texts.back().data();
+  // Every string first, then the pointers the sample holds into them.
+  std::vector<std::string> texts;
+  for (const auto& [key, value] : values) {
+    texts.push_back(key);
+    texts.push_back(value);
   }
   texts.push_back("sg/" + s_.cell + ": sgd");
+  texts.push_back(summary);
+  texts.push_back(s_.identity.host);
+  std::vector<diagnostic_msgs_msg_dds__KeyValue_> kv(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    kv[i].key_ = texts[2 * i].data();
+    kv[i].value_ = texts[2 * i + 1].data();
+  }
+  const std::size_t n = texts.size();
   diagnostic_msgs_msg_dds__DiagnosticStatus_ st{};
   st.level_ = lost_changes ? 2 : (warn ? 1 : 0);  // DiagnosticStatus ERROR, WARN, OK
-  st.name_ = texts.back().data();
-  texts.push_back(summary);
-  st.message_ = texts.back().data();
-  texts.push_back(s_.identity.host);
-  st.hardware_id_ = texts.back().data();
+  st.name_ = texts[n - 3].data();
+  st.message_ = texts[n - 2].data();
+  st.hardware_id_ = texts[n - 1].data();
   st.values_ = {static_cast<uint32_t>(kv.size()), static_cast<uint32_t>(kv.size()), kv.data(), false};
   diagnostic_msgs_msg_dds__DiagnosticArray_ diag{};
   diag.header_ = msg.header_;

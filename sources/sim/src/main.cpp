@@ -59,6 +59,7 @@ struct Options {
   bool timeline = false;
   bool publish = false;
   std::string cell = sg::dds::kDefaultCell;
+  std::string source;  // empty: sg_sim
   double speed = 1.0;
   std::optional<std::filesystem::path> dds_config;
   std::string backend = "kinematic";
@@ -82,6 +83,10 @@ void add_output_options(CLI::App& app, Options& o) {
   out->excludes(publish);
   sg::tools::add_cell_option(app, o.cell)
       ->description("with --publish: the cell whose poses topic it writes (default: thesis_cell)")
+      ->needs(publish);
+  sg::tools::add_source_option(app, o.source, "sg_sim")
+      ->description("with --publish: the source's name in every frame (default: sg_sim);\n"
+                    "two sources of one cell need two names")
       ->needs(publish);
   app.add_option("--speed", o.speed, "with --publish: play X times faster than real time (default: 1)")
       ->option_text("X")
@@ -264,6 +269,7 @@ int publish(sg::sim::FrameSource& player, const Options& o) {
   sg::tools::PosePublisherOptions popt;
   popt.tool = "sg-sim";
   popt.cell = o.cell;
+  popt.source = o.source;
   popt.speed = o.speed;
   popt.dds_config = o.dds_config;
   bool bad_config = false;

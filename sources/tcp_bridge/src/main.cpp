@@ -143,6 +143,7 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
   CLI::App& app = line.app();
   add_stream_options(app, o);
   add_timing_options(app, o);
+  sg::tools::add_source_option(app, o.publisher.source, "sg_bridge_tcp");
   sg::tools::add_cell_option(app, o.publisher.cell)
       ->description("the cell whose poses topic it writes (default: thesis_cell)");
   sg::tools::add_dds_config_option(app, o.publisher.dds_config)

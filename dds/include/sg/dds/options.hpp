@@ -23,6 +23,11 @@ std::string check_dds_config(const std::filesystem::path& file);
 // whatever `cell` holds).
 CLI::Option* add_cell_option(CLI::App& app, std::string& cell);
 
+// --source NAME into `source`: the name a pose source gives its frames
+// (PoseArray.source; sgd counts and checks each source apart). Printable
+// UTF-8, at most 63 bytes. Two sources of one cell need two names.
+CLI::Option* add_source_option(CLI::App& app, std::string& source, const std::string& default_name);
+
 // --dds-config FILE.xml into `file` (checked by check_dds_config).
 CLI::Option* add_dds_config_option(CLI::App& app, std::optional<std::filesystem::path>& file);
 
