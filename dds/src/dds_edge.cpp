@@ -1,5 +1,6 @@
 #include "sg/dds/dds_edge.hpp"
 
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -258,6 +259,15 @@ Waiter::~Waiter() {
 
 void Waiter::wait(std::chrono::microseconds timeout) const {
   dds_waitset_wait(waitset_, nullptr, 0, DDS_USECS(timeout.count()));
+}
+
+bool publication_matched(dds_entity_t reader, dds_instance_handle_t writer) {
+  std::array<dds_instance_handle_t, 64> handles{};
+  const dds_return_t n = dds_get_matched_publications(reader, handles.data(), handles.size());
+  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, static_cast<dds_return_t>(handles.size())); ++i) {
+    if (handles[static_cast<std::size_t>(i)] == writer) return true;
+  }
+  return false;
 }
 
 bool wait_for_reader(dds_entity_t writer, std::chrono::milliseconds timeout) {

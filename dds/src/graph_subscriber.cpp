@@ -15,14 +15,7 @@ Expected<GraphSubscriber> GraphSubscriber::create(const Participant& participant
 GraphSubscriber::GraphSubscriber(const Participant& p, dds_entity_t graph, dds_entity_t events)
     : graph_(graph), events_(events), waiter_(std::make_unique<Waiter>(p, std::initializer_list<dds_entity_t>{graph, events})) {}
 
-bool GraphSubscriber::alive(GraphFollower::WriterId writer) const {
-  std::array<dds_instance_handle_t, 64> handles{};
-  const dds_return_t n = dds_get_matched_publications(graph_, handles.data(), handles.size());
-  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, static_cast<dds_return_t>(handles.size())); ++i) {
-    if (handles[static_cast<std::size_t>(i)] == writer) return true;
-  }
-  return false;
-}
+bool GraphSubscriber::alive(GraphFollower::WriterId writer) const { return publication_matched(graph_, writer); }
 
 std::vector<GraphFollower::Record> GraphSubscriber::poll(std::chrono::milliseconds timeout) {
   waiter_->wait(timeout);

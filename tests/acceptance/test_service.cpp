@@ -364,6 +364,24 @@ TEST(Service, ObjectsLeaveByRemovalAndByRetirement) {
   EXPECT_EQ(sgd.wait_exit(std::chrono::milliseconds(1500)), 0) << sgd.err();
 }
 
+// An endpoint on the cell's topics that can never match (another type
+// under the same name) is named by sgd and counted, not silently ignored.
+TEST(Service, AnEndpointThatCannotMatchIsReported) {
+  const std::string cell = cell_for("foreign");
+  Background sgd(sgd_command(cell));
+  ASSERT_TRUE(eventually([&] { return sgd.err().find("listening") != std::string::npos; }, std::chrono::seconds(15)));
+  Source src(cell);
+  const dds_entity_t topic = dds_create_topic(src.participant->handle(), &sg_msgs_msg_dds__Triplet__desc,
+                                              dds::topic_name(dds::Topic::kPoses, cell).c_str(), nullptr, nullptr);
+  ASSERT_GT(topic, 0);
+  ASSERT_GT(dds_create_writer(src.participant->handle(), topic, nullptr, nullptr), 0);
+  ASSERT_TRUE(eventually([&] { return sgd.err().find("has type sg_msgs::msg::dds_::Triplet_") != std::string::npos; },
+                         std::chrono::seconds(10)))
+      << sgd.err();
+  sgd.signal(SIGTERM);
+  EXPECT_EQ(sgd.wait_exit(std::chrono::milliseconds(1500)), 0) << sgd.err();
+}
+
 // One cell, one sgd: a second one sees the first in its status and refuses
 // to start, saying who serves the cell.
 TEST(Service, ASecondSgdForACellRefusesToStart) {

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <optional>
 #include <sstream>
+#include <set>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -183,11 +184,29 @@ int run(const Options& o) {
   const dds::Waiter waiter(*participant, {*reader});
   std::uint64_t printed = 0;
   auto last_sample = std::chrono::steady_clock::now();
+  // One run of sgd at a time, as sg echo follows the graph: another run's
+  // status is shown once the followed run's writer is gone (a restart),
+  // never interleaved with it (a second sgd, which leaves within a second).
+  std::uint64_t run = 0;
+  dds_instance_handle_t run_writer = 0;
+  std::set<std::uint64_t> others;
   while (!stop_requested()) {
     waiter.wait(std::chrono::milliseconds(100));
     bool done = false;
-    dds::take_each<sg_msgs_msg_dds__Status_>(*reader, [&](const sg_msgs_msg_dds__Status_& s) {
+    dds::take_each<sg_msgs_msg_dds__Status_>(*reader, [&](const sg_msgs_msg_dds__Status_& s,
+                                                         const dds_sample_info_t& info) {
       if (done) return;
+      if (s.run_id_ != run) {
+        if (run != 0 && dds::publication_matched(*reader, run_writer)) {
+          if (others.insert(s.run_id_).second) {
+            std::cerr << "sg status: warning: another sgd (pid " << s.pid_ << ") publishes the status of cell "
+                      << o.cell << "; only the one shown first is followed\n";
+          }
+          return;
+        }
+        run = s.run_id_;
+      }
+      run_writer = info.publication_handle;
       write_status(std::cout, o.format, o.cell, s);
       ++printed;
       last_sample = std::chrono::steady_clock::now();

@@ -36,7 +36,9 @@ const char* policy_name(dds_qos_policy_id_t id) {
     case DDS_DESTINATIONORDER_QOS_POLICY_ID: return "destination order";
     case DDS_PRESENTATION_QOS_POLICY_ID: return "presentation";
     case DDS_DATA_REPRESENTATION_QOS_POLICY_ID: return "data representation (XCDR1/XCDR2)";
-    default: return "a QoS policy";
+    case DDS_TYPE_CONSISTENCY_ENFORCEMENT_QOS_POLICY_ID:
+      return "type (the topic's type name with another layout: an old or foreign sg_msgs?)";
+    default: return "QoS";
   }
 }
 
@@ -112,7 +114,9 @@ IoLoop::IoLoop(const Service& s)
               }),
       publisher_(s.identity.run_id),
       next_status_(s.started),
-      next_retire_(s.started) {}
+      next_retire_(s.started),
+      publications_(dds_create_reader(s.participant.handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr)),
+      subscriptions_(dds_create_reader(s.participant.handle(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr)) {}
 
 int IoLoop::run() {
   // The I/O thread wakes on poses, and at least twice a cycle to drain the
@@ -134,6 +138,7 @@ int IoLoop::run() {
     if (publisher_.snapshot_due()) publish_snapshot();
     if (now >= next_status_) {
       watch_qos();
+      watch_foreign_endpoints();
       publish_status();
       next_status_ += std::chrono::seconds(1);
       if (older_sgd_found()) return 1;
@@ -207,6 +212,7 @@ void IoLoop::watch_qos() {
   auto report = [&](const char* who, std::int32_t count, std::uint32_t policy) {
     std::cerr << "sgd: " << count << (count == 1 ? " endpoint" : " endpoints") << " of " << who
               << " cannot match sgd's: incompatible " << policy_name(static_cast<dds_qos_policy_id_t>(policy))
+              << " (policy " << policy << ")"
               << " (docs/DDS.md lists each topic's QoS)\n";
   };
   dds_requested_incompatible_qos_status_t req{};
@@ -230,6 +236,42 @@ void IoLoop::watch_qos() {
   dds_sample_rejected_status_t rejected{};
   if (dds_get_sample_rejected_status(s_.endpoints.poses, &rejected) == DDS_RETCODE_OK) {
     cyclone_rejected_ = rejected.total_count;
+  }
+}
+
+void IoLoop::watch_foreign_endpoints() {
+  using dds::Topic;
+  const std::pair<Topic, const char*> topics[] = {
+      {Topic::kPoses, sg_msgs_msg_dds__PoseArray__desc.m_typename},
+      {Topic::kSceneGraph, sg_msgs_msg_dds__SceneGraph__desc.m_typename},
+      {Topic::kEvents, sg_msgs_msg_dds__SceneGraphEvent__desc.m_typename},
+      {Topic::kStatus, sg_msgs_msg_dds__Status__desc.m_typename}};
+  auto check = [&](const dds_builtintopic_endpoint_t& e, const char* what) {
+    const std::string_view name = dds::text_of(e.topic_name), type = dds::text_of(e.type_name);
+    for (const auto& [topic, ours] : topics) {
+      if (name != dds::topic_name(topic, s_.cell)) continue;
+      // The last byte of a DDSI entity id says its kind: 0x02 a writer
+      // and 0x07 a reader with a key (0x03, 0x04: without).
+      const std::uint8_t kind = e.key.v[15];
+      std::string why;
+      if (kind == 0x02 || kind == 0x07) {
+        why = "is keyed (an sg client built before the topics were keyless?)";
+      } else if (type != ours) {
+        why = "has type " + io::printable(type) + ", sgd's is " + ours;
+      }
+      if (!why.empty()) {
+        ++incompatible_qos_;
+        std::cerr << "sgd: a " << what << " of " << name << " " << why << "; it cannot match sgd's\n";
+      }
+    }
+  };
+  if (publications_ > 0) {
+    dds::take_each<dds_builtintopic_endpoint_t>(publications_,
+                                                [&](const dds_builtintopic_endpoint_t& e) { check(e, "writer"); });
+  }
+  if (subscriptions_ > 0) {
+    dds::take_each<dds_builtintopic_endpoint_t>(subscriptions_,
+                                                [&](const dds_builtintopic_endpoint_t& e) { check(e, "reader"); });
   }
 }
 

@@ -89,6 +89,10 @@ class IoLoop {
   void publish_status();
   bool older_sgd_found();
   void watch_qos();
+  // Endpoints of the cell's topics that can never match sgd's, which
+  // Cyclone matches silently not at all: keyed ones (an sg client from
+  // before the topics were keyless) and ones of another type name.
+  void watch_foreign_endpoints();
   Change change_of(const ChangeRecord& rec) const;
 
   const Service& s_;
@@ -102,6 +106,7 @@ class IoLoop {
   dds::SceneGraphEventMessage event_message_;
   Clock::time_point next_status_, next_retire_;
   std::uint64_t incompatible_qos_ = 0;
+  dds_entity_t publications_ = 0, subscriptions_ = 0;  // DDS's built-in discovery topics
   std::uint64_t cyclone_lost_ = 0, cyclone_rejected_ = 0;
   // The status values at the last diagnostics, to tell what grew since.
   std::uint64_t last_overruns_ = 0, last_input_errors_ = 0, last_pool_full_ = 0, last_changes_dropped_ = 0;

@@ -123,6 +123,11 @@ class Waiter {
   std::vector<dds_entity_t> conditions_;
 };
 
+// Whether the writer of publication handle `writer` (a sample's
+// dds_sample_info_t::publication_handle) is still matched by `reader`: a
+// run of sgd whose writer is gone is over.
+bool publication_matched(dds_entity_t reader, dds_instance_handle_t writer);
+
 // Waits until `writer` is matched by at least one reader, up to `timeout`.
 bool wait_for_reader(dds_entity_t writer, std::chrono::milliseconds timeout);
 
