@@ -1,7 +1,5 @@
 #include "sg/io/text.hpp"
 
-#include <cstdio>
-
 #include "sg/pose.hpp"
 
 namespace sg::io {
@@ -25,9 +23,11 @@ std::string printable(std::string_view text) {
     } else if (n > 0) {
       out.append(text.substr(i, n));
     } else {
-      char hex[5];
-      std::snprintf(hex, sizeof hex, "\\x%02X", static_cast<unsigned char>(text[i]));
-      out += hex;
+      constexpr const char* kHex = "0123456789ABCDEF";
+      const auto byte = static_cast<unsigned char>(text[i]);
+      out += "\\x";
+      out += kHex[byte >> 4];
+      out += kHex[byte & 0xF];
       n = 1;
     }
     i += n;

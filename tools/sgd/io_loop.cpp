@@ -19,8 +19,9 @@ namespace {
 double seconds_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 std::string hex(std::uint64_t v) {
-  char out[19];
-  std::snprintf(out, sizeof out, "0x%016llx", static_cast<unsigned long long>(v));
+  constexpr const char* kHex = "0123456789abcdef";
+  std::string out = "0x0000000000000000";
+  for (int i = 17; i >= 2; --i, v >>= 4) out[static_cast<std::size_t>(i)] = kHex[v & 0xF];
   return out;
 }
 
