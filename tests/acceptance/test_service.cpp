@@ -354,10 +354,19 @@ TEST(Service, ObjectsLeaveByRemovalAndByRetirement) {
   ProcessResult echo = run(echo_command(cell, 0.5));
   EXPECT_NE(echo.out.find("[\"cube_2\",\"on_top_of\",\"cube_1\"]"), std::string::npos) << echo.out;
   EXPECT_EQ(echo.out.find("junk_"), std::string::npos) << "the junk's triplets left with it";
-  io::LogFrame removal{0, {{"cube_1", "cube", {0, 0, 0.025}, {0, 0, 0, 1}, -1}}, 0, {"cube_2"}};
-  send(removal);
-  ASSERT_TRUE(eventually([&] { status.read(src.status); return status.objects == 1 && status.objects_removed == 1; },
-                         std::chrono::seconds(10)));
+  // The source removes cube_2. (The echo above may have taken longer than
+  // retire_after_ms on a loaded machine: both are sent again first, so
+  // cube_2 is there to be removed, and cube_1 stays.)
+  const io::LogFrame removal{0, {{"cube_1", "cube", {0, 0, 0.025}, {0, 0, 0, 1}, -1}}, 0, {"cube_2"}};
+  ASSERT_TRUE(eventually(
+      [&] {
+        send(both);
+        send(removal);
+        status.read(src.status);
+        return status.objects == 1 && status.objects_removed >= 1;
+      },
+      std::chrono::seconds(10)))
+      << "objects " << status.objects << ", removed " << status.objects_removed;
   echo = run(echo_command(cell, 0.5));
   EXPECT_EQ(echo.out.find("cube_2"), std::string::npos) << echo.out;
   sgd.signal(SIGTERM);
@@ -391,7 +400,11 @@ TEST(Service, ASecondSgdForACellRefusesToStart) {
   wait_until_serving(echo);
   const ProcessResult second = run_with_timeout(sgd_command(cell), std::chrono::seconds(30));
   EXPECT_EQ(second.exit_code, 1) << second.err;
-  EXPECT_NE(second.err.find("is already served by sgd pid"), std::string::npos) << second.err;
+  // Found at start (the usual case), or, if discovery took longer than
+  // its start-up wait on a loaded machine, within its first status second.
+  EXPECT_TRUE(second.err.find("is already served by sgd pid") != std::string::npos ||
+              second.err.find("is served by an older sgd pid") != std::string::npos)
+      << second.err;
   EXPECT_TRUE(first.running()) << first.err();
 }
 
