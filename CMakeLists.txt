@@ -55,6 +55,7 @@ include(cmake/sg_add_plugin.cmake)
 set(SG_PLUGIN_COMMON_LIBRARIES sg_warnings)   # every in-tree plugin builds with the project's warnings
 
 add_subdirectory(core)
+add_subdirectory(conditions)  # sg::conditions, <sg/conditions/...>: the condition language
 add_subdirectory(plugins)
 if(SG_WITH_TOOLS)
   add_subdirectory(io)        # sg::io, <sg/io/...>: pose log, graph text, cell input

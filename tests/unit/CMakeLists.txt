@@ -13,6 +13,7 @@ add_executable(sg_unit_tests
   test_pose_log.cpp
   test_time_text.cpp
   test_text.cpp
+  test_conditions.cpp
   test_cli.cpp
   test_cell_config.cpp
   test_toml_reader.cpp
@@ -22,7 +23,7 @@ add_executable(sg_unit_tests
   test_mujoco_model.cpp
 )
 target_include_directories(sg_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/core/src)
-target_link_libraries(sg_unit_tests PRIVATE sg_sim sg::core sg_io sg_warnings GTest::gtest_main Eigen3::Eigen fcl Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(sg_unit_tests PRIVATE sg_sim sg::conditions sg::core sg_io sg_warnings GTest::gtest_main Eigen3::Eigen fcl Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(sg_unit_tests PRIVATE
   SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
   SG_PLUGIN_DIR_FOR_TESTS="${SG_PLUGIN_OUTPUT_DIR}"

@@ -103,6 +103,15 @@ void TomlReader::error(std::uint32_t line, std::string_view field, std::string_v
   add(line, std::move(m));
 }
 
+void TomlReader::error_in_string(const toml::node& at, std::uint32_t column, std::string_view field,
+                                 std::string_view what) {
+  const toml::source_position pos = at.source().begin;  // the opening quote
+  std::string m = file_.string() + ":" + std::to_string(pos.line) + ":" + std::to_string(pos.column + column) + ": ";
+  if (!field.empty()) m += std::string(field) + ": ";
+  m += what;
+  add(pos.line, std::move(m));
+}
+
 void TomlReader::add(std::uint32_t line, std::string message) {
   if (policy_ == ErrorPolicy::kStopAtFirst) throw ReadError{std::move(message)};
   errors_.emplace_back(line, std::move(message));

@@ -86,6 +86,9 @@ class TomlReader {
   // at line 0). A kStopAtFirst reader throws ReadError.
   void error(std::uint32_t line, std::string_view field, std::string_view what);
   void error(const toml::node& at, std::string_view field, std::string_view what);
+  // "FILE:LINE:COL: FIELD: what": a problem inside a string value (a
+  // condition), `column` counted in the string's text from 1.
+  void error_in_string(const toml::node& at, std::uint32_t column, std::string_view field, std::string_view what);
   // The same, and reading stops there whatever the policy: throws ReadError.
   [[noreturn]] void fail(std::uint32_t line, std::string_view field, std::string_view what);
   [[noreturn]] void fail(const toml::node& at, std::string_view field, std::string_view what);

@@ -1,0 +1,292 @@
+#include "sg/conditions/evaluate.hpp"
+
+#include <algorithm>
+#include <functional>
+
+#include "sg/suggest.hpp"
+
+namespace sg::cond {
+
+Graph Graph::of(const SceneState& state) {
+  Graph g(state.model());
+  for (std::uint32_t i = 0; i < state.slot_count(); ++i) {
+    const ObjectIndex x(i);
+    if (state.live(x)) g.add_object(state.object_id(x), state.object(x).type);
+  }
+  const TripletPool& pool = state.triplets();
+  for (std::uint32_t i = 0; i < state.slot_count(); ++i) {
+    const ObjectIndex x(i);
+    if (!state.live(x)) continue;
+    for (TripletSlot t = pool.first_as_subject(x); t.valid(); t = pool.next_as_subject(t)) {
+      g.add(state.object_id(pool.subject(t)), pool.relation(t), state.object_id(pool.object(t)));
+    }
+  }
+  return g;
+}
+
+void Graph::add_object(std::string_view id, TypeId type) {
+  if (index_.count(id) != 0) return;
+  index_.emplace(std::string(id), static_cast<std::uint32_t>(ids_.size()));
+  ids_.emplace_back(id);
+  types_.push_back(type);
+}
+
+bool Graph::add(std::string_view subject, RelationId relation, std::string_view object) {
+  const auto s = find(subject), o = find(object);
+  if (!s || !o) return false;
+  facts_.emplace(relation.value(), *s, *o);
+  return true;
+}
+
+std::optional<std::uint32_t> Graph::find(std::string_view id) const {
+  const auto it = index_.find(id);
+  if (it == index_.end()) return std::nullopt;
+  return it->second;
+}
+
+bool Graph::holds(RelationId r, std::uint32_t subject, std::uint32_t object) const {
+  return facts_.count({r.value(), subject, object}) != 0;
+}
+
+bool Graph::any(RelationId r, std::optional<std::uint32_t> subject, std::optional<std::uint32_t> object) const {
+  if (subject && object) return holds(r, *subject, *object);
+  const auto from = facts_.lower_bound({r.value(), subject.value_or(0), 0});
+  for (auto it = from; it != facts_.end() && std::get<0>(*it) == r.value(); ++it) {
+    if (subject && std::get<1>(*it) != *subject) break;
+    if (!object || std::get<2>(*it) == *object) return true;
+  }
+  return false;
+}
+
+namespace {
+
+class Evaluator {
+ public:
+  Evaluator(const Condition& c, const Graph& g) : c_(c), g_(g), value_(c.variables.size()) {}
+
+  bool eval(std::uint32_t node) {
+    const Node& n = c_.nodes[node];
+    switch (n.kind) {
+      case Node::Kind::kAtom: return atom(n);
+      case Node::Kind::kNot: return !eval(n.children[0]);
+      case Node::Kind::kAnd:
+        for (const std::uint32_t ch : n.children) {
+          if (!eval(ch)) return false;
+        }
+        return true;
+      case Node::Kind::kOr:
+        for (const std::uint32_t ch : n.children) {
+          if (eval(ch)) return true;
+        }
+        return false;
+      case Node::Kind::kExists:
+      case Node::Kind::kForall: {
+        const bool exists = n.kind == Node::Kind::kExists;
+        bool result = !exists;
+        enumerate(n.bound, 0, [&] {
+          const bool body = eval(n.children[0]);
+          if (body == exists) {
+            result = exists;
+            return false;  // decided: stop
+          }
+          return true;
+        });
+        return result;
+      }
+    }
+    return false;
+  }
+
+  // Every assignment of `vars` (from index `k`) over the objects of their
+  // types; `visit` returns false to stop. Returns false if stopped.
+  bool enumerate(const std::vector<std::uint32_t>& vars, std::size_t k, const std::function<bool()>& visit) {
+    if (k == vars.size()) return visit();
+    const Variable& v = c_.variables[vars[k]];
+    for (std::uint32_t o = 0; o < g_.object_count(); ++o) {
+      if (v.type && g_.type(o) != *v.type) continue;
+      value_[vars[k]] = o;
+      const bool go_on = enumerate(vars, k + 1, visit);
+      value_[vars[k]].reset();
+      if (!go_on) return false;
+    }
+    return true;
+  }
+
+  std::string render(std::uint32_t node) const {
+    const Node& n = c_.nodes[node];
+    switch (n.kind) {
+      case Node::Kind::kAtom: {
+        std::string out = n.relation + "(";
+        for (std::size_t i = 0; i < n.args.size(); ++i) {
+          const Term& t = n.args[i];
+          out += i == 0 ? "" : ", ";
+          if (t.kind == Term::Kind::kVariable && value_[t.variable]) {
+            out += g_.id(*value_[t.variable]);
+          } else {
+            out += t.kind == Term::Kind::kVariable ? "?" + t.name : t.name;
+          }
+        }
+        return out + ")";
+      }
+      case Node::Kind::kNot: return "not " + render(n.children[0]);
+      case Node::Kind::kAnd:
+      case Node::Kind::kOr: {
+        std::string out = "(";
+        for (std::size_t i = 0; i < n.children.size(); ++i) {
+          out += (i == 0 ? "" : n.kind == Node::Kind::kAnd ? ", " : " or ") + render(n.children[i]);
+        }
+        return out + ")";
+      }
+      case Node::Kind::kExists:
+      case Node::Kind::kForall: {
+        std::string out = n.kind == Node::Kind::kExists ? "exists" : "forall";
+        for (const std::uint32_t v : n.bound) {
+          out += " ?" + c_.variables[v].name;
+          if (!c_.variables[v].type_name.empty()) out += ":" + c_.variables[v].type_name;
+        }
+        return out + " (" + render(n.children[0]) + ")";
+      }
+    }
+    return "";
+  }
+
+  std::vector<std::optional<std::uint32_t>>& values() { return value_; }
+
+ private:
+  bool atom(const Node& n) {
+    std::optional<std::uint32_t> arg[2];
+    for (std::size_t i = 0; i < n.args.size(); ++i) {
+      const Term& t = n.args[i];
+      if (t.kind == Term::Kind::kWildcard) continue;
+      if (t.kind == Term::Kind::kVariable) {
+        if (!value_[t.variable]) return false;  // a variable with nothing to range over
+        arg[i] = value_[t.variable];
+      } else {
+        arg[i] = g_.find(t.name);
+        if (!arg[i]) return false;  // not in the cell: does not hold (and is warned of)
+      }
+    }
+    if (n.args.size() == 1) {  // an attribute is the triplet (x, a, x)
+      if (!arg[0]) return g_.any(n.relation_id, std::nullopt, std::nullopt);
+      return g_.holds(n.relation_id, *arg[0], *arg[0]);
+    }
+    return g_.any(n.relation_id, arg[0], arg[1]);
+  }
+
+  const Condition& c_;
+  const Graph& g_;
+  std::vector<std::optional<std::uint32_t>> value_;
+};
+
+// The condition's top-level literals: the parts of a conjunction, or itself.
+std::vector<std::uint32_t> literals_of(const Condition& c) {
+  const Node& root = c.nodes[c.root];
+  if (root.kind == Node::Kind::kAnd) return root.children;
+  return {c.root};
+}
+
+}  // namespace
+
+Answer evaluate(const Condition& c, const Graph& g, std::size_t max_bindings) { return evaluate(c, g, {}, max_bindings); }
+
+Answer evaluate(const Condition& c, const Graph& g, const std::map<std::string, std::string>& given,
+                std::size_t max_bindings) {
+  Answer a;
+  // Ids the condition names that the graph does not hold.
+  std::vector<std::string_view> ids;
+  for (std::uint32_t o = 0; o < g.object_count(); ++o) ids.emplace_back(g.id(o));
+  std::set<std::string> warned;
+  for (const Node& n : c.nodes) {
+    for (const Term& t : n.args) {
+      if (t.kind == Term::Kind::kObject && !g.find(t.name) && warned.insert(t.name).second) {
+        a.warnings.push_back(t.name + " is not in the cell" + did_you_mean(t.name, ids));
+      }
+    }
+  }
+
+  Evaluator e(c, g);
+  std::vector<std::uint32_t> free;
+  for (const std::uint32_t v : c.free_variables()) {
+    const auto it = given.find(c.variables[v].name);
+    if (it == given.end()) {
+      free.push_back(v);
+      continue;
+    }
+    e.values()[v] = g.find(it->second);
+    if (!e.values()[v] && warned.insert(it->second).second) {
+      a.warnings.push_back(it->second + " is not in the cell" + did_you_mean(it->second, ids));
+    }
+  }
+  for (const std::uint32_t v : free) a.variables.push_back(c.variables[v].name);
+  const std::vector<std::uint32_t> literals = literals_of(c);
+  std::size_t best = 0;
+  bool have_best = false;
+  std::vector<std::optional<std::uint32_t>> nearest(c.variables.size());
+  e.enumerate(free, 0, [&] {
+    if (e.eval(c.root)) {
+      a.holds = true;
+      ++a.binding_count;
+      if (a.bindings.size() < max_bindings) {
+        std::vector<std::string> b;
+        b.reserve(free.size());
+        for (const std::uint32_t v : free) b.push_back(g.id(*e.values()[v]));
+        a.bindings.push_back(std::move(b));
+      }
+    } else if (!a.holds) {
+      std::size_t met = 0;
+      for (const std::uint32_t l : literals) met += e.eval(l) ? 1 : 0;
+      if (!have_best || met > best) {
+        best = met;
+        have_best = true;
+        nearest = e.values();
+      }
+    }
+    return true;
+  });
+  if (a.holds) return a;
+  // Why not: the literals under the nearest binding (or as they stand).
+  for (std::size_t v = 0; v < nearest.size(); ++v) {
+    if (std::find(free.begin(), free.end(), v) != free.end()) e.values()[v] = nearest[v];
+  }
+  for (const std::uint32_t v : free) {
+    if (nearest[v]) a.nearest.push_back(g.id(*nearest[v]));
+  }
+  for (const std::uint32_t l : literals) {
+    const bool holds = e.eval(l);
+    const std::string text = e.render(l);
+    a.literals.push_back({text, holds});
+    if (holds) continue;
+    if (c.nodes[l].kind == Node::Kind::kNot) {
+      a.present.push_back(e.render(c.nodes[l].children[0]));  // what must not be, is
+    } else {
+      a.missing.push_back(text);
+    }
+  }
+  return a;
+}
+
+std::string explain(const Answer& a) {
+  std::string out;
+  if (a.holds) {
+    out = "holds";
+    if (!a.variables.empty()) {
+      out += ", " + std::to_string(a.binding_count) + (a.binding_count == 1 ? " binding" : " bindings");
+      for (const auto& b : a.bindings) {
+        out += "\n  ";
+        for (std::size_t i = 0; i < b.size(); ++i) out += (i == 0 ? "?" : ", ?") + a.variables[i] + " = " + b[i];
+      }
+    }
+  } else {
+    out = "does not hold";
+    if (!a.nearest.empty()) {
+      out += "; nearest:";
+      for (std::size_t i = 0; i < a.nearest.size(); ++i) out += (i == 0 ? " ?" : ", ?") + a.variables[i] + " = " + a.nearest[i];
+    }
+    for (const std::string& m : a.missing) out += "\n  missing: " + m;
+    for (const std::string& p : a.present) out += "\n  present, must not be: " + p;
+  }
+  for (const std::string& w : a.warnings) out += "\n  warning: " + w;
+  return out;
+}
+
+}  // namespace sg::cond
