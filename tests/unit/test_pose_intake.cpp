@@ -92,7 +92,7 @@ TEST_F(Intake, BadTextIsRefusedAndTheRestOfTheFrameTaken) {
   Msg m;
   m.objects = {{"cube_1", "cube"}, {"cube_\xff\xfe", "cube"}, {"cube\x01", "cube"}, {"cube_2", "cu\x80"}};
   intake_->take(m.get(), t0_);
-  EXPECT_EQ(refused(Refusal::kBadText), 3u);
+  EXPECT_EQ(refused(refusal(SampleError::kBadText)), 3u);
   EXPECT_EQ(handed_over().first, std::set<std::string>{"cube_1"});
   ASSERT_FALSE(log_.empty());
   for (const std::string& line : log_) {
@@ -105,7 +105,7 @@ TEST_F(Intake, AnOverLongIdCostsThatObjectAlone) {
   Msg m;
   m.objects = {{std::string(200, 'x'), "cube"}, {"cube_1", "cube"}};
   intake_->take(m.get(), t0_);
-  EXPECT_EQ(refused(Refusal::kIdTooLong), 1u);
+  EXPECT_EQ(refused(refusal(SampleError::kIdTooLong)), 1u);
   EXPECT_EQ(handed_over().first, std::set<std::string>{"cube_1"});
   ASSERT_EQ(log_.size(), 1u);
   EXPECT_LT(log_[0].size(), 400u) << "a 200-byte id is cut in the report";
@@ -116,7 +116,7 @@ TEST_F(Intake, EveryCopyOfAnIdGivenTwiceInOneFrameIsRefused) {
   m.objects = {{"cube_1", "cube"}, {"cube_2", "cube"}, {"cube_1", "cube"}};
   m.objects[2].p = {0.5, 0, 0.025};
   intake_->take(m.get(), t0_);
-  EXPECT_EQ(refused(Refusal::kDuplicateId), 2u);
+  EXPECT_EQ(refused(refusal(SampleError::kDuplicateId)), 2u);
   EXPECT_EQ(handed_over().first, std::set<std::string>{"cube_2"});
 }
 
@@ -201,12 +201,12 @@ TEST_F(IntakeThatRetires, JunkLeavesAfterRetireAfterMsAndARealObjectGetsIn) {
   for (int i = 0; i < 10000; ++i) junk.objects.push_back({"junk_" + std::to_string(i), "cube"});
   intake_->take(junk.get(), t0_);
   const std::uint32_t capacity = model_->config().max_objects;
-  EXPECT_EQ(refused(Refusal::kCapacityFull), 10000u - capacity);
+  EXPECT_EQ(refused(refusal(SampleError::kCapacityFull)), 10000u - capacity);
   handed_over();
   Msg real;
   real.objects = {{"cube_3", "cube"}};
   intake_->take(real.get(), t0_ + std::chrono::milliseconds(100));
-  EXPECT_EQ(refused(Refusal::kCapacityFull), 10000u - capacity + 1) << "the cell is full of junk";
+  EXPECT_EQ(refused(refusal(SampleError::kCapacityFull)), 10000u - capacity + 1) << "the cell is full of junk";
   intake_->retire(t0_ + std::chrono::milliseconds(400));
   EXPECT_EQ(intake_->objects_retired(), 0u) << "not yet";
   intake_->retire(t0_ + std::chrono::milliseconds(600));

@@ -9,24 +9,6 @@
 namespace sg::service {
 namespace {
 
-Refusal refusal_of(SampleError e) noexcept {
-  switch (e) {
-    case SampleError::kEmptyId: return Refusal::kEmptyId;
-    case SampleError::kIdTooLong: return Refusal::kIdTooLong;
-    case SampleError::kNonFinite: return Refusal::kNonFinite;
-    case SampleError::kZeroQuaternion: return Refusal::kZeroQuaternion;
-    case SampleError::kUnnormalisedQuaternion: return Refusal::kUnnormalisedQuaternion;
-    case SampleError::kUnknownType: return Refusal::kUnknownType;
-    case SampleError::kTypeMismatch: return Refusal::kTypeMismatch;
-    case SampleError::kDuplicateId: return Refusal::kDuplicateId;
-    case SampleError::kCapacityFull: return Refusal::kCapacityFull;
-    case SampleError::kBadText: return Refusal::kBadText;
-    case SampleError::kOk:
-    case SampleError::kCount: break;
-  }
-  return Refusal::kCount;
-}
-
 // A name from a peer in a message: quoted, escaped, and cut at 80 bytes so
 // that a 10 kB id does not make a 10 kB log line.
 std::string shown(std::string_view name) {
@@ -42,17 +24,24 @@ std::string frame_text(const PoseIntake::Source& src, std::uint64_t sequence_num
 }  // namespace
 
 const char* refusal_name(Refusal r) noexcept {
+  if (static_cast<std::uint8_t>(r) < static_cast<std::uint8_t>(SampleError::kCount)) {
+    switch (static_cast<SampleError>(r)) {
+      case SampleError::kOk: return "ok";
+      case SampleError::kEmptyId: return "empty_id";
+      case SampleError::kIdTooLong: return "id_too_long";
+      case SampleError::kNonFinite: return "non_finite";
+      case SampleError::kZeroQuaternion: return "zero_quaternion";
+      case SampleError::kUnnormalisedQuaternion: return "unnormalised_quaternion";
+      case SampleError::kUnknownType: return "unknown_type";
+      case SampleError::kTypeMismatch: return "type_mismatch";
+      case SampleError::kDuplicateId: return "duplicate_id";
+      case SampleError::kCapacityFull: return "capacity_full";
+      case SampleError::kBadText: return "not_printable_utf8";
+      case SampleError::kCount: break;
+    }
+    return "unknown";
+  }
   switch (r) {
-    case Refusal::kEmptyId: return "empty_id";
-    case Refusal::kIdTooLong: return "id_too_long";
-    case Refusal::kNonFinite: return "non_finite";
-    case Refusal::kZeroQuaternion: return "zero_quaternion";
-    case Refusal::kUnnormalisedQuaternion: return "unnormalised_quaternion";
-    case Refusal::kUnknownType: return "unknown_type";
-    case Refusal::kTypeMismatch: return "type_mismatch";
-    case Refusal::kDuplicateId: return "duplicate_id";
-    case Refusal::kCapacityFull: return "capacity_full";
-    case Refusal::kBadText: return "not_printable_utf8";
     case Refusal::kStampBackwards: return "stamp_backwards";
     case Refusal::kBadSource: return "bad_source_name";
     case Refusal::kTooManySources: return "too_many_sources";
@@ -149,19 +138,19 @@ void PoseIntake::take(const sg_msgs_msg_dds__PoseArray_& msg, Clock::time_point 
     const auto where = [&] { return frame_text(*src, seq) + ", object " + std::to_string(i) + " (" + shown(id) + "): "; };
     if (const std::uint32_t copies = in_frame_[id]; copies > 1) {
       ++src->objects_refused;
-      refuse(Refusal::kDuplicateId, where() + "the id is in this frame " + std::to_string(copies) +
+      refuse(refusal(SampleError::kDuplicateId), where() + "the id is in this frame " + std::to_string(copies) +
                                         " times; every copy skipped");
       continue;
     }
     SampleError error = SampleError::kOk;
     if (const std::string why = check_.refusal(sample, &error); !why.empty()) {
       ++src->objects_refused;
-      refuse(refusal_of(error), where() + why + "; object skipped");
+      refuse(refusal(error), where() + why + "; object skipped");
       continue;
     }
     if (!mailbox_.put(sample, stamp)) {
       ++src->objects_refused;
-      refuse(Refusal::kCapacityFull, where() + "more objects in one cycle than capacity.objects; object skipped");
+      refuse(refusal(SampleError::kCapacityFull), where() + "more objects in one cycle than capacity.objects; object skipped");
       continue;
     }
     if (const auto it = last_seen_.find(id); it != last_seen_.end()) {
@@ -179,7 +168,7 @@ bool PoseIntake::take_removal(std::string_view id, std::uint64_t sequence_number
     return false;
   }
   if (!mailbox_.remove(id)) {
-    refuse(Refusal::kCapacityFull, frame_text(src, sequence_number) + ": removed id " + shown(id) +
+    refuse(refusal(SampleError::kCapacityFull), frame_text(src, sequence_number) + ": removed id " + shown(id) +
                                        ": more removals in one cycle than capacity.objects; removal skipped");
     return false;
   }

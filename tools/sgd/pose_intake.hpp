@@ -26,25 +26,17 @@
 
 namespace sg::service {
 
-// Why input was refused. The first group mirrors the engine's SampleError
-// (an object refused); the second is the frame's or the service's.
+// Why input was refused: an object, for one of the engine's own reasons
+// (SampleError, whose values the first group keeps: refusal()), or a frame
+// or a removal, for one of the service's, numbered after them.
 enum class Refusal : std::uint8_t {
-  kEmptyId,
-  kIdTooLong,
-  kNonFinite,
-  kZeroQuaternion,
-  kUnnormalisedQuaternion,
-  kUnknownType,
-  kTypeMismatch,
-  kDuplicateId,
-  kCapacityFull,
-  kBadText,
-  kStampBackwards,   // a frame older than its source's last one
-  kBadSource,        // the source name is not printable UTF-8 or too long
-  kTooManySources,   // more sources than kMaxSources at once
-  kBadRemoval,       // a removed id that cannot be an id
+  kStampBackwards = static_cast<std::uint8_t>(SampleError::kCount),  // a frame older than its source's last one
+  kBadSource,       // the source name is not printable UTF-8 or too long
+  kTooManySources,  // more sources than kMaxSources at once
+  kBadRemoval,      // a removed id that cannot be an id
   kCount
 };
+constexpr Refusal refusal(SampleError e) noexcept { return static_cast<Refusal>(e); }
 // "id_too_long", ...: the names Status_.input_errors_by_reason carries.
 const char* refusal_name(Refusal r) noexcept;
 
