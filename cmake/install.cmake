@@ -3,7 +3,7 @@
 #
 #   P/bin/                      sg, sgd, sg-sim, sg-perf, sg-latency, sg-plugin-check, sg-bridge-tcp
 #   P/lib/sg/plugins/           the built-in plugins, <name>.so
-#   P/share/sg/                 thesis_cell.toml, tables/, scenarios/, dds/*.xml,
+#   P/share/sg/                 thesis_cell.toml, thesis_actions.toml, tables/, scenarios/, dds/*.xml,
 #                               examples/plugins/inside/ (the plugin SDK's example)
 #   P/include/sg/plugin.h       the plugin C ABI
 #   P/include/sg/plugin_sdk.hpp the C++ plugin SDK (header-only, on plugin.h)
@@ -71,7 +71,7 @@ endif()
 install(TARGETS ${_sg_builtin_plugins} LIBRARY DESTINATION ${SG_INSTALL_PLUGINDIR} COMPONENT runtime)
 
 # --- config: the default cell and what it and the scripts name ----------------
-install(FILES ${PROJECT_SOURCE_DIR}/config/thesis_cell.toml DESTINATION ${SG_INSTALL_DATADIR} COMPONENT runtime)
+install(FILES ${PROJECT_SOURCE_DIR}/config/thesis_cell.toml ${PROJECT_SOURCE_DIR}/config/thesis_actions.toml DESTINATION ${SG_INSTALL_DATADIR} COMPONENT runtime)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/tables DESTINATION ${SG_INSTALL_DATADIR} COMPONENT runtime
         FILES_MATCHING PATTERN "*.csv")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/scenarios DESTINATION ${SG_INSTALL_DATADIR} COMPONENT runtime

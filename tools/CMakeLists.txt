@@ -2,6 +2,8 @@
 add_executable(sg
   sg/main.cpp
   sg/eval.cpp
+  sg/log_run.cpp
+  sg/check.cpp
   sg/echo.cpp
   sg/dot.cpp
   sg/record.cpp
@@ -9,7 +11,7 @@ add_executable(sg
   sg/status.cpp
   sg/plugin_check_exec.cpp
 )
-target_link_libraries(sg PRIVATE sg_dds sg_io sg::core sg_warnings nlohmann_json::nlohmann_json)
+target_link_libraries(sg PRIVATE sg_dds sg_io sg::conditions sg::core sg_warnings nlohmann_json::nlohmann_json)
 
 # sgd: the service. The cycle thread (cycle_loop), the I/O thread (io_loop)
 # and its pose intake.

@@ -126,25 +126,71 @@ void read_action(TomlReader& r, const toml::table& t, std::string_view field, co
   out.push_back(std::move(a));
 }
 
+void read_watch(TomlReader& r, const toml::table& t, std::string_view field, const CellModel& model,
+                std::vector<Watch>& out, std::set<std::string>& names) {
+  r.check_keys(t, field, {"name", "condition"});
+  Watch w;
+  w.line = config::line_of(t);
+  const toml::node* name = r.required(t, field, "name", "the watch's name, as name = \"tower_built\"");
+  if (name == nullptr) return;
+  const std::optional<std::string> n = r.string(*name, config::field_of(field, "name"));
+  if (!n) return;
+  if (!plain_name(*n)) {
+    r.error(*name, config::field_of(field, "name"), "'" + *n + "' is not a plain name (letters, digits, '_')");
+    return;
+  }
+  if (!names.insert(*n).second) {
+    r.error(*name, config::field_of(field, "name"), "a second watch named '" + *n + "'");
+    return;
+  }
+  w.name = *n;
+  const std::string cf = "watch." + w.name + ".condition";
+  const toml::node* node = r.required(t, field, "condition", "the condition to watch");
+  if (node == nullptr) return;
+  const std::optional<std::string> text = r.string(*node, cf);
+  if (!text) return;
+  Problem problem;
+  Expected<Condition> c = parse_condition(*text, model, &problem);
+  if (!c) {
+    condition_problem(r, *node, cf, *text, problem);
+    return;
+  }
+  w.condition = std::move(*c);
+  out.push_back(std::move(w));
+}
+
+template <typename Read, typename Item>
+void read_list(TomlReader& r, const toml::table& doc, const char* key, const CellModel& model, Read read,
+               std::vector<Item>& out) {
+  const toml::node* node = doc.get(key);
+  if (node == nullptr) return;
+  const toml::array* list = r.tables(*node, key);
+  if (list == nullptr) return;
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < list->size(); ++i) {
+    read(r, *list->get(i)->as_table(), config::index_of(key, i), model, out, names);
+  }
+}
+
 }  // namespace
 
-Expected<std::vector<Action>> load_actions(const std::filesystem::path& file, const CellModel& model) {
+const Action* CellConditions::find_action(std::string_view name) const {
+  const auto a = std::find_if(actions.begin(), actions.end(), [&](const Action& x) { return x.name == name; });
+  return a == actions.end() ? nullptr : &*a;
+}
+
+Expected<CellConditions> load_conditions(const std::filesystem::path& file, const CellModel& model) {
   const Expected<std::string> text = config::read_toml_file(file, "an actions file");
   if (!text) return text.error();
   TomlReader r(file, config::ErrorPolicy::kCollect);
-  std::vector<Action> out;
+  CellConditions out;
+  out.file = file;
   try {
     const std::optional<toml::table> doc = r.parse(*text);
     if (doc) {
-      r.check_keys(*doc, "", {"action"});
-      if (const toml::node* actions = doc->get("action")) {
-        if (const toml::array* list = r.tables(*actions, "action")) {
-          std::set<std::string> names;
-          for (std::size_t i = 0; i < list->size(); ++i) {
-            read_action(r, *list->get(i)->as_table(), config::index_of("action", i), model, out, names);
-          }
-        }
-      }
+      r.check_keys(*doc, "", {"action", "watch"});
+      read_list(r, *doc, "action", model, read_action, out.actions);
+      read_list(r, *doc, "watch", model, read_watch, out.watches);
     }
   } catch (const config::ReadError&) {
     // A fail() stopped the reading; the message has it.
@@ -153,10 +199,33 @@ Expected<std::vector<Action>> load_actions(const std::filesystem::path& file, co
   return out;
 }
 
-Expected<Answer> check_action(const Action& action, bool post, std::span<const std::string> args, const Graph& graph) {
-  if (args.size() != action.params.size()) {
-    return Error{action.name + " takes " + std::to_string(action.params.size()) + " argument" +
-                 (action.params.size() == 1 ? "" : "s") + ", not " + std::to_string(args.size())};
+Expected<CellConditions> load_cell_conditions(const CellModel& model) {
+  const std::filesystem::path& file = model.config().actions_file;
+  if (file.empty()) return CellConditions{};
+  return load_conditions(file, model);
+}
+
+Expected<std::vector<Action>> load_actions(const std::filesystem::path& file, const CellModel& model) {
+  Expected<CellConditions> all = load_conditions(file, model);
+  if (!all) return all.error();
+  return std::move(all->actions);
+}
+
+std::string signature(const Action& action) {
+  std::string out = action.name + "(";
+  for (std::size_t i = 0; i < action.params.size(); ++i) {
+    const Action::Param& p = action.params[i];
+    out += (i > 0 ? ", ?" : "?") + p.name + (p.type ? ":" + p.type_name : "");
+  }
+  return out + ")";
+}
+
+Expected<Answer> check_action(const Action& action, bool post, std::span<const std::string> args, const Graph& graph,
+                              std::size_t max_bindings) {
+  if (args.size() > action.params.size()) {
+    return Error{action.name + " takes at most " + std::to_string(action.params.size()) + " argument" +
+                 (action.params.size() == 1 ? "" : "s") + ", " + signature(action) + ", not " +
+                 std::to_string(args.size())};
   }
   std::map<std::string, std::string> given;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -169,7 +238,7 @@ Expected<Answer> check_action(const Action& action, bool post, std::span<const s
     }
     given.emplace(p.name, args[i]);
   }
-  return evaluate(post ? action.post : action.pre, graph, given);
+  return evaluate(post ? action.post : action.pre, graph, given, max_bindings);
 }
 
 }  // namespace sg::cond

@@ -67,6 +67,11 @@ Expected<std::string> synthetic_cell_config(const SceneOptions& scene) {
   if (!replace_section(text, "capacity", capacity.str())) {
     return Error{"sg-perf: the embedded thesis cell has no [capacity] section"};
   }
+  // Its actions file is named relative to config/, which a synthetic cell
+  // is not in; the engine does not read it.
+  if (const std::size_t at = text.find("\nactions = "); at != std::string::npos) {
+    text.erase(at, text.find('\n', at + 1) - at);
+  }
   if (scene.immediate) {
     // Off: no noise declared (the pose filter runs for declared noise only),
     // no dwell.

@@ -2,6 +2,7 @@
 # service over DDS: sg-sim --publish -> sgd -> sg echo, in separate processes.
 add_executable(sg_acceptance_tests
   test_thesis.cpp
+  test_thesis_actions.cpp
   test_own_scenes.cpp
   test_noise.cpp
   test_service.cpp

@@ -69,16 +69,18 @@ inline std::string scenario_path(const std::string& scenario) {
 
 // Plays a scenario and evaluates it; the graph after every change.
 // `config`: the cell to evaluate on (default: sg eval's own, the thesis
-// cell as shipped).
+// cell as shipped). `log`: where the pose log is kept (default: a temporary
+// directory, gone on return).
 inline Evaluation play(const std::string& scenario, const std::string& sim_flags = "",
-                       const std::filesystem::path& config = {}) {
+                       const std::filesystem::path& config = {}, const std::filesystem::path& log = {}) {
   TempDir dir;
+  const std::filesystem::path poses = log.empty() ? dir / "poses.jsonl" : log;
   const ProcessResult sim = run(bin("sg-sim") + " --scenario " + shell_quoted(scenario_path(scenario)) + " --out " +
-                                shell_quoted(dir / "poses.jsonl") + " " + sim_flags);
+                                shell_quoted(poses) + " " + sim_flags);
   EXPECT_EQ(sim.exit_code, 0) << sim.err;
   const std::string config_flag = config.empty() ? std::string() : " --config " + shell_quoted(config);
   const ProcessResult eval =
-      run(bin("sg") + " eval" + config_flag + " --poses " + shell_quoted(dir / "poses.jsonl") + " --format json");
+      run(bin("sg") + " eval" + config_flag + " --poses " + shell_quoted(poses) + " --format json");
   EXPECT_EQ(eval.exit_code, 0) << eval.err;
   EXPECT_EQ(eval.err.find("skipped"), std::string::npos) << "sg-sim writes no bad frame: " << eval.err;
   return graphs_of_records(eval.out);

@@ -49,7 +49,7 @@ double seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 
 // The thesis cell with some of its lines replaced, written to a temp dir.
 std::string cell_config(const TempDir& dir, const std::vector<std::pair<std::string, std::string>>& edits) {
-  std::string text = slurp(std::string(SG_SOURCE_CONFIG_DIR) + "/thesis_cell.toml");
+  std::string text = shipped_thesis_text();
   for (const auto& [from, to] : edits) {
     const auto at = text.find(from);
     EXPECT_NE(at, std::string::npos) << from;

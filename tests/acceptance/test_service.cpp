@@ -320,7 +320,7 @@ TEST(Service, ThreeSourcesAtOneKiloHertzOneHundredAndTenLoseNoFrame) {
 // go, and junk that filled the cell frees it for a real object.
 TEST(Service, ObjectsLeaveByRemovalAndByRetirement) {
   const std::string cell = cell_for("leave");
-  std::string text = read_text(source_config_dir() / "thesis_cell.toml");
+  std::string text = shipped_thesis_text();
   text.replace(text.find("stale_after_ms"), 0, "retire_after_ms = 800.0\n");
   TempDir dir;
   const auto config = dir.path() / "cell.toml";

@@ -67,7 +67,7 @@ installed_plugins=$(cd "$P/lib/sg/plugins" && ls -- *.so | sort)
 [ "$built_plugins" = "$installed_plugins" ] ||
   fail "lib/sg/plugins holds [$installed_plugins], the build [$built_plugins]"
 
-for f in share/sg/thesis_cell.toml \
+for f in share/sg/thesis_cell.toml share/sg/thesis_actions.toml \
   share/sg/tables/thesis_admissible_attributes.csv \
   share/sg/tables/thesis_admissible_predicates.csv \
   share/sg/tables/thesis_exclusive_attributes.csv \

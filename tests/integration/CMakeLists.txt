@@ -1,6 +1,7 @@
 # Tests that run the project's executables as a user does.
 add_executable(sg_integration_tests
   test_sg_eval.cpp
+  test_sg_check.cpp
 )
 target_include_directories(sg_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(sg_integration_tests PRIVATE sg_io sg_warnings GTest::gtest_main nlohmann_json::nlohmann_json)

@@ -20,6 +20,22 @@ inline std::string read_text(const std::filesystem::path& file) {
 
 inline std::filesystem::path source_config_dir() { return SG_SOURCE_CONFIG_DIR; }
 
+// The shipped cell names its actions file relative to itself
+// ([cell] actions = "thesis_actions.toml"): a copy written elsewhere names
+// it by its absolute path.
+inline std::string with_absolute_actions(std::string text) {
+  const std::string line = "actions = \"thesis_actions.toml\"";
+  if (const std::size_t at = text.find(line); at != std::string::npos) {
+    text.replace(at, line.size(), "actions = \"" + (source_config_dir() / "thesis_actions.toml").string() + "\"");
+  }
+  return text;
+}
+
+// The shipped thesis cell's text, to be written anywhere.
+inline std::string shipped_thesis_text() {
+  return with_absolute_actions(read_text(source_config_dir() / "thesis_cell.toml"));
+}
+
 // Removes a top-level table ("[dwell]" with its keys, up to the next blank
 // line) from a config's text.
 inline std::string without_table(std::string text, const std::string& header) {
@@ -35,9 +51,8 @@ inline std::string without_table(std::string text, const std::string& header) {
 // of the rules themselves use; the tests of noise and dwell use the cell as
 // shipped.
 inline std::string immediate_thesis_text() {
-  return without_table(without_table(read_text(source_config_dir() / "thesis_cell.toml"), "[noise]"), "[dwell]");
+  return without_table(without_table(shipped_thesis_text(), "[noise]"), "[dwell]");
 }
-inline std::string shipped_thesis_text() { return read_text(source_config_dir() / "thesis_cell.toml"); }
 
 // immediate_thesis_text() in a file, for tools run with --config: written
 // once per test process, in the temporary directory, removed at its exit.

@@ -52,7 +52,7 @@ class SteadyState : public ::testing::TestWithParam<bool> {};
 TEST_P(SteadyState, TenThousandCyclesAllocateNothing) {
   const bool lock_memory = GetParam();
   // close_to enabled (2 cm), so that every built-in plugin decides something.
-  std::string text = read_text(source_config_dir() / "thesis_cell.toml");
+  std::string text = shipped_thesis_text();
   text.replace(text.find("distance_m = 0.0 "), 17, "distance_m = 0.02");
   // Dwells on, so that the pending runs (made, ended, settled) are measured too.
   if (text.find("[dwell]") == std::string::npos) text += "\n[dwell]\ndefault_ms = 30\nopen = 0\nclosed = 0\n";

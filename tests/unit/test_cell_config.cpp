@@ -14,7 +14,7 @@
 namespace sg::test {
 namespace {
 
-std::string thesis_text() { return read_text(source_config_dir() / "thesis_cell.toml"); }
+std::string thesis_text() { return shipped_thesis_text(); }
 
 // The error of building `text` as a model (empty when it builds).
 std::string model_error(const std::string& text) {
@@ -93,6 +93,20 @@ TEST(CellConfig, UnknownKeysAreFlaggedWithASuggestion) {
   const std::string e = config_error(text);
   EXPECT_NE(e.find("cell.toml:" + std::to_string(line_of(text, "perod_ms"))), std::string::npos) << e;
   EXPECT_NE(e.find("did you mean 'period_ms'"), std::string::npos) << e;
+}
+
+// [cell] actions names a file beside the config (docs/CONFIGURATION.md);
+// one that is not there is the config's error, said with its line.
+TEST(CellConfig, AnActionsFileThatIsNotThereIsAnError) {
+  std::string text = thesis_text();
+  const std::size_t at = text.find("actions = \"");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, text.find('\n', at) - at, "actions = \"no_such_actions.toml\"");
+  const std::string e = config_error(text);
+  EXPECT_NE(e.find("cell.toml:9: cell.actions: cannot read no_such_actions.toml: no such file"), std::string::npos) << e;
+  Expected<CellConfig> shipped = load_cell_config(source_config_dir() / "thesis_cell.toml");
+  ASSERT_TRUE(shipped) << shipped.error().message;
+  EXPECT_EQ(shipped->actions_file, source_config_dir() / "thesis_actions.toml");
 }
 
 TEST(CellConfig, FieldErrorsSayWhatWasExpected) {

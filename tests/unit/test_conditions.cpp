@@ -312,8 +312,8 @@ TEST(Actions, TheThesisActionsHoldAcrossBothTests) {
       EXPECT_FALSE(early->missing.empty() && early->present.empty()) << "a failure says why";
     }
   };
-  for (const Step& s : {Step{"pick", {"gripper_1", "cube_1"}, 0, 1}, Step{"stack", {"gripper_1", "cube_1", "cube_2"}, 1, 3},
-                        Step{"pick", {"gripper_1", "cone_1"}, 3, 4}, Step{"stack", {"gripper_1", "cone_1", "cube_1"}, 4, 6}}) {
+  for (const Step& s : {Step{"pick", {"cube_1", "gripper_1"}, 0, 1}, Step{"stack", {"cube_1", "cube_2", "gripper_1"}, 1, 3},
+                        Step{"pick", {"cone_1", "gripper_1"}, 3, 4}, Step{"stack", {"cone_1", "cube_1", "gripper_1"}, 4, 6}}) {
     expect(t1, s);
   }
   // Test 2: unstack the top cube, tilt it onto its side, put it down.
@@ -335,20 +335,106 @@ TEST(Actions, TheThesisActionsHoldAcrossBothTests) {
       on_side,
       {"gripper_1 open", "cube_3 graspable", "cube_3 on_a_side", "cube_2 upright", "cube_2 graspable",
        "cube_2 stacked", "cube_2 on_top_of cube_1", "cube_1 upright", "cube_1 blocked"}};
-  for (const Step& s : {Step{"unstack", {"gripper_1", "cube_3", "cube_2"}, 0, 2}, Step{"tilt", {"gripper_1", "cube_3"}, 2, 4},
-                        Step{"place", {"gripper_1", "cube_3"}, 4, 5}}) {
+  for (const Step& s : {Step{"unstack", {"cube_3", "cube_2", "gripper_1"}, 0, 2}, Step{"tilt", {"cube_3", "gripper_1"}, 2, 4},
+                        Step{"place", {"cube_3", "gripper_1"}, 4, 5}}) {
     expect(t2, s);
   }
   // What fails in between says so: stacking cube_1 is not done while the
   // gripper still holds it over cube_2.
-  const auto early = check_action(action(all, "stack"), true, std::vector<std::string>{"gripper_1", "cube_1", "cube_2"}, graph_of(t1[2]));
+  const auto early = check_action(action(all, "stack"), true, std::vector<std::string>{"cube_1", "cube_2", "gripper_1"}, graph_of(t1[2]));
   EXPECT_EQ(early->missing, std::vector<std::string>{"open(gripper_1)"});
   EXPECT_EQ(early->present, std::vector<std::string>{"holding(gripper_1, cube_1)"});
   // And a pre that does not hold: nothing may stand on the cube to stack on.
-  const auto blocked = check_action(action(all, "stack"), false, std::vector<std::string>{"gripper_1", "cone_1", "cube_2"},
+  const auto blocked = check_action(action(all, "stack"), false, std::vector<std::string>{"cone_1", "cube_2", "gripper_1"},
                                     graph_of(t1[4]));
   EXPECT_FALSE(blocked->holds);
   EXPECT_EQ(blocked->present, std::vector<std::string>{"exists ?z (on_top_of(?z, cube_2))"});
+}
+
+// The gripper comes last in the thesis actions: left out, it is free, and
+// the answer says which gripper fits.
+TEST(Actions, ArgumentsLeftOutAtTheEndAreFreeAndNamed) {
+  const std::vector<Action> all = thesis_actions();
+  const Graph holding_cube_1 = graph_of({"gripper_1 closed", "gripper_1 holding cube_1", "cube_1 upright",
+                                         "cube_1 held", "cube_2 upright", "cube_2 graspable"});
+  const auto pre = check_action(action(all, "stack"), false, std::vector<std::string>{"cube_1", "cube_2"}, holding_cube_1);
+  ASSERT_TRUE(pre) << pre.error().message;
+  EXPECT_TRUE(pre->holds) << explain(*pre);
+  EXPECT_EQ(pre->variables, std::vector<std::string>{"g"});
+  ASSERT_EQ(pre->bindings.size(), 1u);
+  EXPECT_EQ(pre->bindings[0], std::vector<std::string>{"gripper_1"});
+  // Nothing holds cube_2: no gripper fits, and the nearest one says why.
+  const auto other = check_action(action(all, "stack"), false, std::vector<std::string>{"cube_2", "cube_1"}, holding_cube_1);
+  ASSERT_TRUE(other);
+  EXPECT_FALSE(other->holds);
+  EXPECT_EQ(other->nearest, std::vector<std::string>{"gripper_1"});
+  EXPECT_EQ(other->missing, std::vector<std::string>{"holding(gripper_1, cube_2)"});
+  EXPECT_EQ(signature(action(all, "stack")), "stack(?x, ?y:cube, ?g:gripper)");
+}
+
+std::filesystem::path temp_file(const std::string& name, const std::string& text) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("sg_" + name + "_" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(Actions, AFileHoldsWatchesBesideActions) {
+  const auto path = temp_file("watches", "[[action]]\n"
+                                         "name = \"pick\"\n"
+                                         "params = [\"?x\"]\n"
+                                         "pre = \"graspable(?x)\"\n"
+                                         "post = \"held(?x)\"\n"
+                                         "\n"
+                                         "[[watch]]\n"
+                                         "name = \"tower_built\"\n"
+                                         "condition = \"on_top_of(cube_1, cube_2), on_top_of(cone_1, cube_1)\"\n"
+                                         "\n"
+                                         "[[watch]]\n"
+                                         "name = \"anything_held\"\n"
+                                         "condition = \"held(?x)\"\n");
+  const auto all = load_conditions(path, thesis());
+  std::filesystem::remove(path);
+  ASSERT_TRUE(all) << all.error().message;
+  ASSERT_EQ(all->actions.size(), 1u);
+  ASSERT_EQ(all->watches.size(), 2u);
+  EXPECT_EQ(all->watches[0].name, "tower_built");
+  EXPECT_EQ(all->watches[0].line, 7u);
+  EXPECT_EQ(all->watches[1].condition.free_variables().size(), 1u);
+  EXPECT_NE(all->find_action("pick"), nullptr);
+  EXPECT_EQ(all->find_action("stack"), nullptr);
+}
+
+TEST(Actions, ABrokenWatchSaysFileLineColumn) {
+  const auto path = temp_file("bad_watches", "[[watch]]\n"
+                                             "name = \"w\"\n"
+                                             "condition = \"on_top_of(cube_1)\"\n"
+                                             "\n"
+                                             "[[watch]]\n"
+                                             "name = \"w\"\n"
+                                             "condition = \"held(cube_1)\"\n"
+                                             "\n"
+                                             "[[watch]]\n"
+                                             "name = \"v\"\n"
+                                             "condtion = \"held(cube_1)\"\n");
+  const auto all = load_conditions(path, thesis());
+  std::filesystem::remove(path);
+  ASSERT_FALSE(all);
+  const std::string& m = all.error().message;
+  const std::string f = path.string();
+  EXPECT_NE(m.find(f + ":3:14: watch.w.condition: "), std::string::npos) << m;
+  EXPECT_NE(m.find(f + ":6: watch[1].name: a second watch named 'w'"), std::string::npos) << m;
+  EXPECT_NE(m.find(f + ":11: watch[2].condtion: unknown key (did you mean 'condition'?)"), std::string::npos) << m;
+}
+
+// The shipped cell names its actions: every tool that checks reads them.
+TEST(Actions, TheThesisCellNamesItsActions) {
+  auto model = test::build_model(test::shipped_thesis_text());
+  ASSERT_TRUE(model) << model.error().message;
+  const auto all = load_cell_conditions(*model);
+  ASSERT_TRUE(all) << all.error().message;
+  EXPECT_EQ(all->actions.size(), 5u);
+  EXPECT_EQ(all->file, test::source_config_dir() / "thesis_actions.toml");
 }
 
 TEST(Actions, ABrokenActionsFileSaysFileLineColumnWithACaret) {
@@ -382,9 +468,10 @@ TEST(Actions, ABrokenActionsFileSaysFileLineColumnWithACaret) {
       << m;
   EXPECT_NE(m.find("\n  graspable(?x), on_topof(?x, ?z)\n                 ^~~~~~~~"), std::string::npos) << m;
   EXPECT_NE(m.find(f + ":17:31: action.drop.post: ?q is not a parameter of drop"), std::string::npos) << m;
-  const auto wrong = check_action(thesis_actions()[0], false, std::vector<std::string>{"cube_1"}, Graph(thesis()));
+  const auto wrong =
+      check_action(thesis_actions()[0], false, std::vector<std::string>{"cube_1", "gripper_1", "cube_2"}, Graph(thesis()));
   ASSERT_FALSE(wrong);
-  EXPECT_EQ(wrong.error().message, "pick takes 2 arguments, not 1");
+  EXPECT_EQ(wrong.error().message, "pick takes at most 2 arguments, pick(?x, ?g:gripper), not 3");
 }
 
 }  // namespace

@@ -104,7 +104,7 @@ TEST(Faces, OverlapOfProjections) {
 class World : public ::testing::Test {
  protected:
   void SetUp() override {
-    Expected<CellModel> m = build_model(read_text(source_config_dir() / "thesis_cell.toml"));
+    Expected<CellModel> m = build_model(shipped_thesis_text());
     ASSERT_TRUE(m) << m.error().message;
     model_ = std::make_unique<CellModel>(std::move(m).value());
     sut_ = std::make_unique<GeometryWorld>(*model_, 8, model_->max_reach());

@@ -1,8 +1,6 @@
 // sg eval: runs the engine over a pose log, offline and deterministic
-// (docs/SEMANTICS.md "Pose log", "Time"). Cycles at t0 + k·P; each consumes the newest pose of every
-// object among the frames with t <= its time. Times are integer
-// nanoseconds throughout, so that a log stamped with Unix epoch times is
-// evaluated exactly as the same log starting at 0.
+// (docs/SEMANTICS.md "Pose log", "Time"; the run itself is log_run.hpp's),
+// printing each cycle's changes or the whole graph at requested times.
 
 #include <algorithm>
 #include <chrono>
@@ -13,10 +11,9 @@
 #include <variant>
 #include <vector>
 
-#include "sg/io/cell_input.hpp"
 #include "sg/io/cli.hpp"
 #include "sg/io/command_line.hpp"
-#include "sg/io/cycle_input.hpp"
+#include "log_run.hpp"
 #include "sg/io/graph_format.hpp"
 #include "sg/io/pose_log.hpp"
 #include "sg/io/time_text.hpp"
@@ -99,88 +96,6 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
   return o;
 }
 
-// t0 + k·period, exactly; INT64_MAX when that lies beyond the times sg keeps
-// (only a last cycle after a frame within one period of that limit can).
-std::int64_t cycle_time(std::int64_t t0, std::uint64_t k, std::uint64_t period) {
-  // As uint64: the room above t0, and the sum, wrap as int64 arithmetic would.
-  const std::uint64_t room =
-      static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()) - static_cast<std::uint64_t>(t0);
-  if (k > room / period) return std::numeric_limits<std::int64_t>::max();
-  return static_cast<std::int64_t>(static_cast<std::uint64_t>(t0) + k * period);
-}
-
-// The log's frames without what the cell refuses (found here, so that it is
-// reported with its line); every issue is reported on stderr, in line order.
-// nullopt: the log cannot be read (reported).
-std::optional<std::vector<io::LogFrame>> load_frames(const Options& o, const CellModel& model,
-                                                     std::size_t& issue_count) {
-  std::vector<io::LogIssue> issues;
-  Expected<std::vector<io::LogFrame>> frames = io::read_pose_log(o.poses, issues);
-  if (!frames) {
-    std::cerr << "sg eval: " << frames.error().message << '\n';
-    return std::nullopt;
-  }
-  io::CellInputCheck cell_input(model);
-  for (io::LogFrame& f : *frames) {
-    for (const std::string& id : f.removed) cell_input.left(id);
-    std::erase_if(f.objects, [&](const io::LogObject& obj) {
-      const std::string why = cell_input.refusal(obj);
-      if (why.empty()) return false;
-      issues.push_back({f.line, "object '" + obj.id + "': " + why + "; object skipped"});
-      return true;
-    });
-  }
-  std::sort(issues.begin(), issues.end(), [](const auto& a, const auto& b) { return a.line < b.line; });
-  for (const io::LogIssue& issue : issues) {
-    std::cerr << o.poses.string() << ":" << issue.line << ": " << issue.message << '\n';
-  }
-  issue_count = issues.size();
-  return std::move(*frames);
-}
-
-// What the summary says of a run.
-struct Totals {
-  std::uint64_t changes = 0;
-  std::size_t input_issues = 0;
-  std::chrono::nanoseconds busy{0}, worst{0};
-  StepStats stats;
-
-  void add(const StepResult& r, std::chrono::nanoseconds spent) {
-    busy += spent;
-    worst = std::max(worst, spent);
-    for (std::size_t e = 0; e < stats.rejected.size(); ++e) stats.rejected[e] += r.stats.rejected[e];
-    stats.pool_full += r.stats.pool_full;
-    stats.plugin_errors += r.stats.plugin_errors;
-    if (r.changed) ++changes;
-  }
-};
-
-// With --at: the whole graph at each requested time, printed once the
-// cycles have passed it.
-class GraphsAt {
- public:
-  GraphsAt(const Options& o, const CellModel& model, const SceneState& state)
-      : o_(o), model_(model), state_(state) {}
-
-  // Every requested time before `cycle_ns` sees the graph as it stands now
-  // (nullopt: every time left, after the last cycle).
-  void print_until(std::optional<std::int64_t> cycle_ns) {
-    while (next_ < o_.at_ns.size() && (!cycle_ns || o_.at_ns[next_] < *cycle_ns)) {
-      graph_.clear();
-      state_.snapshot(graph_);
-      io::write_graph(std::cout, o_.format, o_.at_ns[next_], io::named(model_, state_, graph_));
-      ++next_;
-    }
-  }
-
- private:
-  const Options& o_;
-  const CellModel& model_;
-  const SceneState& state_;
-  std::size_t next_ = 0;
-  std::vector<Triplet> graph_;
-};
-
 // Without --at: the changes of a cycle, each list in the stable order.
 void print_changes(const Options& o, const CellModel& model, const SceneState& state, const StepResult& r,
                    std::int64_t t, std::uint64_t k) {
@@ -191,63 +106,6 @@ void print_changes(const Options& o, const CellModel& model, const SceneState& s
   io::write_changes(std::cout, o.format, t, k, io::named(model, state, added), io::named(model, state, removed));
 }
 
-// Merges into `input` the frames due at `t` from `next_frame` on. A removal
-// of an id that is neither in the cell nor posed earlier in this cycle is
-// the log's mistake (a typo, a second removal): said with its line and
-// counted; the engine ignores it.
-void take_due(const Options& o, const SceneState& state, const std::vector<io::LogFrame>& frames, std::int64_t t,
-              std::size_t& next_frame, io::CycleInput& input, Totals& totals) {
-  input.clear();
-  for (; next_frame < frames.size() && frames[next_frame].t_ns <= t; ++next_frame) {
-    const io::LogFrame& f = frames[next_frame];
-    for (const std::string& id : f.removed) {
-      const bool in_cell = state.find_object(id).has_value() && !input.removed_now(id);
-      if (!in_cell && !input.has_pose(id)) {
-        std::cerr << o.poses.string() << ":" << f.line << ": removed '" << id
-                  << "' is not in the cell; removal ignored\n";
-        ++totals.input_issues;
-      }
-    }
-    input.add(f);
-  }
-}
-
-// Runs `cycles` cycles from the first frame's time on, printing the changes
-// (or, with --at, the graphs at the requested times).
-void run_cycles(const Options& o, const Expected<CellModel>& model, SceneState& state,
-                const std::vector<io::LogFrame>& frames, std::int64_t period_ns, std::uint64_t cycles,
-                Totals& totals) {
-  const std::int64_t t0 = frames.front().t_ns;
-  const auto period = static_cast<std::uint64_t>(period_ns);
-  GraphsAt graphs(o, *model, state);
-  io::CycleInput input;  // the frames due in the cycle, merged
-  std::size_t next_frame = 0;
-  for (std::uint64_t k = 0; k < cycles; ++k) {
-    const std::int64_t t = cycle_time(t0, k, period);
-    if (o.has_at) graphs.print_until(t);
-    take_due(o, state, frames, t, next_frame, input, totals);
-    const auto start = std::chrono::steady_clock::now();
-    const StepResult r = step(state, input.frame(t));
-    totals.add(r, std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start));
-    if (r.changed && !o.has_at) print_changes(o, *model, state, r, t, k);
-  }
-  if (o.has_at) graphs.print_until(std::nullopt);
-}
-
-void print_summary(std::uint64_t cycles, std::int64_t period_ns, const Totals& totals) {
-  const double mean_us =
-      std::chrono::duration<double, std::micro>(totals.busy).count() / static_cast<double>(cycles);
-  std::cerr << "sg eval: " << cycles << " cycles of " << number_text(static_cast<double>(period_ns) / 1e6)
-            << " ms, " << totals.changes << " with changes, " << totals.input_issues << " input issues; step() mean "
-            << number_text(mean_us) << " us, max "
-            << number_text(std::chrono::duration<double, std::micro>(totals.worst).count()) << " us\n";
-  const StepStats& s = totals.stats;
-  if (s.rejected_total() > 0 || s.pool_full > 0 || s.plugin_errors > 0) {
-    std::cerr << "sg eval: the engine refused " << s.rejected_total() << " samples; " << s.pool_full
-              << " triplets did not fit capacity.triplets; " << s.plugin_errors << " plugin errors\n";
-  }
-}
-
 // Loads the cell and the log, evaluates the log, and says what it took.
 int run(const Options& o) {
   Expected<CellModel> model = load_cell_model(o.config);
@@ -256,27 +114,30 @@ int run(const Options& o) {
     return cli::kExitBadInput;
   }
   for (const std::string& w : model->warnings()) std::cerr << "sg eval: warning: " << w << '\n';
-  Totals totals;
-  const std::optional<std::vector<io::LogFrame>> frames = load_frames(o, *model, totals.input_issues);
-  if (!frames) return cli::kExitBadInput;
-  if (frames->empty()) {
+  const std::int64_t period_ns = o.period_ns ? *o.period_ns : io::round_to_ns(model->config().period_s);
+  std::optional<LogRun> log = LogRun::load("sg eval", o.poses, *model, period_ns);
+  if (!log) return cli::kExitBadInput;
+  if (log->empty()) {
     std::cerr << "sg eval: " << o.poses.string() << ": no valid frame\n";
     return cli::kExitOk;
   }
   SceneState state(*model);
-  const std::int64_t period_ns = o.period_ns ? *o.period_ns : io::round_to_ns(model->config().period_s);
   state.set_period_ns(period_ns);  // dwells count cycles of the period evaluated at
-  // Cycle k runs at t0 + k·P, in integers: no rounding, so a frame is due
-  // exactly when t <= that time. The last cycle is the first at or after
-  // the last frame, so that it is consumed even off the grid. The log is in
-  // time order (read_pose_log skips a frame going back), so the span is
-  // >= 0; as uint64 it holds any two int64 times.
-  const std::uint64_t span =
-      static_cast<std::uint64_t>(frames->back().t_ns) - static_cast<std::uint64_t>(frames->front().t_ns);
-  const auto period = static_cast<std::uint64_t>(period_ns);
-  const std::uint64_t cycles = span / period + (span % period != 0 ? 1 : 0) + 1;
-  run_cycles(o, model, state, *frames, period_ns, cycles, totals);
-  print_summary(cycles, period_ns, totals);
+  std::vector<Triplet> graph;
+  // With --at: the whole graph at each requested time, once the cycles
+  // have passed it.
+  AtTimes at(o.at_ns, [&](std::int64_t t) {
+    graph.clear();
+    state.snapshot(graph);
+    io::write_graph(std::cout, o.format, t, io::named(*model, state, graph));
+  });
+  log->run(
+      state, [&](std::int64_t t) { if (o.has_at) at.until(t); },
+      [&](std::int64_t t, std::uint64_t k, const StepResult& r) {
+        if (r.changed && !o.has_at) print_changes(o, *model, state, r, t, k);
+      });
+  if (o.has_at) at.until(std::nullopt);
+  log->print_summary();
   return cli::kExitOk;
 }
 

@@ -78,8 +78,19 @@ std::filesystem::path relative_path(TomlReader& r, const toml::node& n, const st
 }
 
 void read_cell(TomlReader& r, const toml::table& t, CellConfig& c) {
-  r.check_keys(t, "cell", {"name", "period_ms", "stale_after_ms", "retire_after_ms"});
+  r.check_keys(t, "cell", {"name", "period_ms", "stale_after_ms", "retire_after_ms", "actions"});
   if (const auto* n = t.get("name")) c.name = name(r, *n, "cell.name");
+  if (const auto* n = t.get("actions")) {
+    // Read by the tools that check conditions (sg check, sgd): the language
+    // lives above the engine. Here only that the file is there.
+    c.actions_file = relative_path(r, *n, "cell.actions");
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(c.actions_file, ec)) {
+      r.error(*n, "cell.actions",
+              "cannot read " + c.actions_file.string() +
+                  ": no such file (relative paths start at the config file's directory)");
+    }
+  }
   if (const auto* n = t.get("period_ms")) c.period_s = number_in(r, *n, "cell.period_ms", 0.01, 60000, "ms") / 1000.0;
   if (const auto* n = t.get("stale_after_ms")) {
     c.stale_after_s = number_in(r, *n, "cell.stale_after_ms", 1, 3.6e6, "ms") / 1000.0;

@@ -15,6 +15,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sg/conditions/condition.hpp"
@@ -34,14 +35,45 @@ struct Action {
   std::uint32_t line = 0;  // of its [[action]] in the file
 };
 
-// Every [[action]] of `file`, checked against the cell: names unique and
-// plain; params "?name" or "?name:type" of the cell's types, each once; pre
-// and post conditions of the language whose free variables are all
-// parameters (of the parameter's type). Every problem of the file is said.
+// A condition the service keeps an eye on (docs/CONDITIONS.md "Watches"):
+//   [[watch]]
+//   name = "tower_built"
+//   condition = "on_top_of(cube_1, cube_2), on_top_of(cone_1, cube_1)"
+struct Watch {
+  std::string name;
+  Condition condition;
+  std::uint32_t line = 0;  // of its [[watch]] in the file
+};
+
+// What a cell's actions file holds.
+struct CellConditions {
+  std::filesystem::path file;  // "" when the cell names none
+  std::vector<Action> actions;
+  std::vector<Watch> watches;
+  [[nodiscard]] const Action* find_action(std::string_view name) const;
+};
+
+// Every [[action]] and [[watch]] of `file`, checked against the cell:
+// names unique (actions among actions, watches among watches) and plain;
+// params "?name" or "?name:type" of the cell's types, each once; pre and
+// post conditions of the language whose free variables are all parameters
+// (of the parameter's type); a watch's condition of the language. Every
+// problem of the file is said, each with FILE:LINE[:COL].
+Expected<CellConditions> load_conditions(const std::filesystem::path& file, const CellModel& model);
+// The cell's own: the file its config names ([cell] actions); none named,
+// none (an empty CellConditions).
+Expected<CellConditions> load_cell_conditions(const CellModel& model);
+// The actions alone of load_conditions.
 Expected<std::vector<Action>> load_actions(const std::filesystem::path& file, const CellModel& model);
 
 // The action's pre (or post) with its parameters bound to `args` (ids, in
-// the order of the parameters), against `graph`.
-Expected<Answer> check_action(const Action& action, bool post, std::span<const std::string> args, const Graph& graph);
+// the order of the parameters), against `graph`. Fewer arguments than
+// parameters leave the last ones free: the answer's variables, bound to
+// whatever makes the condition hold (`stack cube_1 cube_2` of
+// stack(?x, ?y, ?g): whether some gripper ?g is about to, and which).
+Expected<Answer> check_action(const Action& action, bool post, std::span<const std::string> args, const Graph& graph,
+                              std::size_t max_bindings = 16);
+// "stack(?x, ?y:cube, ?g:gripper)"
+std::string signature(const Action& action);
 
 }  // namespace sg::cond

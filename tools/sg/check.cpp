@@ -1,0 +1,251 @@
+// sg check: whether a condition, or an action's pre- or post-condition,
+// holds in the graph of a pose log at given times — and, where it does not,
+// why (docs/CONDITIONS.md). The log is run as sg eval runs it (log_run.hpp);
+// the graph at T is the one after the last cycle at or before T.
+
+#include <algorithm>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "log_run.hpp"
+#include "sg/cell_model.hpp"
+#include "sg/conditions/action.hpp"
+#include "sg/conditions/condition.hpp"
+#include "sg/conditions/evaluate.hpp"
+#include "sg/io/cli.hpp"
+#include "sg/io/command_line.hpp"
+#include "sg/io/graph_format.hpp"
+#include "sg/io/time_text.hpp"
+#include "sg/scene_state.hpp"
+#include "sg/suggest.hpp"
+
+namespace sg::tools {
+namespace {
+
+std::string join(const std::vector<std::string_view>& items, std::string_view sep) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) out += sep;
+    out += items[i];
+  }
+  return out;
+}
+
+constexpr const char* kDescription = R"(Checks a condition against the scene graph of a pose log, offline: whether it
+holds at each time given, with the bindings of its free variables, and where
+it does not hold, why: the atoms missing, the atoms present that must not be,
+and the nearest binding (docs/CONDITIONS.md has the language). Or an action's
+precondition (or with --post its effects): --action stack cube_1 cube_2 binds
+the action's parameters in order; those left out at the end are free.
+The log runs as in 'sg eval' (same cycles, same engine); the graph at T is the
+one after the last cycle at or before T; without --at, at the end of the log.
+Output, text (default): per time a line 't=1.000 CONDITION: holds' or
+'... does not hold' with the reasons indented below; json: one object per
+time. Exit 0 when it holds at every time, 1 when it does not at some time,
+2 on bad arguments, a bad config, condition or actions file, or an unreadable
+log.)";
+
+struct Options {
+  std::filesystem::path config;
+  std::filesystem::path poses;
+  std::filesystem::path actions;  // "" : the cell's [cell] actions
+  std::optional<std::int64_t> period_ns;
+  std::vector<std::int64_t> at_ns;  // sorted; empty: the end of the log
+  std::string condition;
+  std::vector<std::string> action;  // name, then its arguments
+  bool post = false;
+  std::size_t max_bindings = 16;
+  io::Format format = io::Format::kText;
+};
+
+std::variant<Options, int> parse_options(int argc, char** argv) {
+  Options o;
+  o.config = cli::default_cell_config();
+  std::string at_text;
+  cli::CommandLine line("sg check", kDescription);
+  CLI::App& app = line.app();
+  app.add_option("condition", o.condition,
+                 "the condition, e.g. \"on_top_of(?x:cube, cube_2), not held(?x)\"\n"
+                 "(quote it for the shell)")
+      ->option_text("CONDITION");
+  app.add_option("--action", o.action,
+                 "an action of the cell's actions file and its arguments,\n"
+                 "in the order of its parameters: --action stack cube_1 cube_2")
+      ->expected(1, -1)
+      ->option_text("NAME [ARG...]");
+  app.add_flag("--post", o.post, "with --action: its effects (post) instead of its precondition");
+  app.add_option("--config", o.config,
+                 "the cell; default: the thesis cell, config/thesis_cell.toml")
+      ->option_text("CELL.toml");
+  app.add_option("--actions", o.actions,
+                 "the actions file; default: the one the cell's [cell] actions names")
+      ->option_text("FILE.toml");
+  app.add_option("--poses", o.poses, "the pose log")->option_text("LOG.jsonl REQUIRED")->required();
+  app.add_option_function<std::string>(
+         "--period-ms", [&o](const std::string& v) { o.period_ns = cli::parse_time(v, io::kMillisecondsDigits); },
+         "the cycle period in ms; default: the cell's [cell].period_ms")
+      ->option_text("P");
+  const CLI::Option* at = cli::add_time_list_option(app, "--at", at_text,
+                                                    "the times to check at (seconds, exactly);\n"
+                                                    "default: the end of the log");
+  app.add_option("--max-bindings", o.max_bindings, "at most this many bindings listed (all counted); default 16")
+      ->check(CLI::Range(std::size_t{0}, std::size_t{100000}))
+      ->option_text("N");
+  cli::add_format_option(app, o.format);
+  if (const auto exit = line.parse(argc, argv)) return *exit;
+  if (o.condition.empty() == o.action.empty()) {
+    return line.usage_error(o.condition.empty() ? "a condition or --action NAME [ARG...] is required"
+                                                : "a condition or --action, not both");
+  }
+  if (o.post && o.action.empty()) return line.usage_error("--post needs --action");
+  if (o.period_ns && *o.period_ns <= 0) return line.usage_error("--period-ms needs a positive number of milliseconds");
+  if (at->count() > 0) {
+    o.at_ns = cli::parse_time_list(at_text).value();  // time_list() checked it
+    std::sort(o.at_ns.begin(), o.at_ns.end());
+  }
+  return o;
+}
+
+// What is checked: a condition, or an action's pre or post with its arguments.
+struct Query {
+  std::string title;  // "on_top_of(?x, cube_2)", "stack(cube_1, cube_2) pre"
+  const cond::Condition* condition = nullptr;
+  const cond::Action* action = nullptr;
+  std::vector<std::string> args;
+  bool post = false;
+};
+
+nlohmann::ordered_json answer_json(const cond::Answer& a) {
+  nlohmann::ordered_json literals = nlohmann::ordered_json::array();
+  for (const auto& l : a.literals) literals.push_back({{"literal", l.text}, {"holds", l.holds}});
+  return {{"holds", a.holds},       {"variables", a.variables}, {"bindings", a.bindings},
+          {"binding_count", a.binding_count}, {"nearest", a.nearest},     {"literals", literals},
+          {"missing", a.missing},   {"present", a.present},     {"warnings", a.warnings}};
+}
+
+void print_answer(const Options& o, const Query& q, std::int64_t t, const cond::Answer& a) {
+  if (o.format == io::Format::kJson) {
+    nlohmann::ordered_json j = {{"query", q.title}};
+    const nlohmann::ordered_json answer = answer_json(a);
+    for (const auto& [key, value] : answer.items()) j[key] = value;
+    // The time first, printed exactly (nlohmann would round it to a double).
+    std::cout << "{\"t\": " << io::format_time_json(t) << ", "
+              << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).substr(1) << '\n';
+    return;
+  }
+  std::string text = cond::explain(a);
+  std::cout << "t=" << io::format_time_text(t) << " " << q.title << ": " << text << '\n';
+}
+
+int run(const Options& o) {
+  Expected<CellModel> model = load_cell_model(o.config);
+  if (!model) {
+    std::cerr << "sg check: " << model.error().message << '\n';
+    return cli::kExitBadInput;
+  }
+  for (const std::string& w : model->warnings()) std::cerr << "sg check: warning: " << w << '\n';
+
+  Query q;
+  std::optional<cond::Condition> condition;
+  Expected<cond::CellConditions> conditions = cond::CellConditions{};
+  if (!o.condition.empty()) {
+    cond::Problem problem;
+    Expected<cond::Condition> c = cond::parse_condition(o.condition, *model, &problem);
+    if (!c) {
+      std::cerr << "sg check: " << cond::describe(problem, o.condition, "the condition") << '\n';
+      return cli::kExitBadInput;
+    }
+    condition = std::move(*c);
+    q.condition = &*condition;
+    q.title = o.condition;
+  } else {
+    conditions = o.actions.empty() ? cond::load_cell_conditions(*model) : cond::load_conditions(o.actions, *model);
+    if (!conditions) {
+      std::cerr << "sg check: " << conditions.error().message << '\n';
+      return cli::kExitBadInput;
+    }
+    if (conditions->file.empty()) {
+      std::cerr << "sg check: " << o.config.string()
+                << " names no actions file ([cell] actions = \"FILE\"); give one with --actions\n";
+      return cli::kExitBadInput;
+    }
+    q.action = conditions->find_action(o.action.front());
+    if (q.action == nullptr) {
+      std::vector<std::string_view> names;
+      for (const cond::Action& a : conditions->actions) names.emplace_back(a.name);
+      std::cerr << "sg check: " << conditions->file.string() << " has no action '" << o.action.front() << "'"
+                << did_you_mean(o.action.front(), names) << "; its actions: " << join(names, ", ") << '\n';
+      return cli::kExitBadInput;
+    }
+    q.args.assign(o.action.begin() + 1, o.action.end());
+    for (const std::string& arg : q.args) {
+      // An id, as the poses name objects: no condition text, no variable.
+      if (arg.empty() || arg.front() == '?' || arg.find_first_of("(), \t") != std::string::npos) {
+        std::cerr << "sg check: --action " << q.action->name << ": '" << arg
+                  << "' is not an object id (a condition goes alone, without --action)\n";
+        return cli::kExitBadInput;
+      }
+    }
+    if (q.args.size() > q.action->params.size()) {
+      std::cerr << "sg check: " << q.action->name << " takes at most " << q.action->params.size() << " arguments, "
+                << cond::signature(*q.action) << ", not " << q.args.size() << '\n';
+      return cli::kExitBadInput;
+    }
+    q.post = o.post;
+    q.title = q.action->name + "(" + join(std::vector<std::string_view>(q.args.begin(), q.args.end()), ", ") + ") " +
+              (o.post ? "post" : "pre");
+  }
+
+  const std::int64_t period_ns = o.period_ns ? *o.period_ns : io::round_to_ns(model->config().period_s);
+  std::optional<LogRun> log = LogRun::load("sg check", o.poses, *model, period_ns);
+  if (!log) return cli::kExitBadInput;
+  if (log->empty()) {
+    std::cerr << "sg check: " << o.poses.string() << ": no valid frame\n";
+    return cli::kExitBadInput;
+  }
+  SceneState state(*model);
+  state.set_period_ns(period_ns);
+  bool all_hold = true;
+  std::optional<std::string> failure;  // an argument the graph cannot take (a type mismatch)
+  auto check = [&](std::int64_t t) {
+    const cond::Graph graph = cond::Graph::of(state);
+    Expected<cond::Answer> a = q.action != nullptr ? cond::check_action(*q.action, q.post, q.args, graph, o.max_bindings)
+                                                   : Expected<cond::Answer>(cond::evaluate(*q.condition, graph, {}, o.max_bindings));
+    if (!a) {
+      if (!failure) failure = a.error().message;
+      return;
+    }
+    all_hold = all_hold && a->holds;
+    print_answer(o, q, t, *a);
+  };
+  std::vector<std::int64_t> at = o.at_ns;
+  const bool at_end = at.empty();
+  AtTimes times(at, check);
+  log->run(state, [&](std::int64_t t) { if (!at_end) times.until(t); }, nullptr);
+  if (at_end) {
+    check(log->last_time());
+  } else {
+    times.until(std::nullopt);
+  }
+  if (failure) {
+    std::cerr << "sg check: " << *failure << '\n';
+    return cli::kExitBadInput;
+  }
+  log->print_summary();
+  return all_hold ? cli::kExitOk : cli::kExitFailure;
+}
+
+}  // namespace
+
+int check_main(int argc, char** argv) {
+  auto options = parse_options(argc, argv);
+  if (const int* exit = std::get_if<int>(&options)) return *exit;
+  return run(std::get<Options>(options));
+}
+
+}  // namespace sg::tools
