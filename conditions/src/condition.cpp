@@ -433,6 +433,16 @@ std::vector<std::uint32_t> Condition::free_variables() const {
   return out;
 }
 
+std::vector<RelationId> Condition::relations() const {
+  std::vector<RelationId> out;
+  for (const Node& n : nodes) {
+    if (n.kind == Node::Kind::kAtom) out.push_back(n.relation_id);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 std::string describe(const Problem& p, std::string_view text, std::string_view where) {
   std::string out = std::string(where) + ":" + std::to_string(p.span.column) + ": " + p.message + "\n  ";
   out += text;

@@ -2,67 +2,17 @@
 
 #include <algorithm>
 #include <functional>
+#include <set>
 
 #include "sg/suggest.hpp"
 
 namespace sg::cond {
 
-Graph Graph::of(const SceneState& state) {
-  Graph g(state.model());
-  for (std::uint32_t i = 0; i < state.slot_count(); ++i) {
-    const ObjectIndex x(i);
-    if (state.live(x)) g.add_object(state.object_id(x), state.object(x).type);
-  }
-  const TripletPool& pool = state.triplets();
-  for (std::uint32_t i = 0; i < state.slot_count(); ++i) {
-    const ObjectIndex x(i);
-    if (!state.live(x)) continue;
-    for (TripletSlot t = pool.first_as_subject(x); t.valid(); t = pool.next_as_subject(t)) {
-      g.add(state.object_id(pool.subject(t)), pool.relation(t), state.object_id(pool.object(t)));
-    }
-  }
-  return g;
-}
-
-void Graph::add_object(std::string_view id, TypeId type) {
-  if (index_.count(id) != 0) return;
-  index_.emplace(std::string(id), static_cast<std::uint32_t>(ids_.size()));
-  ids_.emplace_back(id);
-  types_.push_back(type);
-}
-
-bool Graph::add(std::string_view subject, RelationId relation, std::string_view object) {
-  const auto s = find(subject), o = find(object);
-  if (!s || !o) return false;
-  facts_.emplace(relation.value(), *s, *o);
-  return true;
-}
-
-std::optional<std::uint32_t> Graph::find(std::string_view id) const {
-  const auto it = index_.find(id);
-  if (it == index_.end()) return std::nullopt;
-  return it->second;
-}
-
-bool Graph::holds(RelationId r, std::uint32_t subject, std::uint32_t object) const {
-  return facts_.count({r.value(), subject, object}) != 0;
-}
-
-bool Graph::any(RelationId r, std::optional<std::uint32_t> subject, std::optional<std::uint32_t> object) const {
-  if (subject && object) return holds(r, *subject, *object);
-  const auto from = facts_.lower_bound({r.value(), subject.value_or(0), 0});
-  for (auto it = from; it != facts_.end() && std::get<0>(*it) == r.value(); ++it) {
-    if (subject && std::get<1>(*it) != *subject) break;
-    if (!object || std::get<2>(*it) == *object) return true;
-  }
-  return false;
-}
-
 namespace {
 
-class Evaluator {
+class Enumerator {
  public:
-  Evaluator(const Condition& c, const Graph& g) : c_(c), g_(g), value_(c.variables.size()) {}
+  Enumerator(const Condition& c, const Graph& g) : c_(c), g_(g), value_(c.variables.size()) {}
 
   bool eval(std::uint32_t node) {
     const Node& n = c_.nodes[node];
@@ -102,8 +52,8 @@ class Evaluator {
   bool enumerate(const std::vector<std::uint32_t>& vars, std::size_t k, const std::function<bool()>& visit) {
     if (k == vars.size()) return visit();
     const Variable& v = c_.variables[vars[k]];
-    for (std::uint32_t o = 0; o < g_.object_count(); ++o) {
-      if (v.type && g_.type(o) != *v.type) continue;
+    for (std::uint32_t o = 0; o < g_.slot_count(); ++o) {
+      if (!g_.live(o) || (v.type && g_.type(o) != *v.type)) continue;
       value_[vars[k]] = o;
       const bool go_on = enumerate(vars, k + 1, visit);
       value_[vars[k]].reset();
@@ -194,7 +144,9 @@ Answer evaluate(const Condition& c, const Graph& g, const std::map<std::string, 
   Answer a;
   // Ids the condition names that the graph does not hold.
   std::vector<std::string_view> ids;
-  for (std::uint32_t o = 0; o < g.object_count(); ++o) ids.emplace_back(g.id(o));
+  for (std::uint32_t o = 0; o < g.slot_count(); ++o) {
+    if (g.live(o)) ids.emplace_back(g.id(o));
+  }
   std::set<std::string> warned;
   for (const Node& n : c.nodes) {
     for (const Term& t : n.args) {
@@ -204,7 +156,7 @@ Answer evaluate(const Condition& c, const Graph& g, const std::map<std::string, 
     }
   }
 
-  Evaluator e(c, g);
+  Enumerator e(c, g);
   std::vector<std::uint32_t> free;
   for (const std::uint32_t v : c.free_variables()) {
     const auto it = given.find(c.variables[v].name);
@@ -229,7 +181,7 @@ Answer evaluate(const Condition& c, const Graph& g, const std::map<std::string, 
       if (a.bindings.size() < max_bindings) {
         std::vector<std::string> b;
         b.reserve(free.size());
-        for (const std::uint32_t v : free) b.push_back(g.id(*e.values()[v]));
+        for (const std::uint32_t v : free) b.emplace_back(g.id(*e.values()[v]));
         a.bindings.push_back(std::move(b));
       }
     } else if (!a.holds) {
@@ -249,7 +201,7 @@ Answer evaluate(const Condition& c, const Graph& g, const std::map<std::string, 
     if (std::find(free.begin(), free.end(), v) != free.end()) e.values()[v] = nearest[v];
   }
   for (const std::uint32_t v : free) {
-    if (nearest[v]) a.nearest.push_back(g.id(*nearest[v]));
+    if (nearest[v]) a.nearest.emplace_back(g.id(*nearest[v]));
   }
   for (const std::uint32_t l : literals) {
     const bool holds = e.eval(l);

@@ -65,6 +65,10 @@ struct Condition {
   // The free variables, in order of first appearance: what a query's
   // bindings bind.
   [[nodiscard]] std::vector<std::uint32_t> free_variables() const;
+  // The relations (and attributes) its atoms name, each once, in ascending
+  // id: a graph change outside them cannot change its truth, unless objects
+  // come or go (what its variables range over).
+  [[nodiscard]] std::vector<RelationId> relations() const;
 };
 
 // A problem in a condition: where, and a sentence.

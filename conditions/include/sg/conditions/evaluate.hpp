@@ -5,52 +5,23 @@
 // literals) with what it lacks. Closed world over the one graph: what is not
 // in it does not hold.
 //
-// This first evaluator enumerates: free and quantified variables range over
-// the graph's objects of their type. Its cost grows with objects^variables;
-// the fast path (lookups, joins) comes with the service's checks.
+// evaluate() is the explaining path, for when a user asks: it enumerates
+// (free and quantified variables range over the graph's objects of their
+// type, its cost grows with objects^variables) and allocates. The fast path,
+// which only answers whether a condition holds and how many bindings it has,
+// is the compiled Evaluator (evaluator.hpp); the two agree (a property test
+// checks it).
 #pragma once
 
 #include <cstdint>
 #include <map>
-#include <set>
 #include <string>
-#include <string_view>
-#include <tuple>
 #include <vector>
 
 #include "sg/conditions/condition.hpp"
-#include "sg/scene_state.hpp"
+#include "sg/conditions/graph.hpp"
 
 namespace sg::cond {
-
-// The graph a condition is checked against: its objects (with their types)
-// and its triplets.
-class Graph {
- public:
-  explicit Graph(const CellModel& model) : model_(&model) {}
-  // The graph of a scene as it stands (its live objects and triplets).
-  static Graph of(const SceneState& state);
-
-  void add_object(std::string_view id, TypeId type);
-  // A triplet; its objects must have been added (else it is ignored: false).
-  bool add(std::string_view subject, RelationId relation, std::string_view object);
-
-  [[nodiscard]] const CellModel& model() const noexcept { return *model_; }
-  [[nodiscard]] std::size_t object_count() const noexcept { return ids_.size(); }
-  [[nodiscard]] const std::string& id(std::uint32_t object) const { return ids_[object]; }
-  [[nodiscard]] TypeId type(std::uint32_t object) const { return types_[object]; }
-  [[nodiscard]] std::optional<std::uint32_t> find(std::string_view id) const;
-  [[nodiscard]] bool holds(RelationId r, std::uint32_t subject, std::uint32_t object) const;
-  // Whether any triplet of `r` matches, an unset side matching any object.
-  [[nodiscard]] bool any(RelationId r, std::optional<std::uint32_t> subject, std::optional<std::uint32_t> object) const;
-
- private:
-  const CellModel* model_;
-  std::vector<std::string> ids_;
-  std::vector<TypeId> types_;
-  std::map<std::string, std::uint32_t, std::less<>> index_;
-  std::set<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>> facts_;  // relation, subject, object
-};
 
 struct Answer {
   bool holds = false;
