@@ -63,7 +63,7 @@ void Graph::grow(std::size_t objects, std::size_t triplets) {
   model_ = old.model_;
   relations_ = old.relations_;
   fixed_ = false;
-  allocate(std::max(objects, old.objects_cap_), std::max(triplets, old.facts_.size()));
+  allocate(objects, triplets);
   for (std::uint32_t o = 0; o < old.slot_count_; ++o) {
     if (old.live(o)) add_at(o, old.id(o), old.types_[o]);
   }
@@ -77,13 +77,15 @@ void Graph::grow(std::size_t objects, std::size_t triplets) {
 }
 
 void Graph::reserve(std::size_t objects, std::size_t triplets) {
-  if (objects > objects_cap_ || triplets > facts_.size()) grow(objects, triplets);
+  objects = std::max<std::size_t>(objects, slot_count_);
+  triplets = std::max(triplets, triplets_);
+  if (objects != objects_cap_ || triplets != facts_.size()) grow(objects, triplets);
   fixed_ = true;
 }
 
 Graph Graph::of(const SceneState& state) {
   Graph g(state.model());
-  g.grow(state.slot_count(), state.triplets().size());
+  g.grow(std::max<std::size_t>(state.slot_count(), 8), std::max<std::size_t>(state.triplets().size(), 32));
   g.sync_objects(state);
   const TripletPool& pool = state.triplets();
   for (std::uint32_t i = 0; i < state.slot_count(); ++i) {

@@ -14,6 +14,7 @@ add_executable(sg_unit_tests
   test_time_text.cpp
   test_text.cpp
   test_conditions.cpp
+  test_conditions_fast.cpp
   test_cli.cpp
   test_cell_config.cpp
   test_toml_reader.cpp
