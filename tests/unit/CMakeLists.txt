@@ -35,9 +35,9 @@ gtest_discover_tests(sg_unit_tests)
 # The allocation-free proof runs in its own executable: the probe replaces the
 # allocator of the executable it is linked into (so not under a sanitizer).
 if(SG_ALLOC_PROBE)
-add_executable(sg_alloc_tests test_allocation_free.cpp)
+add_executable(sg_alloc_tests test_allocation_free.cpp test_conditions_allocation_free.cpp)
 target_include_directories(sg_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
-target_link_libraries(sg_alloc_tests PRIVATE sg_alloc_probe sg_sim sg_io sg::core sg_warnings GTest::gtest_main
+target_link_libraries(sg_alloc_tests PRIVATE sg_alloc_probe sg_sim sg_io sg::conditions sg::core sg_warnings GTest::gtest_main
                       Eigen3::Eigen Threads::Threads)
 target_compile_definitions(sg_alloc_tests PRIVATE
   SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
