@@ -29,4 +29,12 @@ target_link_libraries(sg-perf PRIVATE sg::core sg_io sg_alloc_probe sg_warnings 
 target_compile_definitions(sg-perf PRIVATE SG_PERF_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 # The plugins are loaded from <bin>/../lib/sg/plugins at run time.
 add_dependencies(sg-perf sg_plugins)
+# bench-conditions: the condition fast path (ground checks, a three-variable
+# query over 100 objects, 100 watches beside step()) on sg-perf's synthetic
+# cells (docs/PERFORMANCE.md "Conditions"); here for the embedded thesis cell.
+add_executable(bench-conditions bench_conditions/main.cpp sg_perf/synthetic_cell.cpp)
+target_include_directories(bench-conditions PRIVATE sg_perf ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(bench-conditions PRIVATE sg::conditions sg::core sg_warnings)
+target_compile_definitions(bench-conditions PRIVATE SG_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+add_dependencies(bench-conditions sg_plugins)
 endif()

@@ -34,6 +34,7 @@ void Graph::allocate(std::size_t objects, std::size_t triplets) {
   id_length_.assign(objects, 0);
   types_.assign(objects, TypeId{});
   live_.assign(objects, 0);
+  appearance_.assign(objects, 0);
   live_list_.clear();
   live_list_.reserve(objects);
   live_at_.assign(objects, kNone);
@@ -65,7 +66,7 @@ void Graph::grow(std::size_t objects, std::size_t triplets) {
   fixed_ = false;
   allocate(objects, triplets);
   for (std::uint32_t o = 0; o < old.slot_count_; ++o) {
-    if (old.live(o)) add_at(o, old.id(o), old.types_[o]);
+    if (old.live(o) && add_at(o, old.id(o), old.types_[o])) appearance_[o] = old.appearance_[o];
   }
   for (std::uint32_t f = 0; f < old.facts_.size(); ++f) {
     const Fact& x = old.facts_[f];
@@ -148,6 +149,7 @@ bool Graph::add_at(std::uint32_t slot, std::string_view id, TypeId type) {
   id_length_[slot] = static_cast<std::uint8_t>(id.size());
   types_[slot] = type;
   live_[slot] = 1;
+  appearance_[slot] = 0;
   slot_count_ = std::max(slot_count_, slot + 1);
   live_at_[slot] = static_cast<std::uint32_t>(live_list_.size());
   live_list_.push_back(slot);
@@ -299,12 +301,14 @@ bool Graph::sync_objects(const SceneState& state) {
     const ObjectIndex x(i);
     const bool want = state.live(x);
     const bool have = live(i);
-    if (have && (!want || id(i) != state.object_id(x) || types_[i] != state.object(x).type)) {
+    // A slot's arrival number tells one object from the next in it.
+    if (have && (!want || appearance_[i] != state.object(x).appearance)) {
       remove_object(i);
       changed = true;
     }
-    if (want && !live(i)) {
-      changed = add_at(i, state.object_id(x), state.object(x).type) || changed;
+    if (want && !live(i) && add_at(i, state.object_id(x), state.object(x).type)) {
+      appearance_[i] = state.object(x).appearance;
+      changed = true;
     }
   }
   for (std::uint32_t i = slots; i < slot_count_; ++i) changed = remove_object(i) || changed;

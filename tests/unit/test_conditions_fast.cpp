@@ -424,5 +424,65 @@ TEST(Watches, UpdateEvaluatesWhatAChangeTouchesAndSaysWhatFlipped) {
   EXPECT_TRUE(set.holds(all_up));
 }
 
+// Told the changed triplets, a set evaluates only the watches with an atom
+// that reads one: by relation, and by id where the atom names ids.
+TEST(Watches, UpdateByTripletsEvaluatesOnlyTheAtomsThatReadThem) {
+  Graph g(thesis());
+  for (const char* id : {"cube_1", "cube_2", "cube_3"}) g.add_object(id, type("cube"));
+  g.add_object("gripper_1", type("gripper"));
+  WatchSet set(thesis(), 8);
+  const std::uint32_t one_two = *set.add("one_two", parse_ok("on_top_of(cube_1, cube_2)"));
+  const std::uint32_t on_two = *set.add("on_two", parse_ok("exists ?x (on_top_of(?x, cube_2))"));
+  const std::uint32_t any_on = *set.add("any", parse_ok("on_top_of(_, _)"));
+  const std::uint32_t up = *set.add("up", parse_ok("upright(cube_3)"));
+  const std::uint32_t ghost = *set.add("ghost", parse_ok("on_top_of(cube_9, cube_2)"));
+  std::vector<WatchFlip> flips;
+  flips.reserve(set.capacity());
+  EXPECT_EQ(set.update(g, std::span<const Triplet>{}, std::span<const Triplet>{}, false, flips), 5u) << "all new";
+  const auto triplet = [&](const char* s, const char* r, const char* o) {
+    return Triplet{ObjectIndex(*g.find(s)), rel(r), ObjectIndex(*g.find(o))};
+  };
+  const auto ids_of = [&] {
+    std::set<std::uint32_t> out;
+    for (const WatchFlip& f : flips) out.insert(f.watch);
+    return out;
+  };
+  // cube_3 on cube_1: only the watch on any on_top_of reads it.
+  flips.clear();
+  g.add("cube_3", rel("on_top_of"), "cube_1");
+  std::vector<Triplet> added = {triplet("cube_3", "on_top_of", "cube_1")};
+  EXPECT_EQ(set.update(g, added, {}, false, flips), 1u);
+  EXPECT_EQ(ids_of(), std::set<std::uint32_t>{any_on});
+  // cube_1 on cube_2: the ground watch, the one on cube_2, the any; not cube_3's.
+  flips.clear();
+  g.add("cube_1", rel("on_top_of"), "cube_2");
+  added = {triplet("cube_1", "on_top_of", "cube_2")};
+  EXPECT_EQ(set.update(g, added, {}, false, flips), 3u);
+  EXPECT_EQ(ids_of(), (std::set<std::uint32_t>{one_two, on_two})) << "any held already";
+  // An attribute: (cube_3, upright, cube_3).
+  flips.clear();
+  g.add("cube_3", rel("upright"), "cube_3");
+  added = {triplet("cube_3", "upright", "cube_3")};
+  EXPECT_EQ(set.update(g, added, {}, false, flips), 1u);
+  EXPECT_EQ(ids_of(), std::set<std::uint32_t>{up});
+  // Removed triplets count as much as added ones.
+  flips.clear();
+  const std::vector<Triplet> removed = {triplet("cube_1", "on_top_of", "cube_2")};
+  g.remove(*g.find("cube_1"), rel("on_top_of"), *g.find("cube_2"));
+  EXPECT_EQ(set.update(g, {}, removed, false, flips), 3u);
+  EXPECT_EQ(ids_of(), (std::set<std::uint32_t>{one_two, on_two}));
+  // cube_9 comes: objects changed, everything is evaluated, its id now read.
+  flips.clear();
+  g.add_object("cube_9", type("cube"));
+  g.add("cube_9", rel("on_top_of"), "cube_2");
+  EXPECT_EQ(set.update(g, {}, {}, true, flips), 5u);
+  EXPECT_EQ(ids_of(), (std::set<std::uint32_t>{on_two, ghost}));
+  flips.clear();
+  g.remove(*g.find("cube_9"), rel("on_top_of"), *g.find("cube_2"));
+  EXPECT_EQ(set.update(g, {}, std::vector<Triplet>{triplet("cube_9", "on_top_of", "cube_2")}, false, flips), 3u);
+  EXPECT_EQ(ids_of(), (std::set<std::uint32_t>{on_two, ghost}));
+  EXPECT_FALSE(set.holds(ghost));
+}
+
 }  // namespace
 }  // namespace sg::cond

@@ -140,6 +140,7 @@ class Graph {
   std::vector<std::uint8_t> id_length_;
   std::vector<TypeId> types_;
   std::vector<std::uint8_t> live_;
+  std::vector<std::uint64_t> appearance_;  // ObjectSlot::appearance of a synced object (0: added by id)
   std::vector<std::uint32_t> live_list_, live_at_;  // live objects; an object's place in it
   std::vector<std::vector<std::uint32_t>> type_lists_;
   std::vector<std::uint32_t> type_at_;

@@ -49,6 +49,14 @@ class WatchSet {
   // but counted in flips_dropped()). Returns how many were evaluated.
   std::size_t update(const Graph& graph, std::span<const RelationId> changed, bool objects_changed,
                      std::vector<WatchFlip>& flips);
+  // The same, finer: told the cycle's changed triplets (numbered as
+  // `graph`'s objects: StepResult::added and ::removed when the graph is
+  // numbered as the state, Graph::of / sync_objects), it re-evaluates only
+  // the watches with an atom that could read one of them (its relation, and
+  // its ids where it names ids: on_top_of(cube_1, ?y) reads no triplet about
+  // cube_2 on cube_3). Real-time after warm-up, no allocation.
+  std::size_t update(const Graph& graph, std::span<const Triplet> added, std::span<const Triplet> removed,
+                     bool objects_changed, std::vector<WatchFlip>& flips);
 
   // Its truth at the last update (false before its first).
   [[nodiscard]] bool holds(std::uint32_t id) const;
@@ -77,10 +85,26 @@ class WatchSet {
     std::optional<Evaluator> evaluator;
     std::vector<RelationId> relations;
   };
+  // An atom of a watch as a pattern over triplets: its relation's list
+  // holds (watch, subject, object), ids as indices into names_, or kAny.
+  static constexpr std::uint32_t kAny = UINT32_MAX;
+  struct Pattern {
+    std::uint32_t watch;
+    std::uint32_t subject, object;
+  };
   void evaluate(std::uint32_t id, const Graph& graph, std::vector<WatchFlip>& flips) noexcept;
+  void begin(const Graph& graph, std::vector<WatchFlip>& flips) noexcept;
+  void touched(const Graph& graph, const Triplet& t, std::vector<WatchFlip>& flips) noexcept;
+  std::uint32_t name_index(const std::string& id);
+  void resolve(const Graph& graph) noexcept;
+  [[nodiscard]] std::uint32_t subject_of(const Pattern& p) const noexcept;
 
   std::vector<Watch> watches_;
   std::vector<std::vector<std::uint32_t>> by_relation_;  // per relation: the watches that name it
+  std::vector<std::vector<Pattern>> patterns_;           // per relation: the atoms that name it
+  std::vector<std::string> names_;                       // ids the watches name
+  std::vector<std::uint32_t> resolved_;                  // their numbers in the graph (kAny: not in it)
+  std::uint64_t resolved_version_ = 0;
   std::vector<std::uint32_t> ids_;                       // live, in the order added
   std::vector<std::uint32_t> fresh_;                     // not evaluated yet
   std::uint64_t refused_ = 0, dropped_ = 0, stamp_ = 0;
