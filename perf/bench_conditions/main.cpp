@@ -371,7 +371,7 @@ int main(int argc, char** argv) {
       char* end = nullptr;
       const unsigned long long v = std::strtoull(argv[++i], &end, 10);
       if (end == argv[i] || *end != '\0' || (v == 0 && a != "--query-watches")) {
-        std::fprintf(stderr, "bench-conditions: %s takes a positive number, not '%s'\n", a.c_str(), argv[i]);
+        (void)std::fprintf(stderr, "bench-conditions: %s takes a positive number, not '%s'\n", a.c_str(), argv[i]);
         return 2;
       }
       if (a == "--cycles") {
@@ -382,7 +382,7 @@ int main(int argc, char** argv) {
         queries = static_cast<std::uint32_t>(std::min<unsigned long long>(v, 100));
       }
     } else {
-      std::fprintf(stderr, "usage: bench-conditions [--cycles N] [--seed S] [--query-watches Q]\n");
+      (void)std::fprintf(stderr, "usage: bench-conditions [--cycles N] [--seed S] [--query-watches Q]\n");
       return a == "--help" || a == "-h" ? 0 : 2;
     }
   }
@@ -402,7 +402,7 @@ int main(int argc, char** argv) {
     query_over_100(cycles / 4, seed);
     watches_beside_step(cycles, seed, queries);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench-conditions: %s\n", e.what());
+    (void)std::fprintf(stderr, "bench-conditions: %s\n", e.what());
     return 1;
   }
   return 0;
