@@ -90,7 +90,9 @@ class Graph {
   [[nodiscard]] bool any(RelationId r, std::optional<std::uint32_t> subject,
                          std::optional<std::uint32_t> object) const noexcept;
   // How many triplets of r there are; from `subject`; to `object`.
-  [[nodiscard]] std::uint32_t count(RelationId r) const noexcept { return rel_count_[r.value()]; }
+  [[nodiscard]] std::uint32_t count(RelationId r) const noexcept {
+    return r.value() < relations_ ? rel_count_[r.value()] : 0;
+  }
   [[nodiscard]] std::uint32_t count_from(RelationId r, std::uint32_t subject) const noexcept;
   [[nodiscard]] std::uint32_t count_to(RelationId r, std::uint32_t object) const noexcept;
   [[nodiscard]] std::size_t triplet_count() const noexcept { return triplets_; }
