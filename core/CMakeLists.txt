@@ -21,6 +21,7 @@ add_library(sg_core STATIC
   src/config/csv_tables.cpp
   src/plugin/plugin_loader.cpp
   src/engine/cell_model.cpp
+  src/engine/explain.cpp
   src/engine/host_services.cpp
   src/engine/pose.cpp
   src/engine/sample_check.cpp

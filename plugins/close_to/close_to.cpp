@@ -27,14 +27,16 @@ class CloseTo {
       : distance_m_(c.threshold("distance_m")), disabled_(c.value("distance_m").create == 0.0) {}
 
   // REAL-TIME (as real-time as the host's surface_distance, which the ABI
-  // promises is).
-  int32_t evaluate(const sg::sdk::Call& call) const noexcept {
-    if (disabled_) return SG_DOES_NOT_HOLD;
+  // promises is). evaluate and explain: the surface distance against
+  // distance_m.
+  int32_t decide(const sg::sdk::Call& call, sg::sdk::Explain& why) const noexcept {
+    if (disabled_) return why.fail("close_to is disabled (distance_m create 0)");
     double distance = 0.0;
     const int32_t status = call.host.surface_distance(call.subject, *call.object, distance);
     if (status < 0) return status;
     if (!std::isfinite(distance)) return SG_ERR_STATE;
-    return distance <= distance_m_[call.mode] ? SG_HOLDS : SG_DOES_NOT_HOLD;
+    why.measure("distance", SG_UNIT_METRES, SG_PARAM_UPPER, distance, distance_m_[call.mode]);
+    return why.verdict();
   }
 
   // NOT real-time. A disabled relation needs no pair from the broadphase.

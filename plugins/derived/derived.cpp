@@ -25,27 +25,45 @@ class Derived {
       : on_top_of_(c.relation_id("on_top_of")), holding_(c.relation_id("holding")) {}
 
   // REAL-TIME (as real-time as the host's count_relations, which the ABI
-  // promises is).
-  int32_t evaluate(const sg::sdk::Call& call) const noexcept {
+  // promises is). evaluate and explain: the counts each relation needs,
+  // against 0 (none may be) or 1 (one must be).
+  int32_t decide(const sg::sdk::Call& call, sg::sdk::Explain& why) const noexcept {
     if (!call.host.offers_count_relations()) return SG_ERR_STATE;
     const sg_object_view& x = call.subject;
-    if (x.is_gripper != 0) return SG_DOES_NOT_HOLD;
-    // Ask only for the counts the relation needs: each is a host query.
-    const auto in_grasp = [&] { return call.host.count_relations(x, holding_, SG_ROLE_OBJECT); };
-    const auto in_support = [&] { return call.host.count_relations(x, on_top_of_, SG_ROLE_OBJECT); };
-    const auto out_support = [&] { return call.host.count_relations(x, on_top_of_, SG_ROLE_SUBJECT); };
-
-    bool holds = false;
+    if (x.is_gripper != 0) return why.fail(x.id, " is a gripper");
+    // Each relation asks for its own counts only: each is a host query.
+    const auto none = [&](const char* name, sg_relation_id relation, sg_role role) {
+      return why.measure(name, SG_UNIT_COUNT, SG_PARAM_UPPER, count(call, relation, role), 0.0);
+    };
+    const auto some = [&](const char* name, sg_relation_id relation, sg_role role) {
+      return why.measure(name, SG_UNIT_COUNT, SG_PARAM_LOWER, count(call, relation, role), 1.0);
+    };
     switch (call.relation) {
-      case kHeld: holds = in_grasp() > 0; break;
-      case kBlocked: holds = in_support() > 0; break;
-      case kStacked: holds = in_support() == 0 && out_support() > 0; break;
-      default: holds = in_support() == 0 && in_grasp() == 0; break;
+      case kHeld: some(kHolders, holding_, SG_ROLE_OBJECT); break;
+      case kBlocked: some(kOnIt, on_top_of_, SG_ROLE_OBJECT); break;
+      case kStacked:
+        none(kOnIt, on_top_of_, SG_ROLE_OBJECT);
+        some(kUnderIt, on_top_of_, SG_ROLE_SUBJECT);
+        break;
+      default:
+        none(kOnIt, on_top_of_, SG_ROLE_OBJECT);
+        none(kHolders, holding_, SG_ROLE_OBJECT);
+        break;
     }
-    return holds ? SG_HOLDS : SG_DOES_NOT_HOLD;
+    return why.verdict();
   }
 
  private:
+  // The names explain gives the counts: triplets (?, holding, x), (?,
+  // on_top_of, x) and (x, on_top_of, ?).
+  static constexpr const char* kHolders = "grippers holding it";
+  static constexpr const char* kOnIt = "objects on top of it";
+  static constexpr const char* kUnderIt = "objects it is on top of";
+
+  static double count(const sg::sdk::Call& call, sg_relation_id relation, sg_role role) noexcept {
+    return static_cast<double>(call.host.count_relations(call.subject, relation, role));
+  }
+
   sg_relation_id on_top_of_;
   sg_relation_id holding_;
 };

@@ -14,11 +14,15 @@ class GripperState {
   enum Relation : sg_relation_index { kOpen = 0, kClosed = 1 };
   static constexpr sg_relation_spec kRelations[] = {{"open"}, {"closed"}};
 
-  // REAL-TIME.
-  int32_t evaluate(const sg::sdk::Call& call) const noexcept {
-    if (call.subject.is_gripper == 0) return SG_DOES_NOT_HOLD;
-    const bool closed = call.subject.closed != 0;
-    return (call.relation == kClosed) == closed ? SG_HOLDS : SG_DOES_NOT_HOLD;
+  // REAL-TIME. evaluate and explain: the flag, in words.
+  int32_t decide(const sg::sdk::Call& call, sg::sdk::Explain& why) const noexcept {
+    const sg_object_view& x = call.subject;
+    if (x.is_gripper == 0) return why.fail(x.id, " is not a gripper");
+    const bool closed = x.closed != 0;
+    const char* state = closed ? " is closed" : " is open";
+    if ((call.relation == kClosed) != closed) return why.fail(x.id, state);
+    why.note(x.id, state);
+    return why.verdict();
   }
 };
 

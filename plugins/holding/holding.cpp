@@ -29,14 +29,25 @@ class Holding {
   // NOT real-time.
   explicit Holding(const sg::sdk::Create& c) : distance_m_(c.threshold("surface_distance_m")) {}
 
-  // REAL-TIME.
-  int32_t evaluate(const sg::sdk::Call& call) const noexcept {
+  // REAL-TIME. evaluate and explain: the tool point's signed distance to
+  // the object's surface against surface_distance_m, and the flag.
+  int32_t decide(const sg::sdk::Call& call, sg::sdk::Explain& why) const noexcept {
     const sg_object_view& gripper = call.subject;
     const sg_object_view& object = *call.object;
-    if (gripper.is_gripper == 0 || gripper.closed == 0 || object.is_gripper != 0) return SG_DOES_NOT_HOLD;
+    if (gripper.is_gripper == 0) return why.fail(gripper.id, " is not a gripper");
+    if (object.is_gripper != 0) return why.fail(object.id, " is a gripper");
     const double distance = sg::plugins::signed_distance(object, gripper.position);
+    if (gripper.closed == 0) {
+      // Open: it holds nothing, wherever its tool point is (the distance, if
+      // there is one, for the reader).
+      if (std::isfinite(distance)) {
+        why.measure("distance", SG_UNIT_METRES, SG_PARAM_UPPER, distance, distance_m_[call.mode]);
+      }
+      return why.fail(gripper.id, " is open");
+    }
     if (!std::isfinite(distance)) return SG_ERR_STATE;  // a shape without an inside, or a bad pose
-    return distance <= distance_m_[call.mode] ? SG_HOLDS : SG_DOES_NOT_HOLD;
+    why.measure("distance", SG_UNIT_METRES, SG_PARAM_UPPER, distance, distance_m_[call.mode]);
+    return why.verdict();
   }
 
   // NOT real-time. The tool point is at most the destroy distance from the

@@ -44,20 +44,34 @@ class OnTopOf {
         overlap_fraction_(c.threshold("overlap_fraction")) {}
 
   // REAL-TIME (as real-time as the host's support_contact, which the ABI
-  // promises is).
-  int32_t evaluate(const sg::sdk::Call& call) const noexcept {
-    if (call.subject.is_gripper != 0 || call.object->is_gripper != 0) return SG_DOES_NOT_HOLD;
+  // promises is). evaluate and explain: measures |gap| against the contact
+  // gap, the overlap against its fraction and each support surface's tilt
+  // against the face tilt; the cases where no contact is found, in words.
+  int32_t decide(const sg::sdk::Call& call, sg::sdk::Explain& why) const noexcept {
+    const sg_object_view& upper = call.subject;
+    const sg_object_view& lower = *call.object;
+    if (upper.is_gripper != 0) return why.fail(upper.id, " is a gripper");
+    if (lower.is_gripper != 0) return why.fail(lower.id, " is a gripper");
+    const double max_tilt = face_tilt_rad_[call.mode];
     sg_support_contact contact{};
-    const sg_contact_status found =
-        call.host.support_contact(call.subject, *call.object, face_tilt_rad_[call.mode], contact);
+    const sg_contact_status found = call.host.support_contact(upper, lower, max_tilt, contact);
     if (found < 0) return found;  // the host's error status, as it gave it
-    // Not facing each other, or no support surface within the tilt.
-    if (found == SG_CONTACT_NONE || found == SG_CONTACT_NOT_APPLICABLE) return SG_DOES_NOT_HOLD;
+    if (found == SG_CONTACT_NOT_APPLICABLE) {
+      return why.fail("no support surface within ", sg::sdk::Degrees{max_tilt}, " of the vertical: ", upper.id,
+                      " facing down or ", lower.id, " facing up");
+    }
+    if (found == SG_CONTACT_NONE) return why.fail(upper.id, " does not rest over ", lower.id);
     if (found != SG_CONTACT_FOUND) return SG_ERR_STATE;
     if (!std::isfinite(contact.gap) || !std::isfinite(contact.overlap_fraction)) return SG_ERR_STATE;
-    const bool in_contact = std::fabs(contact.gap) <= contact_gap_m_[call.mode];
-    const bool overlapping = contact.overlap_fraction >= overlap_fraction_[call.mode];
-    return in_contact && overlapping ? SG_HOLDS : SG_DOES_NOT_HOLD;
+    // |gap|: a small interpenetration from pose noise still counts as contact.
+    why.measure("gap", SG_UNIT_METRES, SG_PARAM_UPPER, std::fabs(contact.gap), contact_gap_m_[call.mode]);
+    why.measure("overlap", SG_UNIT_FRACTION, SG_PARAM_LOWER, contact.overlap_fraction, overlap_fraction_[call.mode]);
+    // Within the tilt whenever the host finds a contact (it looks for the
+    // surfaces within max_tilt): the figures, for the reader.
+    why.measure("bottom tilt", SG_UNIT_RADIANS, SG_PARAM_UPPER, contact.bottom_tilt, max_tilt);
+    why.measure("top tilt", SG_UNIT_RADIANS, SG_PARAM_UPPER, contact.top_tilt, max_tilt);
+    if (contact.gap < 0) why.note(upper.id, " reaches ", sg::sdk::Millimetres{-contact.gap}, " into ", lower.id);
+    return why.verdict();
   }
 
   // NOT real-time. Beyond the destroy gap the surfaces cannot be in contact

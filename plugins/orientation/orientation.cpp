@@ -43,6 +43,9 @@ class Orientation {
   enum Relation : sg_relation_index { kUpright = 0, kOnASide = 1, kUpsideDown = 2, kRelationCount = 3 };
   // The parameter of each relation has the relation's index.
   static constexpr sg_relation_spec kRelations[kRelationCount] = {{"upright"}, {"on_a_side"}, {"upside_down"}};
+  // What explain calls the angle each relation measures.
+  static constexpr const char* kMeasureNames[kRelationCount] = {"angle from upright", "angle from a side",
+                                                                "angle from upside down"};
   static constexpr sg_param_spec kParams[kRelationCount] = {
       sg::sdk::upper("upright_deg", 10.0, 25.0, 0.0, 90.0,
                      "largest angle in degrees between body z+ and world z+ for upright"),
@@ -71,8 +74,9 @@ class Orientation {
     for (uint32_t r = 0; r < kRelationCount; ++r) limit_rad_[r] = c.threshold(kParams[r].name, kRadiansPerDegree);
   }
 
-  // REAL-TIME.
-  int32_t evaluate(const sg::sdk::Call& call) const noexcept {
+  // REAL-TIME. evaluate and explain: the one angle of the relation against
+  // its band.
+  int32_t decide(const sg::sdk::Call& call, sg::sdk::Explain& why) const noexcept {
     // Row 2 of a body-to-world rotation holds the world-z components of the
     // three body axes: r[6] = x·z, r[7] = y·z, r[8] = z·z.
     const double* r = call.subject.rotation;
@@ -83,7 +87,10 @@ class Orientation {
       case kUpsideDown: angle = angle_from_cosine(-r[8]); break;
       default: angle = side_angle(call.subject); break;
     }
-    return angle <= limit_rad_[call.relation][call.mode] + kAngleToleranceRad ? SG_HOLDS : SG_DOES_NOT_HOLD;
+    const double limit = limit_rad_[call.relation][call.mode];
+    why.measure(kMeasureNames[call.relation], SG_UNIT_RADIANS, SG_PARAM_UPPER, angle, limit,
+                angle <= limit + kAngleToleranceRad);
+    return why.verdict();
   }
 
  private:

@@ -1,7 +1,8 @@
 // `sg plugin-check` as a plugin author runs it: the six built-in plugins
-// pass every check; each fake bad plugin fails with its own reason (the
-// loader's for a broken descriptor, the child's measurements for a broken
-// evaluate); a bad command line exits 2.
+// pass every check, explain included; each fake bad plugin fails with its own
+// reason (the loader's for a broken descriptor, the child's measurements for
+// a broken evaluate or explain); a plugin without explain passes; a bad
+// command line exits 2.
 
 #include <gtest/gtest.h>
 
@@ -48,12 +49,18 @@ TEST_P(BuiltInPlugin, PassesEveryCheck) {
   EXPECT_EQ(c.report["name"], GetParam());
   EXPECT_EQ(c.report["abi_version"], c.report["host_abi_version"]);
   EXPECT_GE(c.report["calls"].get<int>(), 3000);
-  for (const char* name : {"load", "create", "crash", "allocations", "determinism", "errors", "time"}) {
+  for (const char* name : {"load", "create", "crash", "allocations", "determinism", "errors", "explain", "time"}) {
     const auto k = find_check(c.report, name);
     ASSERT_FALSE(k.is_null()) << name;
     EXPECT_EQ(k["pass"], true) << k.dump();
   }
   EXPECT_EQ(find_check(c.report, "allocations")["allocating_calls"], 0);
+  // Every built-in plugin explains, on every call evaluate got.
+  EXPECT_EQ(c.report["explain"], true);
+  const auto explain = find_check(c.report, "explain");
+  EXPECT_EQ(explain["provided"], true);
+  EXPECT_EQ(explain["calls"], c.report["calls"]);
+  EXPECT_EQ(explain["allocating_calls"], 0);
   EXPECT_GT(find_check(c.report, "time")["max_us"].get<double>(), 0.0);
 }
 
@@ -71,7 +78,8 @@ TEST(PluginCheck, TheTextReportNamesEveryCheck) {
   const ProcessResult r = run(bin("sg") + " plugin-check " + shell_quoted(kPlugins / "on_top_of.so") + " --calls 1000");
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   for (const char* says : {"abi        version 2 (host 2)", "contact_gap_m (upper) create 0.005 destroy 0.01",
-                           "PASS allocations: 0 per call", "PASS determinism", "PASS crash", "p50", "max"}) {
+                           "PASS allocations: 0 per call", "PASS determinism", "PASS crash", "explain    provided",
+                           "PASS explain: ", "p50", "max"}) {
     EXPECT_NE(r.out.find(says), std::string::npos) << says << "\n" << r.out;
   }
 }
@@ -119,7 +127,12 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"fake_allocates.so", "allocations", "calls allocated"},
                       BadCase{"fake_nondeterministic.so", "determinism", "answered differently the second time"},
                       BadCase{"fake_crashes.so", "crash", "signal 11"},
-                      BadCase{"fake_evaluate_error.so", "errors", "negative status (-3 first)"}),
+                      BadCase{"fake_evaluate_error.so", "errors", "negative status (-3 first)"},
+                      BadCase{"fake_explain_disagrees.so", "explain",
+                              "answered 0 (does not hold) where evaluate answered 1 (holds)"},
+                      BadCase{"fake_explain_unterminated.so", "explain", "the text has no NUL in its 128 bytes"},
+                      BadCase{"fake_explain_overflow.so", "explain",
+                              "measure_count 5 is more than SG_EXPLAIN_MAX_MEASURES (4)"}),
     bad_case_name);
 
 TEST(PluginCheck, ACrashIsReportedWithItsInput) {
@@ -150,6 +163,24 @@ TEST(PluginCheck, BadParametersGetTheLoadersMessage) {
 TEST(PluginCheck, APluginWithoutReachOrDestroyPasses) {
   const Checked c = check(kFakes / "fake_minimal.so");
   EXPECT_EQ(c.exit_code, 0) << c.report.dump(2) << c.err;
+}
+
+TEST(PluginCheck, APluginWithoutExplainPassesAndSaysSo) {
+  // fake_minimal's explain is NULL; fake_before_explain's descriptor ends
+  // before the field (its explain, past struct_size, would trap if called).
+  for (const char* file : {"fake_minimal.so", "fake_before_explain.so"}) {
+    const Checked c = check(kFakes / file);
+    EXPECT_EQ(c.exit_code, 0) << file << c.report.dump(2) << c.err;
+    EXPECT_EQ(c.report["explain"], false) << file;
+    const auto k = find_check(c.report, "explain");
+    ASSERT_FALSE(k.is_null()) << file << c.report.dump(2);
+    EXPECT_EQ(k["pass"], true) << file;
+    EXPECT_EQ(k["detail"], "not provided") << file;
+  }
+  const ProcessResult r = run(bin("sg") + " plugin-check " + shell_quoted(kFakes / "fake_before_explain.so") +
+                              " --calls 100");
+  EXPECT_NE(r.out.find("PASS explain: not provided"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("struct 88 bytes (host 96)"), std::string::npos) << r.out;
 }
 
 TEST(PluginCheck, HelpListsTheOptionsAndExits0) {

@@ -10,6 +10,7 @@ set(SG_FAKE_PLUGINS
   fake_abi1    # built against ABI 1: refused with how to rebuild it
   fake_minimal # no reach, no destroy (both optional)
   fake_small_struct
+  fake_before_explain  # ABI 2 before explain was appended: loads, explains nothing
   fake_no_entry
   fake_bad_params
   fake_null_evaluate
@@ -18,6 +19,9 @@ set(SG_FAKE_PLUGINS
   fake_nondeterministic
   fake_crashes
   fake_evaluate_error
+  fake_explain_disagrees     # explain answers otherwise than evaluate
+  fake_explain_unterminated  # explain leaves its text without a NUL
+  fake_explain_overflow      # explain counts more measures than fit
 )
 
 foreach(fake IN LISTS SG_FAKE_PLUGINS)

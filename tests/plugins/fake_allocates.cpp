@@ -22,7 +22,7 @@ constexpr sg_relation_spec kRelations[] = {{"allocates"}};
 constexpr sg_plugin kPlugin = {
     SG_PLUGIN_ABI_VERSION, sizeof(sg_plugin), "fake_allocates", "test", SG_KIND_ATTRIBUTE,
     1, kRelations, 0, nullptr, fake::create_ok, evaluate_allocating, fake::reach_none,
-    fake::destroy_none,
+    fake::destroy_none, nullptr,
 };
 
 }  // namespace

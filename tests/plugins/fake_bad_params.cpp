@@ -27,7 +27,7 @@ int32_t create_rejecting(const sg_param_value* /*values*/, uint32_t /*value_coun
 constexpr sg_plugin kPlugin = {
     SG_PLUGIN_ABI_VERSION, sizeof(sg_plugin), "fake_bad_params", "test", SG_KIND_ATTRIBUTE,
     1, kRelations, 1, kParams, create_rejecting, fake::evaluate_never, fake::reach_none,
-    fake::destroy_none,
+    fake::destroy_none, nullptr,
 };
 
 }  // namespace

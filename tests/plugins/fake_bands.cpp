@@ -60,7 +60,7 @@ void destroy(void* instance) noexcept { delete static_cast<FakeBands*>(instance)
 
 constexpr sg_plugin kPlugin = {
     SG_PLUGIN_ABI_VERSION, sizeof(sg_plugin), "fake_bands", "test", SG_KIND_ATTRIBUTE,
-    kRelationCount, kRelations, 2, kParams, create, evaluate, reach, destroy,
+    kRelationCount, kRelations, 2, kParams, create, evaluate, reach, destroy, nullptr,
 };
 
 }  // namespace

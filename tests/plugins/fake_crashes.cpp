@@ -21,7 +21,7 @@ constexpr sg_relation_spec kRelations[] = {{"crashes_on"}};
 constexpr sg_plugin kPlugin = {
     SG_PLUGIN_ABI_VERSION, sizeof(sg_plugin), "fake_crashes", "test", SG_KIND_PREDICATE,
     1, kRelations, 0, nullptr, fake::create_ok, evaluate_crashing, fake::reach_none,
-    fake::destroy_none,
+    fake::destroy_none, nullptr,
 };
 
 }  // namespace

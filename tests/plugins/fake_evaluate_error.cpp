@@ -17,7 +17,7 @@ constexpr sg_relation_spec kRelations[] = {{"round"}};
 constexpr sg_plugin kPlugin = {
     SG_PLUGIN_ABI_VERSION, sizeof(sg_plugin), "fake_evaluate_error", "test", SG_KIND_ATTRIBUTE,
     1, kRelations, 0, nullptr, fake::create_ok, evaluate_refusing_spheres, fake::reach_none,
-    fake::destroy_none,
+    fake::destroy_none, nullptr,
 };
 
 }  // namespace

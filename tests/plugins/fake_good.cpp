@@ -48,7 +48,7 @@ void destroy(void* instance) noexcept { delete static_cast<FakeGood*>(instance);
 
 constexpr sg_plugin kPlugin = {
     SG_PLUGIN_ABI_VERSION, sizeof(sg_plugin), "fake_good", "test", SG_KIND_ATTRIBUTE,
-    1, kRelations, 1, kParams, create, evaluate, reach, destroy,
+    1, kRelations, 1, kParams, create, evaluate, reach, destroy, nullptr,
 };
 
 }  // namespace

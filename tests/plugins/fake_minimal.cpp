@@ -8,7 +8,7 @@ namespace {
 constexpr sg_relation_spec kRelations[] = {{"never_near"}};
 constexpr sg_plugin kPlugin = {
     SG_PLUGIN_ABI_VERSION, sizeof(sg_plugin), "fake_minimal", "test", SG_KIND_PREDICATE,
-    1, kRelations, 0, nullptr, fake::create_ok, fake::evaluate_never, nullptr, nullptr,
+    1, kRelations, 0, nullptr, fake::create_ok, fake::evaluate_never, nullptr, nullptr, nullptr,
 };
 
 }  // namespace

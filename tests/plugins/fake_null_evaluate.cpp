@@ -7,7 +7,7 @@ namespace {
 constexpr sg_relation_spec kRelations[] = {{"null_evaluate"}};
 constexpr sg_plugin kPlugin = {
     SG_PLUGIN_ABI_VERSION, sizeof(sg_plugin), "fake_null_evaluate", "test", SG_KIND_ATTRIBUTE,
-    1, kRelations, 0, nullptr, fake::create_ok, nullptr, fake::reach_none, fake::destroy_none,
+    1, kRelations, 0, nullptr, fake::create_ok, nullptr, fake::reach_none, fake::destroy_none, nullptr,
 };
 }  // namespace
 

@@ -8,7 +8,7 @@ constexpr sg_relation_spec kRelations[] = {{"small_struct"}};
 constexpr sg_plugin kPlugin = {
     SG_PLUGIN_ABI_VERSION, 8u, "fake_small_struct", "test", SG_KIND_ATTRIBUTE,
     1, kRelations, 0, nullptr, fake::create_ok, fake::evaluate_never, fake::reach_none,
-    fake::destroy_none,
+    fake::destroy_none, nullptr,
 };
 }  // namespace
 

@@ -7,7 +7,7 @@ constexpr sg_relation_spec kRelations[] = {{"wrong_abi"}};
 constexpr sg_plugin kPlugin = {
     SG_PLUGIN_ABI_VERSION + 1000u, sizeof(sg_plugin), "fake_wrong_abi", "test", SG_KIND_ATTRIBUTE,
     1, kRelations, 0, nullptr, fake::create_ok, fake::evaluate_never, fake::reach_none,
-    fake::destroy_none,
+    fake::destroy_none, nullptr,
 };
 }  // namespace
 

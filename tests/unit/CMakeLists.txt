@@ -18,6 +18,7 @@ add_executable(sg_unit_tests
   test_cell_config.cpp
   test_toml_reader.cpp
   test_plugins.cpp
+  test_explain.cpp
   test_plugin_loader.cpp
   test_sim.cpp
   test_mujoco_model.cpp

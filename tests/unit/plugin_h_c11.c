@@ -23,7 +23,7 @@ static int32_t create_static(const sg_param_value* values, uint32_t value_count,
 
 static const sg_relation_spec kRelations[] = {{"c_relation"}};
 static const sg_plugin kPlugin = {SG_PLUGIN_ABI_VERSION, sizeof(sg_plugin), "c_plugin", "test", SG_KIND_ATTRIBUTE,
-                                  1, kRelations, 0, NULL, create_static, evaluate_never, NULL, NULL};
+                                  1, kRelations, 0, NULL, create_static, evaluate_never, NULL, NULL, NULL};
 
 #define EXPECT(cond)                                 \
   do {                                               \
@@ -36,10 +36,15 @@ static const sg_plugin kPlugin = {SG_PLUGIN_ABI_VERSION, sizeof(sg_plugin), "c_p
 int main(void) {
   int failures = 0;
   EXPECT(kPlugin.abi_version == 2u);
-  EXPECT(sizeof(sg_mode) == 4 && sizeof(sg_shape) == 4 && sizeof(sg_contact_status) == 4);
+  EXPECT(sizeof(sg_mode) == 4 && sizeof(sg_shape) == 4 && sizeof(sg_contact_status) == 4 && sizeof(sg_unit) == 4);
 #if UINTPTR_MAX == 0xffffffffffffffffu
-  EXPECT(sizeof(sg_plugin) == 88);
+  EXPECT(sizeof(sg_plugin) == 96);
   EXPECT(offsetof(sg_plugin, kind) == 24 && offsetof(sg_plugin, params) == 48 && offsetof(sg_plugin, destroy) == 80);
+  EXPECT(offsetof(sg_plugin, explain) == 88 && SG_PLUGIN_MIN_STRUCT_SIZE == 88);
+  EXPECT(sizeof(sg_measure) == 40 && offsetof(sg_measure, unit) == 8 && offsetof(sg_measure, value) == 16 &&
+         offsetof(sg_measure, met) == 32);
+  EXPECT(sizeof(sg_explanation) == 296 && offsetof(sg_explanation, measures) == 8 &&
+         offsetof(sg_explanation, text) == 168);
   EXPECT(sizeof(sg_object_view) == 152);
   EXPECT(offsetof(sg_object_view, shape) == 4 && offsetof(sg_object_view, dims) == 24 &&
          offsetof(sg_object_view, is_gripper) == 144);

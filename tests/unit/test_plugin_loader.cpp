@@ -40,7 +40,8 @@ TEST(PluginLoader, EachFailureHasItsOwnReason) {
       {"fake_no_entry.so", "fake_no_entry", PluginLoadError::kSymbolMissing, "sg_plugin_entry"},
       {"fake_wrong_abi.so", "fake_wrong_abi", PluginLoadError::kAbiMismatch, "ABI version 1002"},
       {"fake_abi1.so", "fake_abi1", PluginLoadError::kAbiMismatch, "plugin ABI version 1, this sg needs version 2"},
-      {"fake_small_struct.so", "fake_small_struct", PluginLoadError::kAbiMismatch, "descriptor of 8 bytes"},
+      {"fake_small_struct.so", "fake_small_struct", PluginLoadError::kAbiMismatch,
+       "descriptor of 8 bytes, this sg needs at least 88"},
       {"fake_null_evaluate.so", "fake_null_evaluate", PluginLoadError::kBadDescriptor, "evaluate function is missing"},
       {"fake_good.so", "someone_else", PluginLoadError::kBadDescriptor, "not 'someone_else'"},
   };
@@ -108,6 +109,26 @@ TEST(PluginLoader, AnAbi1PluginIsRefusedWithHowToRebuildIt) {
   EXPECT_NE(m.error().message.find("test_cell.toml:"), std::string::npos) << m.error().message;
   EXPECT_NE(m.error().message.find("rebuild it against sg's plugin.h of ABI 2"), std::string::npos)
       << m.error().message;
+}
+
+TEST(PluginLoader, ADescriptorFromBeforeExplainLoadsWithoutOne) {
+  // struct_size 88 (ABI 2 up to destroy): the loader copies those bytes
+  // only, so the explain the fake put past them (a trap) reads as NULL.
+  auto loaded = load_plugin_library(kFakes / "fake_before_explain.so", "fake_before_explain");
+  ASSERT_TRUE(std::holds_alternative<LoadedPlugin>(loaded));
+  const sg_plugin& d = std::get<LoadedPlugin>(loaded).descriptor();
+  EXPECT_EQ(d.struct_size, SG_PLUGIN_MIN_STRUCT_SIZE);
+  EXPECT_EQ(d.explain, nullptr);
+  EXPECT_NE(d.evaluate, nullptr);
+  EXPECT_NE(d.destroy, nullptr);
+  // A descriptor of today's size keeps its explain.
+  auto current = load_plugin_library(kFakes / "fake_explain_disagrees.so", "fake_explain_disagrees");
+  ASSERT_TRUE(std::holds_alternative<LoadedPlugin>(current));
+  EXPECT_NE(std::get<LoadedPlugin>(current).descriptor().explain, nullptr);
+  // And a moved LoadedPlugin keeps its copy.
+  LoadedPlugin moved = std::move(std::get<LoadedPlugin>(current));
+  EXPECT_STREQ(moved.descriptor().name, "fake_explain_disagrees");
+  EXPECT_NE(moved.descriptor().explain, nullptr);
 }
 
 TEST(PluginLoader, ReachAndDestroyAreOptional) {

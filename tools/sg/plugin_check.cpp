@@ -57,7 +57,9 @@ constexpr const char* kDescription = R"(Loads a plugin through sg's loader and c
 child process, evaluate over generated objects of every shape and poses
 (scattered, stacked and touching, tilted, on a side, upside down, coincident,
 grazing, far apart, extreme): zero allocations per call, the same answer for
-the same input, no error status, no crash; time per call is reported.
+the same input, no error status, no crash; explain, if the plugin has one,
+answering as evaluate does, well-formed, without allocation; time per call is
+reported.
 text: the descriptor, then one 'PASS name: detail' or 'FAIL name: detail'
 line per check and 'PASS|FAIL PATH.so'; json: one object (abi_version,
 parameters, checks[] with name, pass, detail and the figures, input for a
@@ -120,6 +122,15 @@ struct Shared {
   double p50_us, p99_us, max_us;
   CallInput current;
   CallInput first_alloc, first_error, first_invalid, first_nondet, first_replay_mismatch;
+  // explain, when the plugin has one: each call made twice after evaluate's.
+  std::uint64_t explain_calls;
+  std::uint64_t explain_allocating, explain_max_allocations;
+  std::uint64_t explain_mismatches;  // its answer differs from evaluate's
+  std::int32_t explain_mismatch_evaluate, explain_mismatch_explain;
+  std::uint64_t explain_malformed;   // the explanation breaks a rule of sg_explanation
+  char explain_problem[160];         // the first one, in words
+  std::uint64_t explain_nondeterministic;
+  CallInput first_explain_alloc, first_explain_mismatch, first_explain_malformed, first_explain_nondet;
 };
 
 void copy_view(const sg_object_view& v, ViewCopy& out) noexcept {
@@ -344,6 +355,7 @@ class Driver {
     if (object != nullptr) copy_view(*object, r_.current.object);
     if (how == Pass::kWarmUp) {
       (void)d.evaluate(instance, rel, mode, &subject, object, &host);
+      if (d.explain != nullptr) (void)d.explain(instance, rel, mode, &subject, object, &host, &explained_[0]);
       return;
     }
     const std::uint64_t before = sg::probe::allocations();
@@ -362,6 +374,109 @@ class Driver {
     ++r_.calls;
     if (times_us_.size() < times_us_.capacity()) times_us_.push_back(static_cast<double>(t1 - t0) / 1e3);
     record(v1, v2, allocs);
+    if (d.explain != nullptr) call_explain(rel, mode, subject, object, v1);
+  }
+
+  // explain on the same input, twice, under the probe, into buffers full of
+  // a pattern (so that text the plugin did not terminate shows): against
+  // evaluate's answer `evaluated`, against itself, against its rules.
+  void call_explain(sg_relation_index rel, sg_mode mode, const sg_object_view& subject, const sg_object_view* object,
+                    std::int32_t evaluated) {
+    const sg_plugin& d = plugin_.descriptor();
+    for (sg_explanation& e : explained_) std::memset(&e, 0xA5, sizeof e);
+    const std::uint64_t before = sg::probe::allocations();
+    sg::probe::arm();
+    const std::int32_t e1 = d.explain(plugin_.instance(), rel, mode, &subject, object, &state_.host(), &explained_[0]);
+    const std::int32_t e2 = d.explain(plugin_.instance(), rel, mode, &subject, object, &state_.host(), &explained_[1]);
+    sg::probe::disarm();
+    const std::uint64_t allocs = sg::probe::allocations() - before;
+    ++r_.explain_calls;
+    if (allocs > 0) {
+      if (r_.explain_allocating++ == 0) r_.first_explain_alloc = r_.current;
+      r_.explain_max_allocations = std::max(r_.explain_max_allocations, (allocs + 1) / 2);
+    }
+    if (e1 != evaluated && r_.explain_mismatches++ == 0) {
+      r_.first_explain_mismatch = r_.current;
+      r_.explain_mismatch_evaluate = evaluated;
+      r_.explain_mismatch_explain = e1;
+    }
+    if (e1 < 0) return;  // an error status: *out means nothing (errors are evaluate's check)
+    const bool formed = well_formed(explained_[0], e1) && well_formed(explained_[1], e2);
+    if (!formed) return;
+    if ((e1 != e2 || !same(explained_[0], explained_[1])) && r_.explain_nondeterministic++ == 0) {
+      r_.first_explain_nondet = r_.current;
+    }
+  }
+
+  // The rules of sg_explanation (sg/plugin.h); the first break is described.
+  bool well_formed(const sg_explanation& e, std::int32_t answer) {
+    const char* problem = nullptr;
+    std::uint32_t at = 0;
+    bool unmet = false;
+    if (e.measure_count > SG_EXPLAIN_MAX_MEASURES) {
+      problem = "measure_count";
+    } else if (std::memchr(e.text, '\0', sizeof e.text) == nullptr) {
+      problem = "text";
+    } else {
+      for (; at < e.measure_count && problem == nullptr; ++at) {
+        const sg_measure& m = e.measures[at];
+        if (m.name == nullptr) problem = "name";
+        else if (m.unit > SG_UNIT_COUNT) problem = "unit";
+        else if (m.kind != SG_PARAM_UPPER && m.kind != SG_PARAM_LOWER && m.kind != SG_PARAM_NUMBER) problem = "kind";
+        else if (m.met != 0 && m.met != 1) problem = "met";
+        unmet = unmet || m.met == 0;
+      }
+      if (problem != nullptr) --at;
+    }
+    if (problem == nullptr && answer == SG_HOLDS && unmet) problem = "holds_unmet";
+    if (problem == nullptr && answer == SG_DOES_NOT_HOLD && !unmet && e.text[0] == '\0') problem = "no_reason";
+    if (problem == nullptr) return true;
+    if (r_.explain_malformed++ == 0) {
+      r_.first_explain_malformed = r_.current;
+      describe_problem(problem, e, at);
+    }
+    return false;
+  }
+
+  void describe_problem(const std::string_view problem, const sg_explanation& e, std::uint32_t at) {
+    char* out = r_.explain_problem;
+    const std::size_t n = sizeof r_.explain_problem;
+    const unsigned i = at;
+    int written = 0;
+    if (problem == "measure_count") {
+      written = std::snprintf(out, n, "measure_count %u is more than SG_EXPLAIN_MAX_MEASURES (%u)",
+                              static_cast<unsigned>(e.measure_count), static_cast<unsigned>(SG_EXPLAIN_MAX_MEASURES));
+    } else if (problem == "text") {
+      written = std::snprintf(out, n, "the text has no NUL in its %u bytes", static_cast<unsigned>(SG_EXPLAIN_TEXT_SIZE));
+    } else if (problem == "name") {
+      written = std::snprintf(out, n, "measure %u has no name (NULL)", i);
+    } else if (problem == "unit") {
+      written = std::snprintf(out, n, "measure %u has an unknown unit %u", i, static_cast<unsigned>(e.measures[at].unit));
+    } else if (problem == "kind") {
+      written = std::snprintf(out, n, "measure %u has an unknown kind %u", i, static_cast<unsigned>(e.measures[at].kind));
+    } else if (problem == "met") {
+      written = std::snprintf(out, n, "measure %u has met = %d, neither 0 nor 1", i, static_cast<int>(e.measures[at].met));
+    } else if (problem == "holds_unmet") {
+      written = std::snprintf(out, n, "it answered SG_HOLDS with an unmet measure");
+    } else {
+      written = std::snprintf(out, n, "it answered SG_DOES_NOT_HOLD with no reason (no unmet measure, no text)");
+    }
+    if (written < 0) out[0] = '\0';
+  }
+
+  // Two explanations alike, field by field (numbers bit for bit).
+  static bool same(const sg_explanation& a, const sg_explanation& b) noexcept {
+    if (a.measure_count != b.measure_count || std::strcmp(a.text, b.text) != 0) return false;
+    for (std::uint32_t i = 0; i < a.measure_count; ++i) {
+      const sg_measure& x = a.measures[i];
+      const sg_measure& y = b.measures[i];
+      if (x.name != y.name || x.unit != y.unit || x.kind != y.kind || x.met != y.met ||
+          std::memcmp(&x.value, &y.value, sizeof x.value) != 0 ||
+          std::memcmp(&x.threshold, &y.threshold, sizeof x.threshold) != 0) {
+        return false;
+      }
+    }
+    return true;
   }
 
   void compare_with_first(std::int32_t v) {
@@ -413,6 +528,7 @@ class Driver {
   std::vector<sg::ObjectIndex> index_;
   std::vector<double> times_us_;
   std::vector<std::int32_t> first_answers_;
+  sg_explanation explained_[2] = {};
   std::size_t replay_at_ = 0;
   std::int64_t t_ns_ = 0;
 };
@@ -627,6 +743,7 @@ void describe_json(const sg_plugin& d, json& out) {
   out["kind"] = kind_name(d.kind);
   out["relations"] = rels;
   out["parameters"] = params_json(d);
+  out["explain"] = d.explain != nullptr;
 }
 
 void describe_text(const sg::LoadedPlugin& lib) {
@@ -639,7 +756,8 @@ void describe_text(const sg::LoadedPlugin& lib) {
             << "\n"
             << "relations ";
   for (std::uint32_t i = 0; i < d.relation_count; ++i) std::cout << " " << d.relations[i].name;
-  std::cout << "\nparameters" << (d.param_count == 0 ? " none" : "") << "\n";
+  std::cout << "\nexplain    " << (d.explain != nullptr ? "provided" : "not provided") << "\n";
+  std::cout << "parameters" << (d.param_count == 0 ? " none" : "") << "\n";
   for (std::uint32_t i = 0; i < d.param_count; ++i) {
     const sg_param_spec& p = d.params[i];
     std::cout << "  " << p.name << " (" << param_kind_name(p.kind) << ") create " << number_text(p.default_create)
@@ -864,6 +982,57 @@ void check_errors(const Shared& r, const sg_plugin& d, Report& report) {
   report.add(c);
 }
 
+const char* answer_name(std::int32_t v) {
+  switch (v) {
+    case SG_HOLDS: return "holds";
+    case SG_DOES_NOT_HOLD: return "does not hold";
+    default: return v < 0 ? "an error status" : "no answer";
+  }
+}
+
+// explain, if the plugin has one: the same answers as evaluate, its rules,
+// no allocation, determinism; the first break reported with its input.
+void check_explain(const Shared& r, const sg_plugin& d, Report& report) {
+  if (d.explain == nullptr) {
+    report.add({"explain", true, "not provided", {{"provided", false}}});
+    return;
+  }
+  Check c{"explain", true,
+          std::to_string(r.explain_calls) + " calls: the answers of evaluate, 0 allocations, well-formed, the same "
+                                            "explanation twice",
+          {{"provided", true},
+           {"calls", r.explain_calls},
+           {"mismatches", r.explain_mismatches},
+           {"malformed", r.explain_malformed},
+           {"allocating_calls", r.explain_allocating},
+           {"differing_calls", r.explain_nondeterministic}}};
+  if (r.explain_mismatches > 0) {
+    c.detail = std::to_string(r.explain_mismatches) + " of " + std::to_string(r.explain_calls) + " calls answered " +
+               std::to_string(r.explain_mismatch_explain) + " (" + answer_name(r.explain_mismatch_explain) +
+               ") where evaluate answered " + std::to_string(r.explain_mismatch_evaluate) + " (" +
+               answer_name(r.explain_mismatch_evaluate) + "), first on " + input_text(r.first_explain_mismatch, d);
+    c.extra["input"] = input_json(r.first_explain_mismatch, d);
+  } else if (r.explain_malformed > 0) {
+    c.detail = std::to_string(r.explain_malformed) + " of " + std::to_string(r.explain_calls) +
+               " explanations break the rules of sg_explanation, first: " + r.explain_problem + ", on " +
+               input_text(r.first_explain_malformed, d);
+    c.extra["input"] = input_json(r.first_explain_malformed, d);
+  } else if (r.explain_allocating > 0) {
+    c.detail = std::to_string(r.explain_allocating) + " of " + std::to_string(r.explain_calls) +
+               " explain calls allocated (up to " + std::to_string(r.explain_max_allocations) + " per call), first on " +
+               input_text(r.first_explain_alloc, d);
+    c.extra["input"] = input_json(r.first_explain_alloc, d);
+  } else if (r.explain_nondeterministic > 0) {
+    c.detail = std::to_string(r.explain_nondeterministic) + " of " + std::to_string(r.explain_calls) +
+               " explain calls explained differently the second time, first on " +
+               input_text(r.first_explain_nondet, d);
+    c.extra["input"] = input_json(r.first_explain_nondet, d);
+  }
+  c.pass = r.explain_mismatches == 0 && r.explain_malformed == 0 && r.explain_allocating == 0 &&
+           r.explain_nondeterministic == 0;
+  report.add(c);
+}
+
 void report_time(const Shared& r, Report& report) {
   using sg::number_text;
   report.add({"time", true,
@@ -889,6 +1058,7 @@ int evaluate_checks(const Options& o, const sg::CellModel& model, const Target& 
   check_allocations(r, d, report);
   check_determinism(r, d, report);
   check_errors(r, d, report);
+  check_explain(r, d, report);
   report_time(r, report);
   return report.finish();
 }

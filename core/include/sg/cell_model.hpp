@@ -42,7 +42,10 @@ struct Relation {
 };
 
 // A loaded plugin: the library, its descriptor and its instance. Move-only;
-// destroys the instance and closes the library when it goes.
+// destroys the instance and closes the library when it goes. The descriptor
+// is the host's copy of the first struct_size bytes of the plugin's (at most
+// sizeof(sg_plugin)), the rest zero: a field appended after the plugin was
+// built (explain) reads as NULL, never as memory past the plugin's struct.
 class LoadedPlugin {
  public:
   LoadedPlugin() = default;
@@ -53,7 +56,7 @@ class LoadedPlugin {
   LoadedPlugin& operator=(const LoadedPlugin&) = delete;
   ~LoadedPlugin();
 
-  [[nodiscard]] const sg_plugin& descriptor() const noexcept { return *descriptor_; }
+  [[nodiscard]] const sg_plugin& descriptor() const noexcept { return descriptor_; }
   [[nodiscard]] void* instance() const noexcept { return instance_; }
   [[nodiscard]] const std::filesystem::path& file() const noexcept { return file_; }
   void set_instance(void* instance) noexcept { instance_ = instance; }
@@ -61,7 +64,7 @@ class LoadedPlugin {
  private:
   void release() noexcept;
   void* library_ = nullptr;
-  const sg_plugin* descriptor_ = nullptr;
+  sg_plugin descriptor_{};
   void* instance_ = nullptr;
   std::filesystem::path file_;
 };

@@ -9,7 +9,10 @@
  * returning a pointer to a static, immutable descriptor. The loader reads
  * `abi_version` (at offset 0 in every version of this ABI) and refuses any
  * other version, a plugin of ABI 1 with how to rebuild it; then `struct_size`
- * (at offset 4, at least sizeof(sg_plugin)); then every other field. No C++
+ * (at offset 4, at least SG_PLUGIN_MIN_STRUCT_SIZE); then every other field
+ * the plugin's struct_size covers. Fields are only ever appended to
+ * sg_plugin, and each appended one is optional: a plugin built against a
+ * header before it (a smaller struct_size) has none, and loads as it did. No C++
  * exception may cross this boundary: every function returns a status
  * (negative = error). C++ plugins get that, and the boilerplate, from
  * <sg/plugin_sdk.hpp>.
@@ -21,6 +24,9 @@
  *     no system call, no I/O, bounded time. It must be deterministic: the same
  *     views give the same answer.
  *   - reach runs once after create (NOT real-time).
+ *   - explain (optional) runs when a tool asks why a relation holds or not:
+ *     REAL-TIME and re-entrant exactly as evaluate, and it answers as
+ *     evaluate does for the same input (see sg_explanation).
  *
  * Threads: ONE instance serves every SceneState of a CellModel. A model is
  * built once and shared; each SceneState (sgd's cycle, sg eval, a test, a
@@ -230,9 +236,65 @@ typedef struct sg_create_host {
   sg_relation_id (*relation_id)(sg_create_context* ctx, const char* name);
 } sg_create_host;
 
+/* What a measure is in, for the host's wording (sg_measure.unit): metres
+ * are written as mm, radians as degrees, fractions (0..1) as percent. */
+typedef SG_ENUM(sg_unit, uint32_t){
+    SG_UNIT_NONE = 0,     /* a plain number                                   */
+    SG_UNIT_METRES = 1,
+    SG_UNIT_RADIANS = 2,
+    SG_UNIT_FRACTION = 3, /* 0..1                                             */
+    SG_UNIT_COUNT = 4     /* a whole number of things (triplets, for derived) */
+} sg_unit;
+
+SG_STATIC_ASSERT(sizeof(sg_unit) == 4, "sg plugin ABI: enums must be 4 bytes");
+
+#define SG_EXPLAIN_MAX_MEASURES 4u /* sg_explanation.measures            */
+#define SG_EXPLAIN_TEXT_SIZE 128u  /* sg_explanation.text, with its NUL  */
+
+/* One measured value against the threshold it is tested with.
+ *   name       a static string ("gap", "overlap"): never NULL, never freed
+ *   kind       UPPER: met when value <= threshold; LOWER: value >= threshold;
+ *              NUMBER: value == threshold (as sg_param_kind)
+ *   threshold  the value the relation is tested against in the explained
+ *              mode (create or destroy), in the measure's unit
+ *   met        1: this measure alone does not stop the relation; 0: it does.
+ *              The plugin decides (a tolerance of its own may apply).
+ * LP64: name 0, unit 8, kind 12, value 16, threshold 24, met 32, (4 bytes
+ * padding); 40 bytes. */
+typedef struct sg_measure {
+  const char* name;
+  sg_unit unit;
+  sg_param_kind kind;
+  double value;
+  double threshold;
+  int32_t met;
+} sg_measure;
+
+/* What explain fills: why the relation holds or not for this input, in
+ * numbers and, for reasons that are no number ("gripper_1 is open"), in
+ * words. explain writes measure_count, each measure it counts and text (at
+ * least its NUL), whatever the buffer held before: the host need not clear
+ * it.
+ *   measure_count  0..SG_EXPLAIN_MAX_MEASURES
+ *   text           NUL-terminated within SG_EXPLAIN_TEXT_SIZE bytes; "" when
+ *                  the measures say it all. No unit conversion is expected of
+ *                  the plugin: the host formats measures; text is free.
+ * Rules (sg plugin-check checks them): SG_HOLDS only when every measure is
+ * met; SG_DOES_NOT_HOLD with a reason: an unmet measure or a text.
+ * LP64: measure_count 0, (4 bytes reserved), measures 8, text 168; 296
+ * bytes. */
+typedef struct sg_explanation {
+  uint32_t measure_count;
+  uint32_t reserved; /* 0 */
+  sg_measure measures[SG_EXPLAIN_MAX_MEASURES];
+  char text[SG_EXPLAIN_TEXT_SIZE];
+} sg_explanation;
+
 /* LP64: abi_version 0, struct_size 4, name 8, version 16, kind 24,
  * relation_count 28, relations 32, param_count 40, (4 bytes padding), params
- * 48, create 56, evaluate 64, reach 72, destroy 80; 88 bytes. */
+ * 48, create 56, evaluate 64, reach 72, destroy 80, explain 88; 96 bytes.
+ * A descriptor of 88 bytes (built before explain was appended) loads, with
+ * no explain. */
 typedef struct sg_plugin {
   uint32_t abi_version; /* SG_PLUGIN_ABI_VERSION; offset 0 in every version    */
   uint32_t struct_size; /* sizeof(sg_plugin) as the plugin was compiled        */
@@ -265,7 +327,27 @@ typedef struct sg_plugin {
 
   /* Optional (NULL: nothing to free). NOT real-time. */
   void (*destroy)(void* instance);
+
+  /* Optional (NULL, or not covered by struct_size: the plugin explains
+   * nothing). Appended in ABI 2 without a version change: the host reads it
+   * only when struct_size covers it. REAL-TIME and re-entrant, exactly as
+   * evaluate (no allocation, lock, system call or I/O; the same input gives
+   * the same answer and the same explanation), so that a tool may ask it
+   * anywhere. The same arguments as evaluate, and `out`, which it fills
+   * (sg_explanation). Returns what evaluate returns for the same input:
+   * SG_HOLDS, SG_DOES_NOT_HOLD or a negative status (then *out means
+   * nothing). The host asks in the mode that decides the triplet's next
+   * change: SG_MODE_CREATE for an absent triplet (and for derived
+   * attributes, which the engine asks in that mode), SG_MODE_DESTROY for a
+   * present one. */
+  int32_t (*explain)(const void* instance, sg_relation_index relation_index, sg_mode mode,
+                     const sg_object_view* subject, const sg_object_view* object, const sg_host* host,
+                     sg_explanation* out);
 } sg_plugin;
+
+/* The smallest descriptor the host accepts: ABI 2 as first released, up to
+ * and including destroy (88 bytes on LP64). */
+#define SG_PLUGIN_MIN_STRUCT_SIZE (offsetof(sg_plugin, destroy) + sizeof(void (*)(void*)))
 
 SG_STATIC_ASSERT(offsetof(sg_plugin, abi_version) == 0 && offsetof(sg_plugin, struct_size) == 4,
                  "sg plugin ABI: abi_version and struct_size lead the descriptor in every version");

@@ -17,8 +17,18 @@
 //   int32_t evaluate(const sg::sdk::Call& call) const noexcept;  // REAL-TIME
 //   double reach(sg_relation_index relation) const noexcept;     // optional (else 0)
 //
+// or, instead of evaluate, to explain its answers as well (sg_plugin.explain):
+//
+//   int32_t decide(const sg::sdk::Call& call, sg::sdk::Explain& why) const noexcept;  // REAL-TIME
+//
+// which measures through `why` (why.measure(...) for a value against its
+// threshold, why.fail(...) for a reason that is no number) and returns
+// why.verdict() or a negative status. The SDK writes evaluate as decide with
+// an Explain that records nothing, and explain as decide with one that fills
+// the sg_explanation: one function decides both, so they cannot drift.
+//
 // and one line, `SG_SDK_PLUGIN(P)`, which defines sg_plugin_entry. The SDK
-// writes create, evaluate, reach, destroy and the descriptor; checks the
+// writes create, evaluate, reach, destroy, explain and the descriptor; checks the
 // values against kParams before P's constructor runs (check_values); checks
 // every evaluate call (instance, subject, object for predicates, relation
 // index, mode) before P::evaluate sees it; and lets no C++ exception cross
@@ -28,7 +38,8 @@
 //
 // Threads: one P serves every SceneState of a cell, from several threads at
 // once (sg/plugin.h "Threads"): evaluate and reach are const and must stay
-// so — no mutable members, no cache.
+// so — no mutable members, no cache. decide too, and it must decide the
+// same whether why records or not (why.explaining() only saves work for words).
 #ifndef SG_PLUGIN_SDK_HPP
 #define SG_PLUGIN_SDK_HPP
 
@@ -242,6 +253,145 @@ struct Call {
   Host host;
 };
 
+
+// ---------------------------------------------------------------- explain
+
+// A number in text as degrees ("10.0°"), from radians; see Explain::fail.
+struct Degrees {
+  double radians;
+};
+// A number in text as millimetres ("5.0 mm"), from metres.
+struct Millimetres {
+  double metres;
+};
+
+// What decide() measures, for evaluate (records nothing: a few compares) or
+// for explain (fills an sg_explanation). REAL-TIME: no allocation, no libc
+// formatting; text is cut at SG_EXPLAIN_TEXT_SIZE - 1 bytes, measures past
+// SG_EXPLAIN_MAX_MEASURES are tested but not recorded.
+class Explain {
+ public:
+  // evaluate's: records nothing.
+  constexpr Explain() noexcept = default;
+  // explain's: fills *out (cleared here).
+  explicit Explain(sg_explanation* out) noexcept : out_(out) {
+    if (out_ != nullptr) *out_ = sg_explanation{};
+  }
+
+  // Whether the words will be read (explain), for work done only for them.
+  [[nodiscard]] bool explaining() const noexcept { return out_ != nullptr; }
+
+  // A measured value against its threshold, met as `kind` says (UPPER:
+  // value <= threshold, LOWER: >=, NUMBER: ==; NaN is never met). Returns
+  // whether it is met; an unmet measure makes the verdict SG_DOES_NOT_HOLD.
+  // `name` must be a static string.
+  bool measure(const char* name, sg_unit unit, sg_param_kind kind, double value, double threshold) noexcept {
+    const bool met = (kind == SG_PARAM_UPPER && value <= threshold) || (kind == SG_PARAM_LOWER && value >= threshold) ||
+                     (kind == SG_PARAM_NUMBER && value == threshold);
+    return measure(name, unit, kind, value, threshold, met);
+  }
+  // The same, with the plugin's own test (a tolerance): `met` as decided.
+  bool measure(const char* name, sg_unit unit, sg_param_kind kind, double value, double threshold, bool met) noexcept {
+    failed_ = failed_ || !met;
+    if (out_ != nullptr && out_->measure_count < SG_EXPLAIN_MAX_MEASURES) {
+      out_->measures[out_->measure_count++] = sg_measure{name, unit, kind, value, threshold, met ? 1 : 0};
+    }
+    return met;
+  }
+
+  // Words that explain without deciding ("gripper_1 is closed"): appended
+  // to the text, "; " between notes. Parts: const char* (NULL reads "?"),
+  // std::string_view, integers, double (one decimal), Degrees, Millimetres.
+  template <class... Parts>
+  void note(const Parts&... parts) noexcept {
+    if (out_ == nullptr) return;
+    if (text_length_ > 0) append("; ");
+    (part(parts), ...);
+  }
+  // A reason that is no number ("cube_1 is a gripper"): noted, and the
+  // verdict is SG_DOES_NOT_HOLD. Returns SG_DOES_NOT_HOLD, for `return
+  // why.fail(...)`.
+  template <class... Parts>
+  int32_t fail(const Parts&... parts) noexcept {
+    failed_ = true;
+    note(parts...);
+    return SG_DOES_NOT_HOLD;
+  }
+
+  // SG_HOLDS when every measure was met and nothing failed.
+  [[nodiscard]] int32_t verdict() const noexcept { return failed_ ? SG_DOES_NOT_HOLD : SG_HOLDS; }
+
+ private:
+  template <class T>
+  void part(const T& v) noexcept {
+    if constexpr (std::is_convertible_v<const T&, const char*>) {
+      append(static_cast<const char*>(v));
+    } else if constexpr (std::is_convertible_v<const T&, std::string_view>) {
+      append_view(std::string_view(v));
+    } else if constexpr (std::is_same_v<T, Degrees>) {
+      append_fixed1(v.radians * (180.0 / 3.14159265358979323846));
+      append("\u00b0");
+    } else if constexpr (std::is_same_v<T, Millimetres>) {
+      append_fixed1(v.metres * 1000.0);
+      append(" mm");
+    } else if constexpr (std::is_integral_v<T> && std::is_signed_v<T>) {
+      const auto magnitude = static_cast<unsigned long long>(v < 0 ? -(v + 1) : v) + (v < 0 ? 1ull : 0ull);
+      append_integer(v < 0, magnitude);
+    } else if constexpr (std::is_integral_v<T>) {
+      append_integer(false, static_cast<unsigned long long>(v));
+    } else {
+      static_assert(std::is_floating_point_v<T>, "Explain: a part is text, a number, Degrees or Millimetres");
+      append_fixed1(static_cast<double>(v));
+    }
+  }
+  void append(const char* s) noexcept {
+    if (s == nullptr) s = "?";
+    for (; *s != '\0' && text_length_ + 1 < SG_EXPLAIN_TEXT_SIZE; ++s) out_->text[text_length_++] = *s;
+    out_->text[text_length_] = '\0';
+  }
+  void append_view(std::string_view s) noexcept {
+    for (const char c : s) {
+      if (text_length_ + 1 >= SG_EXPLAIN_TEXT_SIZE) break;
+      out_->text[text_length_++] = c;
+    }
+    out_->text[text_length_] = '\0';
+  }
+  void append_integer(bool negative, unsigned long long v) noexcept {
+    char digits[24];
+    int n = 0;
+    do {
+      digits[n++] = static_cast<char>('0' + v % 10);
+      v /= 10;
+    } while (v != 0 && n < 24);
+    if (negative) append("-");
+    char forward[25];
+    for (int i = 0; i < n; ++i) forward[i] = digits[n - 1 - i];
+    forward[n] = '\0';
+    append(forward);
+  }
+  // One decimal, rounded half away from zero; "nan"; "huge" (or "-huge") for
+  // an infinity or a magnitude of 1e15 and more.
+  void append_fixed1(double v) noexcept {
+    if (std::isnan(v)) {
+      append("nan");
+    } else if (std::isinf(v) || std::fabs(v) >= 1e15) {
+      append(v < 0 ? "-huge" : "huge");
+    } else {
+      append_rounded(v);
+    }
+  }
+  void append_rounded(double v) noexcept {
+    const auto tenths = static_cast<unsigned long long>(std::llround(std::fabs(v) * 10.0));
+    append_integer(v < 0 && tenths != 0, tenths / 10);
+    append(".");
+    append_integer(false, tenths % 10);
+  }
+
+  sg_explanation* out_ = nullptr;
+  bool failed_ = false;
+  std::size_t text_length_ = 0;
+};
+
 // ---------------------------------------------------------------- the glue
 
 namespace detail {
@@ -268,6 +418,12 @@ template <class P>
 constexpr uint32_t relation_count() noexcept {
   return static_cast<uint32_t>(std::extent_v<decltype(P::kRelations)>);
 }
+
+// P decides through decide(call, why) (and so explains), or through evaluate(call).
+template <class P>
+constexpr bool decides = requires(const P& p, const Call& c, Explain& e) { p.decide(c, e); };
+template <class P>
+constexpr bool evaluates = requires(const P& p, const Call& c) { p.evaluate(c); };
 
 template <class P>
 P* make(const Create& c) {
@@ -304,26 +460,59 @@ int32_t create(const sg_param_value* values, uint32_t value_count, const sg_crea
   }
 }
 
+// REAL-TIME. The checks of every evaluate and explain call.
+template <class P>
+bool valid_call(const void* instance, sg_relation_index relation, sg_mode mode, const sg_object_view* subject,
+                const sg_object_view* object) noexcept {
+  const bool pair = P::kKind == SG_KIND_PREDICATE;
+  return instance != nullptr && subject != nullptr && (object != nullptr) == pair && relation < relation_count<P>() &&
+         is_mode(mode);
+}
+
+// REAL-TIME. P's decide (with `why`) or evaluate, no exception out.
+template <class P>
+int32_t decide(const P& self, const Call& call, Explain& why) noexcept {
+  if constexpr (decides<P>) {
+    if constexpr (noexcept(self.decide(call, why))) {
+      return self.decide(call, why);
+    } else {
+      try {
+        return self.decide(call, why);
+      } catch (...) {
+        return SG_ERR_STATE;
+      }
+    }
+  } else {
+    if constexpr (noexcept(self.evaluate(call))) {
+      return self.evaluate(call);
+    } else {
+      try {
+        return self.evaluate(call);
+      } catch (...) {
+        return SG_ERR_STATE;
+      }
+    }
+  }
+}
+
 // REAL-TIME.
 template <class P>
 int32_t evaluate(const void* instance, sg_relation_index relation, sg_mode mode, const sg_object_view* subject,
                  const sg_object_view* object, const sg_host* host) noexcept {
-  const bool pair = P::kKind == SG_KIND_PREDICATE;
-  if (instance == nullptr || subject == nullptr || (object != nullptr) != pair || relation >= relation_count<P>() ||
-      !is_mode(mode)) {
-    return SG_ERR_STATE;
-  }
+  if (!valid_call<P>(instance, relation, mode, subject, object)) return SG_ERR_STATE;
   const Call call{relation, mode, *subject, object, Host(host)};
-  const P& self = *static_cast<const P*>(instance);
-  if constexpr (noexcept(self.evaluate(call))) {
-    return self.evaluate(call);
-  } else {
-    try {
-      return self.evaluate(call);
-    } catch (...) {
-      return SG_ERR_STATE;
-    }
-  }
+  Explain nothing;
+  return decide(*static_cast<const P*>(instance), call, nothing);
+}
+
+// REAL-TIME. Only for a P that decides.
+template <class P>
+int32_t explain(const void* instance, sg_relation_index relation, sg_mode mode, const sg_object_view* subject,
+                const sg_object_view* object, const sg_host* host, sg_explanation* out) noexcept {
+  if (out == nullptr || !valid_call<P>(instance, relation, mode, subject, object)) return SG_ERR_STATE;
+  const Call call{relation, mode, *subject, object, Host(host)};
+  Explain why(out);
+  return decide(*static_cast<const P*>(instance), call, why);
 }
 
 // NOT real-time.
@@ -352,6 +541,18 @@ constexpr auto reach_function() noexcept {
   }
 }
 
+template <class P>
+constexpr auto explain_function() noexcept {
+  static_assert(decides<P> != evaluates<P>,
+                "a plugin class has evaluate(const Call&) or decide(const Call&, Explain&), exactly one");
+  if constexpr (decides<P>) {
+    return &explain<P>;
+  } else {
+    return static_cast<int32_t (*)(const void*, sg_relation_index, sg_mode, const sg_object_view*,
+                                   const sg_object_view*, const sg_host*, sg_explanation*)>(nullptr);
+  }
+}
+
 }  // namespace detail
 
 // The descriptor of plugin class P (see the top of this file).
@@ -370,6 +571,7 @@ inline constexpr sg_plugin descriptor = {
     &detail::evaluate<P>,
     detail::reach_function<P>(),
     &detail::destroy<P>,
+    detail::explain_function<P>(),
 };
 
 }  // namespace sg::sdk

@@ -4,7 +4,9 @@
 #include <dlfcn.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <iterator>
 #include <span>
@@ -32,7 +34,12 @@ const char* to_string(PluginLoadError e) noexcept {
 }
 
 LoadedPlugin::LoadedPlugin(void* library, const sg_plugin* descriptor, std::filesystem::path file)
-    : library_(library), descriptor_(descriptor), file_(std::move(file)) {}
+    : library_(library), file_(std::move(file)) {
+  // Only the bytes the plugin declared: its struct may end before the
+  // fields appended since it was built.
+  const std::size_t size = std::min<std::size_t>(descriptor->struct_size, sizeof(sg_plugin));
+  std::memcpy(&descriptor_, descriptor, size);
+}
 
 LoadedPlugin::LoadedPlugin(LoadedPlugin&& other) noexcept
     : library_(other.library_),
@@ -40,7 +47,7 @@ LoadedPlugin::LoadedPlugin(LoadedPlugin&& other) noexcept
       instance_(other.instance_),
       file_(std::move(other.file_)) {
   other.library_ = nullptr;
-  other.descriptor_ = nullptr;
+  other.descriptor_ = sg_plugin{};
   other.instance_ = nullptr;
 }
 
@@ -52,7 +59,7 @@ LoadedPlugin& LoadedPlugin::operator=(LoadedPlugin&& other) noexcept {
     instance_ = other.instance_;
     file_ = std::move(other.file_);
     other.library_ = nullptr;
-    other.descriptor_ = nullptr;
+    other.descriptor_ = sg_plugin{};
     other.instance_ = nullptr;
   }
   return *this;
@@ -61,13 +68,11 @@ LoadedPlugin& LoadedPlugin::operator=(LoadedPlugin&& other) noexcept {
 LoadedPlugin::~LoadedPlugin() { release(); }
 
 void LoadedPlugin::release() noexcept {
-  if (instance_ != nullptr && descriptor_ != nullptr && descriptor_->destroy != nullptr) {
-    descriptor_->destroy(instance_);
-  }
+  if (instance_ != nullptr && descriptor_.destroy != nullptr) descriptor_.destroy(instance_);
   instance_ = nullptr;
   if (library_ != nullptr) dlclose(library_);
   library_ = nullptr;
-  descriptor_ = nullptr;
+  descriptor_ = sg_plugin{};
 }
 
 namespace {
@@ -272,9 +277,11 @@ std::variant<LoadedPlugin, PluginFailure> load_plugin_library(const std::filesys
     dlclose(library);
     return PluginFailure{PluginLoadError::kAbiMismatch, msg};
   }
-  if (descriptor->struct_size < sizeof(sg_plugin)) {
+  // At least ABI 2 as first released; the fields appended since are
+  // optional and read only as far as struct_size covers them.
+  if (descriptor->struct_size < SG_PLUGIN_MIN_STRUCT_SIZE) {
     const std::string msg = file.string() + ": descriptor of " + std::to_string(descriptor->struct_size) +
-                            " bytes, this sg needs " + std::to_string(sizeof(sg_plugin)) +
+                            " bytes, this sg needs at least " + std::to_string(SG_PLUGIN_MIN_STRUCT_SIZE) +
                             " (rebuild the plugin against this sg's plugin.h)";
     dlclose(library);
     return PluginFailure{PluginLoadError::kAbiMismatch, msg};
