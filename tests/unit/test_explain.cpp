@@ -104,6 +104,16 @@ TEST(Explain, APresentTripletIsExplainedUnderItsDestroyThreshold) {
   EXPECT_EQ(under.text, "cube_2 does not rest over cube_1");
 }
 
+TEST(Explain, ACubeTiltedOnAnotherHasNoSupportSurfaceInTheTilt) {
+  Cell sut;
+  sut.step({parked_gripper(), cube("cube_1", 0, 0, kEdge + 0.036, rpy_deg(45, 0, 0)), cube("cube_2", 0, 0, kHalf)});
+  const Explanation e = explained(sut, "on_top_of", "cube_1", "cube_2");
+  EXPECT_FALSE(e.holds);
+  EXPECT_EQ(e.raw.measure_count, 0u);
+  EXPECT_EQ(e.text, "no support surface within 10.0\u00b0 of the vertical: cube_1 facing down or cube_2 facing up");
+  EXPECT_EQ(explained(sut, "on_a_side", "cube_1").text, "angle from a side 45\u00b0 > 10\u00b0 (create)");
+}
+
 TEST(Explain, AHeldTiltedCubeIsHeldAndNotUpright) {
   Cell sut;
   const std::array<double, 4> tilted = rpy_deg(30, 0, 0);

@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -237,6 +238,7 @@ class PluginUnderTest {
   int32_t create_with_defaults(const sg_create_host* host = nullptr) { return create(defaults(), host); }
 
   const std::string& error() const { return error_; }
+  void* instance() const { return instance_; }
 
   uint32_t relation(std::string_view name) const {
     for (uint32_t i = 0; i < descriptor_->relation_count; ++i) {
@@ -394,6 +396,87 @@ TEST_P(EveryPlugin, EvaluateRejectsAnUnknownRelationOrMode) {
   EXPECT_EQ(sut.evaluate_index(sut.descriptor().relation_count, kCreate, upper, object, fake.host()),
             SG_ERR_STATE);
   EXPECT_EQ(sut.evaluate_index(0, static_cast<sg_mode>(2), upper, object, fake.host()), SG_ERR_STATE);
+}
+
+TEST_P(EveryPlugin, ExplainsWhatItEvaluatesUnderEveryHostAnswer) {
+  PluginUnderTest sut(GetParam());
+  ASSERT_TRUE(sut.loaded()) << sut.load_error();
+  const sg_plugin& d = sut.descriptor();
+  ASSERT_NE(d.explain, nullptr) << "every built-in plugin explains";
+  FakeHost fake;
+  fake.relation_ids = {{"on_top_of", 3}, {"holding", 5}};
+  ASSERT_EQ(sut.create_with_defaults(fake.create_host()), SG_OK) << sut.error();
+  const bool pair = d.kind == SG_KIND_PREDICATE;
+  const std::vector<sg_object_view> views = {
+      make_cube(1, {0, 0, 0.075}), make_cube(2, {0, 0, 0.025}), make_cube(3, {0, 0, 0.2}, rot_x(30)),
+      make_cube(4, {0, 0, 0.2}, rot_y(90)), make_cube(5, {0, 0, 0.2}, rot_x(180)),
+      make_gripper(6, true, {0, 0, 0.075}), make_gripper(7, false, {0, 0, 0.075})};
+  // Host answers: a contact of each kind, distances, counts.
+  struct Answer {
+    sg_contact_status support;
+    sg_support_contact contact;
+    int32_t distance_status;
+    double distance;
+    uint32_t count;
+  };
+  const std::vector<Answer> answers = {
+      {SG_CONTACT_FOUND, {0.0, 1.0, 0.0, 0.0}, SG_OK, 0.0, 0},
+      {SG_CONTACT_FOUND, {0.012, 0.64, 0.01, 0.02}, SG_OK, 0.012, 1},
+      {SG_CONTACT_FOUND, {-0.003, 0.05, 0.0, 0.0}, SG_OK, 0.5, 2},
+      {SG_CONTACT_NONE, {}, SG_OK, 0.0, 0},
+      {SG_CONTACT_NOT_APPLICABLE, {}, SG_OK, 0.0, 0},
+      {SG_CONTACT_ERROR, {}, SG_ERR_STATE, 0.0, 0},
+  };
+  int explained = 0;
+  for (const Answer& a : answers) {
+    fake.support_status = a.support;
+    fake.contact = a.contact;
+    fake.surface_distance_status = a.distance_status;
+    fake.surface_distance_m = a.distance;
+    for (const sg_object_view& x : views) {
+      for (uint32_t role = 0; role < 2; ++role) {
+        for (uint32_t relation : {3u, 5u}) fake.set_count(x.index, relation, role, a.count);
+      }
+    }
+    for (uint32_t r = 0; r < d.relation_count; ++r) {
+      for (const sg_mode mode : {kCreate, kDestroy}) {
+        for (const sg_object_view& subject : views) {
+          for (const sg_object_view& object : views) {
+            if (pair ? subject.index == object.index : &object != &views.front()) continue;
+            const sg_object_view* o = pair ? &object : nullptr;
+            const int32_t evaluated = sut.evaluate_index(r, mode, subject, o, fake.host());
+            sg_explanation e;
+            std::memset(&e, 0x5A, sizeof e);
+            const int32_t v = d.explain(sut.instance(), r, mode, &subject, o, fake.host(), &e);
+            ASSERT_EQ(v, evaluated) << d.relations[r].name << " " << subject.index << " " << object.index;
+            if (v < 0) continue;
+            ++explained;
+            ASSERT_LE(e.measure_count, SG_EXPLAIN_MAX_MEASURES);
+            ASSERT_NE(std::memchr(e.text, '\0', sizeof e.text), nullptr);
+            bool unmet = false;
+            for (uint32_t i = 0; i < e.measure_count; ++i) {
+              ASSERT_NE(e.measures[i].name, nullptr);
+              unmet = unmet || e.measures[i].met == 0;
+            }
+            if (v == SG_HOLDS) {
+              EXPECT_FALSE(unmet) << d.relations[r].name;
+            } else {
+              EXPECT_TRUE(unmet || e.text[0] != '\0') << d.relations[r].name << ": does not hold, no reason";
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(explained, 0);
+  // explain checks its call as evaluate does, and needs somewhere to write.
+  const sg_object_view& upper = views[0];
+  const sg_object_view* object = pair ? &views[1] : nullptr;
+  sg_explanation e{};
+  EXPECT_EQ(d.explain(sut.instance(), 0, kCreate, &upper, object, fake.host(), nullptr), SG_ERR_STATE);
+  EXPECT_EQ(d.explain(sut.instance(), d.relation_count, kCreate, &upper, object, fake.host(), &e), SG_ERR_STATE);
+  EXPECT_EQ(d.explain(sut.instance(), 0, static_cast<sg_mode>(2), &upper, object, fake.host(), &e), SG_ERR_STATE);
+  EXPECT_EQ(d.explain(nullptr, 0, kCreate, &upper, object, fake.host(), &e), SG_ERR_STATE);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, EveryPlugin,
