@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -256,6 +257,21 @@ std::uint64_t now_ns() noexcept {
   return static_cast<std::uint64_t>(t.tv_sec) * 1000000000u + static_cast<std::uint64_t>(t.tv_nsec);
 }
 
+// What explain's buffers hold before each call: whatever field the plugin
+// does not write breaks a rule (no NUL, a count past the bound, no names).
+constexpr sg_explanation unwritten_explanation() noexcept {
+  sg_explanation e{};
+  e.measure_count = 0xA5A5A5A5u;
+  e.reserved = 0xA5A5A5A5u;
+  for (sg_measure& m : e.measures) {
+    m = sg_measure{nullptr, static_cast<sg_unit>(0xA5A5A5A5u), static_cast<sg_param_kind>(0xA5A5A5A5u), -1e300,
+                   -1e300, 0x5A5A5A5A};
+  }
+  for (char& c : e.text) c = 'Z';
+  return e;
+}
+constexpr sg_explanation kUnwritten = unwritten_explanation();
+
 // The child's work: steps generated scenes through a real SceneState and
 // calls evaluate on every (relation, mode, object or pair) of each, writing
 // what it finds into the shared results. Allocates only before its passes.
@@ -383,7 +399,7 @@ class Driver {
   void call_explain(sg_relation_index rel, sg_mode mode, const sg_object_view& subject, const sg_object_view* object,
                     std::int32_t evaluated) {
     const sg_plugin& d = plugin_.descriptor();
-    for (sg_explanation& e : explained_) std::memset(&e, 0xA5, sizeof e);
+    for (sg_explanation& e : explained_) e = kUnwritten;
     const std::uint64_t before = sg::probe::allocations();
     sg::probe::arm();
     const std::int32_t e1 = d.explain(plugin_.instance(), rel, mode, &subject, object, &state_.host(), &explained_[0]);
@@ -471,8 +487,8 @@ class Driver {
       const sg_measure& x = a.measures[i];
       const sg_measure& y = b.measures[i];
       if (x.name != y.name || x.unit != y.unit || x.kind != y.kind || x.met != y.met ||
-          std::memcmp(&x.value, &y.value, sizeof x.value) != 0 ||
-          std::memcmp(&x.threshold, &y.threshold, sizeof x.threshold) != 0) {
+          std::bit_cast<std::uint64_t>(x.value) != std::bit_cast<std::uint64_t>(y.value) ||
+          std::bit_cast<std::uint64_t>(x.threshold) != std::bit_cast<std::uint64_t>(y.threshold)) {
         return false;
       }
     }
