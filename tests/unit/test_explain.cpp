@@ -305,6 +305,10 @@ TEST(ExplainText, MeasuresThenTextJoinedBySemicolons) {
             "gap 12.4 mm > 5 mm (create); overlap 64 % \u2265 20 % (create); gripper_1 is open");
   e.measure_count = 0;
   EXPECT_EQ(to_text(e, SG_MODE_CREATE), "gripper_1 is open");
+  // A C plugin's bytes that are no UTF-8 are cut where they stop being so.
+  const char bad[] = "tilt 10\xc2\xb0 then \xff\xfe";
+  std::memcpy(e.text, bad, sizeof bad);
+  EXPECT_EQ(to_text(e, SG_MODE_CREATE), "tilt 10\u00b0 then ");
 }
 
 // ------------------------------------------------------------ the SDK's Explain
@@ -361,6 +365,12 @@ TEST(SdkExplain, TextPartsAndItsBound) {
   longer.note(std::string_view(words));
   longer.note("more");
   EXPECT_EQ(std::strlen(full.text), SG_EXPLAIN_TEXT_SIZE - 1) << "cut, never past the buffer";
+
+  // A cut through "°" (2 bytes) drops it whole.
+  sg_explanation degrees{};
+  sdk::Explain cut(&degrees);
+  cut.note(std::string_view(std::string(SG_EXPLAIN_TEXT_SIZE - 2, 'w')), "\u00b0");
+  EXPECT_EQ(std::strlen(degrees.text), SG_EXPLAIN_TEXT_SIZE - 2) << degrees.text;
 }
 
 }  // namespace

@@ -71,7 +71,7 @@ struct Explanation {
 
 // Every measure, "; " between them, then the plugin's text: "gap 12.4 mm >
 // 5 mm (create); overlap 64 % ≥ 20 % (create)". "" for an explanation with
-// neither.
+// neither. Always UTF-8: a name or text is cut where it stops being so.
 [[nodiscard]] std::string to_text(const sg_explanation& explanation, sg_mode mode);
 
 // The whole sentence: "on_top_of(cube_1, cube_2) does not hold: <text>" (an

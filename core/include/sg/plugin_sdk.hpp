@@ -344,17 +344,22 @@ class Explain {
       append_fixed1(static_cast<double>(v));
     }
   }
-  void append(const char* s) noexcept {
-    if (s == nullptr) s = "?";
-    for (; *s != '\0' && text_length_ + 1 < SG_EXPLAIN_TEXT_SIZE; ++s) out_->text[text_length_++] = *s;
+  void append(const char* s) noexcept { append_view(s != nullptr ? std::string_view(s) : std::string_view("?")); }
+  void append_view(std::string_view s) noexcept {
+    std::size_t i = 0;
+    for (; i < s.size() && text_length_ + 1 < SG_EXPLAIN_TEXT_SIZE; ++i) out_->text[text_length_++] = s[i];
+    if (i < s.size()) drop_cut_character();
     out_->text[text_length_] = '\0';
   }
-  void append_view(std::string_view s) noexcept {
-    for (const char c : s) {
-      if (text_length_ + 1 >= SG_EXPLAIN_TEXT_SIZE) break;
-      out_->text[text_length_++] = c;
+  // Cut short: a UTF-8 character ("°") the cut went through goes whole.
+  void drop_cut_character() noexcept {
+    std::size_t start = text_length_;
+    while (start > 0 && (static_cast<unsigned char>(out_->text[start - 1]) & 0xC0u) == 0x80u) --start;
+    if (start > 0 && static_cast<unsigned char>(out_->text[start - 1]) >= 0xC0u) {
+      const auto lead = static_cast<unsigned char>(out_->text[start - 1]);
+      const std::size_t length = lead >= 0xF0u ? 4 : lead >= 0xE0u ? 3 : 2;
+      if (text_length_ - (start - 1) < length) text_length_ = start - 1;
     }
-    out_->text[text_length_] = '\0';
   }
   void append_integer(bool negative, unsigned long long v) noexcept {
     char digits[24];
