@@ -4,6 +4,7 @@
 #include <functional>
 #include <set>
 
+#include "sg/explain.hpp"
 #include "sg/suggest.hpp"
 
 namespace sg::cond {
@@ -72,6 +73,8 @@ class Enumerator {
           out += i == 0 ? "" : ", ";
           if (t.kind == Term::Kind::kVariable && value_[t.variable]) {
             out += g_.id(*value_[t.variable]);
+          } else if (t.kind == Term::Kind::kVariable && !named_[t.variable].empty()) {
+            out += named_[t.variable];  // given an id the graph does not hold
           } else {
             out += t.kind == Term::Kind::kVariable ? "?" + t.name : t.name;
           }
@@ -101,6 +104,33 @@ class Enumerator {
   }
 
   std::vector<std::optional<std::uint32_t>>& values() { return value_; }
+  // A variable given an id the graph does not hold: shown by that id.
+  void name(std::uint32_t variable, std::string id) { named_[variable] = std::move(id); }
+
+  // The atom at `node` with every argument an object of the graph, as the
+  // variables stand: a reason can be asked of its plugin.
+  std::optional<Answer::Reason> ground(std::uint32_t node) const {
+    const Node& n = c_.nodes[node];
+    if (n.kind != Node::Kind::kAtom) return std::nullopt;
+    std::string ids[2];
+    for (std::size_t i = 0; i < n.args.size(); ++i) {
+      const Term& t = n.args[i];
+      if (t.kind == Term::Kind::kWildcard) return std::nullopt;
+      if (t.kind == Term::Kind::kVariable) {
+        if (!value_[t.variable]) return std::nullopt;
+        ids[i] = g_.id(*value_[t.variable]);
+      } else {
+        if (!g_.find(t.name)) return std::nullopt;
+        ids[i] = t.name;
+      }
+    }
+    Answer::Reason r;
+    r.atom = render(node);
+    r.relation = n.relation_id;
+    r.subject = ids[0];
+    r.object = n.args.size() == 1 ? ids[0] : ids[1];
+    return r;
+  }
 
  private:
   bool atom(const Node& n) {
@@ -126,6 +156,7 @@ class Enumerator {
   const Condition& c_;
   const Graph& g_;
   std::vector<std::optional<std::uint32_t>> value_;
+  std::vector<std::string> named_ = std::vector<std::string>(c_.variables.size());
 };
 
 // The condition's top-level literals: the parts of a conjunction, or itself.
@@ -165,8 +196,11 @@ Answer evaluate(const Condition& c, const Graph& g, const std::map<std::string, 
       continue;
     }
     e.values()[v] = g.find(it->second);
-    if (!e.values()[v] && warned.insert(it->second).second) {
-      a.warnings.push_back(it->second + " is not in the cell" + did_you_mean(it->second, ids));
+    if (!e.values()[v]) {
+      e.name(v, it->second);
+      if (warned.insert(it->second).second) {
+        a.warnings.push_back(it->second + " is not in the cell" + did_you_mean(it->second, ids));
+      }
     }
   }
   for (const std::uint32_t v : free) a.variables.push_back(c.variables[v].name);
@@ -209,12 +243,55 @@ Answer evaluate(const Condition& c, const Graph& g, const std::map<std::string, 
     a.literals.push_back({text, holds});
     if (holds) continue;
     if (c.nodes[l].kind == Node::Kind::kNot) {
-      a.present.push_back(e.render(c.nodes[l].children[0]));  // what must not be, is
+      const std::uint32_t atom = c.nodes[l].children[0];
+      a.present.push_back(e.render(atom));  // what must not be, is
+      if (auto r = e.ground(atom)) {
+        r->must_hold = false;
+        a.reasons.push_back(std::move(*r));
+      }
     } else {
       a.missing.push_back(text);
+      if (auto r = e.ground(l)) a.reasons.push_back(std::move(*r));
     }
   }
   return a;
+}
+
+namespace {
+
+// Whether the cell's tables admit `r` on these objects at all.
+bool admitted(const CellModel& model, RelationId r, TypeId subject, TypeId object, bool attribute) {
+  const auto has = [r](std::span<const RelationId> list) { return std::find(list.begin(), list.end(), r) != list.end(); };
+  return attribute ? has(model.attributes_of(subject)) || has(model.derived_of(subject))
+                   : has(model.predicates_of(subject, object));
+}
+
+}  // namespace
+
+void add_reasons(Answer& answer, const SceneState& state) {
+  const CellModel& model = state.model();
+  for (Answer::Reason& r : answer.reasons) {
+    const std::optional<ObjectIndex> s = state.find_object(r.subject);
+    const std::optional<ObjectIndex> o = state.find_object(r.object);
+    if (!s || !o) continue;
+    const bool attribute = r.object == r.subject;
+    const TypeId st = state.object(*s).type, ot = state.object(*o).type;
+    if (!admitted(model, r.relation, st, ot, attribute)) {
+      r.why = "the cell's tables do not admit " + model.relations()[r.relation.value()].name + " for " +
+              (attribute ? "a " + model.types()[st.value()].name
+                         : "a " + model.types()[st.value()].name + " and a " + model.types()[ot.value()].name);
+      continue;
+    }
+    const std::optional<Explanation> e =
+        sg::explain(state, r.relation, *s, attribute ? std::nullopt : std::optional<ObjectIndex>(*o));
+    if (!e) continue;
+    r.why = e->text;
+    // The test already decides the way the condition wants; the graph
+    // follows once it has decided so for the dwell (docs/SEMANTICS.md "Dwell").
+    if (e->holds == r.must_hold) {
+      r.why += std::string(r.why.empty() ? "" : "; ") + "the test decides so now: the graph follows after its dwell";
+    }
+  }
 }
 
 std::string explain(const Answer& a) {
@@ -234,8 +311,14 @@ std::string explain(const Answer& a) {
       out += "; nearest:";
       for (std::size_t i = 0; i < a.nearest.size(); ++i) out += (i == 0 ? " ?" : ", ?") + a.variables[i] + " = " + a.nearest[i];
     }
-    for (const std::string& m : a.missing) out += "\n  missing: " + m;
-    for (const std::string& p : a.present) out += "\n  present, must not be: " + p;
+    auto why = [&](const std::string& atom, bool must_hold) {
+      for (const Answer::Reason& r : a.reasons) {
+        if (r.must_hold == must_hold && r.atom == atom && !r.why.empty()) return " — " + r.why;
+      }
+      return std::string();
+    };
+    for (const std::string& m : a.missing) out += "\n  missing: " + m + why(m, true);
+    for (const std::string& p : a.present) out += "\n  present, must not be: " + p + why(p, false);
   }
   for (const std::string& w : a.warnings) out += "\n  warning: " + w;
   return out;

@@ -3,7 +3,7 @@
 // each operation of the test `sg check` is asked, over the pose log, whether
 // the action's precondition holds in the state before it and its effects in
 // the state after; and at every graph in between, that the effects do not
-// hold yet and what is missing or present.
+// hold yet, what is missing or present, and the plugins' reasons.
 
 #include <nlohmann/json.hpp>
 
@@ -72,6 +72,8 @@ void expect_checks_along(const std::string& scenario, const std::vector<Graph>& 
       EXPECT_FALSE(post[i]["holds"].get<bool>()) << what << ": post already at t=" << between[i];
       EXPECT_FALSE(post[i]["missing"].empty() && post[i]["present"].empty())
           << what << ": a failure says why, at t=" << between[i] << "\n" << post[i].dump(2);
+      // ... and, in the plugins' own numbers or words, why each atom is as it is.
+      EXPECT_FALSE(post[i]["reasons"].empty()) << what << ": no reason at t=" << between[i] << "\n" << post[i].dump(2);
     }
     EXPECT_TRUE(post.back()["holds"].get<bool>()) << what << ": post\n" << post.back().dump(2);
   }

@@ -55,7 +55,7 @@ TEST_F(SgCheck, AConditionAtTimesSaysHoldsOrWhyNot) {
   EXPECT_EQ(r.exit_code, 1) << r.err;  // not at 0.5
   EXPECT_EQ(r.out,
             "t=0.500 on_top_of(cube_1, cube_2), not held(cube_1): does not hold\n"
-            "  missing: on_top_of(cube_1, cube_2)\n"
+            "  missing: on_top_of(cube_1, cube_2) — cube_1 does not rest over cube_2\n"
             "t=1.500 on_top_of(cube_1, cube_2), not held(cube_1): holds\n");
   const ProcessResult later = check("--at 1.5,2 \"on_top_of(cube_1, cube_2)\"");
   EXPECT_EQ(later.exit_code, 0) << later.err;
@@ -87,7 +87,7 @@ TEST_F(SgCheck, AnActionsPreAndPostWithTheGripperFree) {
   const ProcessResult pre = check("--at 0.5 --action stack cube_1 cube_2");
   EXPECT_EQ(pre.exit_code, 1) << pre.err;  // nothing holds cube_1
   EXPECT_NE(pre.out.find("stack(cube_1, cube_2) pre: does not hold; nearest: ?g = gripper_1\n"
-                         "  missing: holding(gripper_1, cube_1)\n"),
+                         "  missing: holding(gripper_1, cube_1) — distance 542 mm > 0 mm (create); gripper_1 is open\n"),
             std::string::npos)
       << pre.out;
   const ProcessResult post = check("--at 1.5 --action stack cube_1 cube_2 gripper_1 --post");

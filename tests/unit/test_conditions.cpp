@@ -476,3 +476,50 @@ TEST(Actions, ABrokenActionsFileSaysFileLineColumnWithACaret) {
 
 }  // namespace
 }  // namespace sg::cond
+
+namespace sg::cond {
+namespace {
+
+// The geometric reason (docs/CONDITIONS.md "Answers"): a failed atom says,
+// in its plugin's numbers, why — against the threshold that decides its next
+// change.
+TEST(Reasons, AMissingAtomSaysItsMeasuresAgainstTheThreshold) {
+  test::Cell cell;
+  constexpr double kEdge = 0.05;
+  cell.step({test::gripper("gripper_1", 0.4, 0.4, 0.4, false), test::cube("cube_1", 0, 0, 1.5 * kEdge + 0.012),
+             test::cube("cube_2", 0, 0, kEdge / 2)});
+  const Graph graph = Graph::of(cell.state());
+  Problem p;
+  const auto c = parse_condition("on_top_of(cube_1, cube_2), not upright(cube_2), on_top_of(cube_1, gripper_1), held(_)",
+                                 cell.model(), &p);
+  ASSERT_TRUE(c) << p.message;
+  Answer a = evaluate(*c, graph);
+  ASSERT_FALSE(a.holds);
+  add_reasons(a, cell.state());
+  // held(_) has a wildcard: no reason asked; the other three have one each.
+  ASSERT_EQ(a.reasons.size(), 3u) << explain(a);
+  EXPECT_EQ(a.reasons[0].atom, "on_top_of(cube_1, cube_2)");
+  EXPECT_TRUE(a.reasons[0].must_hold);
+  EXPECT_NE(a.reasons[0].why.find("gap 12 mm > 5 mm (create)"), std::string::npos) << a.reasons[0].why;
+  EXPECT_EQ(a.reasons[1].atom, "upright(cube_2)");
+  EXPECT_FALSE(a.reasons[1].must_hold);
+  EXPECT_NE(a.reasons[1].why.find("(destroy)"), std::string::npos) << "present: the destroy threshold: " << a.reasons[1].why;
+  EXPECT_EQ(a.reasons[2].atom, "on_top_of(cube_1, gripper_1)");
+  EXPECT_EQ(a.reasons[2].why, "the cell's tables do not admit on_top_of for a cube and a gripper");
+  const std::string words = explain(a);
+  EXPECT_NE(words.find("missing: on_top_of(cube_1, cube_2) — gap 12 mm > 5 mm (create)"), std::string::npos) << words;
+  EXPECT_NE(words.find("present, must not be: upright(cube_2) — "), std::string::npos) << words;
+}
+
+// An action's parameter given an id the graph does not hold is shown by that
+// id, not as the variable.
+TEST(Reasons, AGivenIdNotInTheCellIsShownByItsId) {
+  const auto a = check_action(*load_actions(test::source_config_dir() / "thesis_actions.toml", thesis())->data(), false,
+                              std::vector<std::string>{"cube_1", "gripper_9"}, graph_of({"cube_1 upright"}));
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->missing.front(), "open(gripper_9)");
+  EXPECT_NE(a->warnings.front().find("gripper_9 is not in the cell"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace sg::cond

@@ -36,10 +36,11 @@ std::string join(const std::vector<std::string_view>& items, std::string_view se
   return out;
 }
 
-constexpr const char* kDescription = R"(Checks a condition against the scene graph of a pose log, offline: whether it
+constexpr const char* kDescription = R"sg(Checks a condition against the scene graph of a pose log, offline: whether it
 holds at each time given, with the bindings of its free variables, and where
 it does not hold, why: the atoms missing, the atoms present that must not be,
-and the nearest binding (docs/CONDITIONS.md has the language). Or an action's
+each with the measures of the plugin that decides it ("gap 120 mm > 5 mm
+(create)"), and the nearest binding (docs/CONDITIONS.md has the language). Or an action's
 precondition (or with --post its effects): --action stack cube_1 cube_2 binds
 the action's parameters in order; those left out at the end are free.
 The log runs as in 'sg eval' (same cycles, same engine); the graph at T is the
@@ -48,7 +49,7 @@ Output, text (default): per time a line 't=1.000 CONDITION: holds' or
 '... does not hold' with the reasons indented below; json: one object per
 time. Exit 0 when it holds at every time, 1 when it does not at some time,
 2 on bad arguments, a bad config, condition or actions file, or an unreadable
-log.)";
+log.)sg";
 
 struct Options {
   std::filesystem::path config;
@@ -123,9 +124,14 @@ struct Query {
 nlohmann::ordered_json answer_json(const cond::Answer& a) {
   nlohmann::ordered_json literals = nlohmann::ordered_json::array();
   for (const auto& l : a.literals) literals.push_back({{"literal", l.text}, {"holds", l.holds}});
+  nlohmann::ordered_json reasons = nlohmann::ordered_json::array();
+  for (const auto& r : a.reasons) {
+    if (!r.why.empty()) reasons.push_back({{"atom", r.atom}, {"must_hold", r.must_hold}, {"why", r.why}});
+  }
   return {{"holds", a.holds},       {"variables", a.variables}, {"bindings", a.bindings},
           {"binding_count", a.binding_count}, {"nearest", a.nearest},     {"literals", literals},
-          {"missing", a.missing},   {"present", a.present},     {"warnings", a.warnings}};
+          {"missing", a.missing},   {"present", a.present},     {"reasons", reasons},
+          {"warnings", a.warnings}};
 }
 
 void print_answer(const Options& o, const Query& q, std::int64_t t, const cond::Answer& a) {
@@ -220,6 +226,7 @@ int run(const Options& o) {
       if (!failure) failure = a.error().message;
       return;
     }
+    cond::add_reasons(*a, state);
     all_hold = all_hold && a->holds;
     print_answer(o, q, t, *a);
   };

@@ -43,6 +43,20 @@ struct Answer {
   // Ids the condition names that the graph does not hold ("cube_9 is not
   // in the cell (did you mean 'cube_1'?)"): atoms about them do not hold.
   std::vector<std::string> warnings;
+  // The ground atoms among `missing` (must_hold) and `present` (every
+  // argument an object of the graph: no `_`, no unbound variable), and why
+  // each is as it is, in the numbers of the plugin that decides it:
+  // "gap 12.4 mm > 5 mm (create); overlap 64 % ≥ 20 % (create)". `why` is
+  // filled by add_reasons(), from the scene the graph was taken from; it
+  // stays empty when the plugin has no explain.
+  struct Reason {
+    std::string atom;  // as in missing / present
+    bool must_hold = true;
+    RelationId relation{};
+    std::string subject, object;  // object == subject for an attribute
+    std::string why;
+  };
+  std::vector<Reason> reasons;
 };
 
 Answer evaluate(const Condition& condition, const Graph& graph, std::size_t max_bindings = 16);
@@ -51,8 +65,14 @@ Answer evaluate(const Condition& condition, const Graph& graph, std::size_t max_
 Answer evaluate(const Condition& condition, const Graph& graph, const std::map<std::string, std::string>& given,
                 std::size_t max_bindings = 16);
 
+// Fills each reason's `why` from `state`, the scene the answer's graph was
+// taken from (Graph::of(state)), with the plugins' explain (sg/explain.hpp).
+// Not real-time: words.
+void add_reasons(Answer& answer, const SceneState& state);
+
 // The answer in words: "holds" with the bindings, or "does not hold" with
-// what is missing and present, one line each.
+// what is missing and present, one line each, with its reason when there is
+// one ("missing: on_top_of(cube_1, cube_2) — gap 12.4 mm > 5 mm (create)").
 std::string explain(const Answer& answer);
 
 }  // namespace sg::cond
