@@ -9,7 +9,7 @@ set(sg_msg_packages
     ${CMAKE_CURRENT_SOURCE_DIR}/ros/geometry_msgs ${CMAKE_CURRENT_SOURCE_DIR}/ros/diagnostic_msgs
     ${CMAKE_CURRENT_SOURCE_DIR}/sg_msgs)
 file(GLOB sg_msg_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ros/*/msg/*.msg
-     ${CMAKE_CURRENT_SOURCE_DIR}/sg_msgs/msg/*.msg)
+     ${CMAKE_CURRENT_SOURCE_DIR}/sg_msgs/msg/*.msg ${CMAKE_CURRENT_SOURCE_DIR}/sg_msgs/srv/*.srv)
 set(sg_msgs_idl ${CMAKE_CURRENT_BINARY_DIR}/sg_msgs.idl)
 add_custom_command(
   OUTPUT ${sg_msgs_idl}

@@ -4,10 +4,10 @@
     msg_to_dds_idl.py --out FILE.idl PKG_DIR [PKG_DIR ...]
 
 Each PKG_DIR is a ROS 2 interface package (its name is the directory's, its
-messages are PKG_DIR/msg/*.msg). The output is one IDL file with every
-message of every package, dependencies first, following the rules of ROS 2's
-rosidl_generator_dds_idl (the .msg -> .idl mapping of rosidl_adapter, then
-its dds_ template):
+messages are PKG_DIR/msg/*.msg, its services PKG_DIR/srv/*.srv). The output
+is one IDL file with every message of every package, dependencies first,
+following the rules of ROS 2's rosidl_generator_dds_idl (the .msg/.srv ->
+.idl mapping of rosidl_adapter, then its dds_ template):
 
   - a message pkg/Name is the struct pkg::msg::dds_::Name_; every member
     name gets a trailing '_' (so no field collides with an IDL keyword);
@@ -17,9 +17,22 @@ its dds_ template):
   - string<=N is string<N>; T[N] an array; T[<=N] sequence<T, N>; T[]
     sequence<T>;
   - constants go into a module Name_Constants, as `const TYPE NAME_ = V;`
-    (a negative int8 as its octet, V + 256); default values are dropped.
+    (a negative int8 as its octet, V + 256); default values are dropped;
+  - a service pkg/Name (srv/Name.srv, request and response parted by a line
+    `---`) is two structs, pkg::srv::dds_::Name_Request_ and
+    pkg::srv::dds_::Name_Response_, each made as a message of that name is
+    (constants in Name_Request_Constants, ...); message types it names
+    without a package are the package's own msg/ ones.
 
-One thing is added: @final on every struct. rmw_cyclonedds writes and reads
+Two things are added. A service's two structs begin with the header
+rmw_cyclonedds puts before every request and every reply on the wire
+(rmw_cyclonedds_cpp serdata.hpp cdds_request_header_t, written first by
+Serialization.cpp serialize_top_level(cdds_request_wrapper_t)): the
+client's id (uint64, the instance handle of the client's request writer)
+and the request's sequence number (int64), as members rmw_client_guid_ and
+rmw_sequence_number_; rmw's type names them nothing and announces no type
+information, so the names are sg's and the bytes are rmw's. And @final on
+every struct. rmw_cyclonedds writes and reads
 ROS 2 messages as final types in XCDR1 (no member headers); with @final the
 types Cyclone's idlc builds from this file have exactly that encoding and
 the same type information a peer built from rosidl's IDL announces.
@@ -68,10 +81,15 @@ class Field:
         self.name = name
 
 
+# The rmw_cyclonedds request header at the start of a service's structs.
+REQUEST_HEADER = [("unsigned long long", "rmw_client_guid"), ("long long", "rmw_sequence_number")]
+
+
 class Message:
-    def __init__(self, package, name):
+    def __init__(self, package, name, kind="msg"):
         self.package = package
         self.name = name
+        self.kind = kind  # "msg", or "srv" for a service's request or response
         self.constants = []  # (idl type, name, literal)
         self.fields = []
         self.deps = set()  # (package, name)
@@ -123,8 +141,26 @@ def literal(idl_type, ros_type, value, where):
 
 
 def parse(package, path):
-    msg = Message(package, path.stem)
-    for number, raw in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+    return parse_lines(Message(package, path.stem), path, enumerate(path.read_text(encoding="utf-8").splitlines(), 1))
+
+
+def parse_srv(package, path):
+    """A service's request and response, parted by a line `---`."""
+    lines = list(enumerate(path.read_text(encoding="utf-8").splitlines(), 1))
+    parts = [i for i, (_, raw) in enumerate(lines) if raw.split("#", 1)[0].strip() == "---"]
+    if len(parts) != 1:
+        raise MsgError(f"{path}: a service has one line '---' between request and response, found {len(parts)}")
+    request = Message(package, path.stem + "_Request", "srv")
+    response = Message(package, path.stem + "_Response", "srv")
+    for m in (request, response):
+        m.fields = [Field(t, n + "_") for t, n in REQUEST_HEADER]
+    parse_lines(request, path, lines[: parts[0]])
+    parse_lines(response, path, lines[parts[0] + 1:])
+    return request, response
+
+
+def parse_lines(msg, path, lines):
+    for number, raw in lines:
         where = f"{path}:{number}"
         line = raw.split("#", 1)[0].strip()
         if not line:
@@ -148,6 +184,8 @@ def parse(package, path):
             raise MsgError(f"{where}: '{ros_type}' is not a type")
         if not NAME.match(name):
             raise MsgError(f"{where}: field '{name}' must be lower case letters, digits and '_'")
+        if msg.kind == "srv" and name in (n for _, n in REQUEST_HEADER):
+            raise MsgError(f"{where}: field '{name}' is the name of the rmw request header's member")
         element = element_type(msg, m.group("base"), m.group("strbound"), where)
         array = m.group("array")
         if array is None:
@@ -186,7 +224,7 @@ def ordered(messages):
 
 
 def idl_of(msg):
-    lines = [f"module {msg.package} {{", "  module msg {", "    module dds_ {"]
+    lines = [f"module {msg.package} {{", f"  module {msg.kind} {{", "    module dds_ {"]
     pad = " " * 6
     if msg.constants:
         lines.append(f"{pad}module {msg.name}_Constants {{")
@@ -198,7 +236,7 @@ def idl_of(msg):
     for f in msg.fields:
         lines.append(f"{pad}  {f.idl_type} {f.name};")
     lines.append(f"{pad}}};")
-    lines += ["    };  // module dds_", "  };  // module msg", f"}};  // module {msg.package}", ""]
+    lines += ["    };  // module dds_", f"  }};  // module {msg.kind}", f"}};  // module {msg.package}", ""]
     return "\n".join(lines)
 
 
@@ -208,17 +246,26 @@ def main():
     ap.add_argument("packages", nargs="+", type=pathlib.Path)
     args = ap.parse_args()
     messages = {}
+    services = []
     try:
         for pkg_dir in args.packages:
             files = sorted((pkg_dir / "msg").glob("*.msg"))
-            if not files:
-                raise MsgError(f"{pkg_dir}: no msg/*.msg files")
+            srv_files = sorted((pkg_dir / "srv").glob("*.srv"))
+            if not files and not srv_files:
+                raise MsgError(f"{pkg_dir}: no msg/*.msg or srv/*.srv files")
             for path in files:
                 msg = parse(pkg_dir.name, path)
                 messages[(msg.package, msg.name)] = msg
-        text = ["// Generated by idl/msg_to_dds_idl.py from the .msg files of: "
+            for path in srv_files:
+                services += parse_srv(pkg_dir.name, path)
+        for s in services:
+            for dep in sorted(s.deps):
+                if dep not in messages:
+                    raise MsgError(f"{s.package}/{s.name} uses {dep[0]}/{dep[1]}, which no package given defines")
+        text = ["// Generated by idl/msg_to_dds_idl.py from the .msg and .srv files of: "
                 + ", ".join(p.name for p in args.packages) + ". Do not edit.", ""]
         text += [idl_of(m) for m in ordered(messages)]
+        text += [idl_of(s) for s in services]
     except (MsgError, OSError, UnicodeDecodeError) as e:
         print(f"msg_to_dds_idl: {e}", file=sys.stderr)
         return 1

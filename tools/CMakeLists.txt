@@ -7,6 +7,7 @@ add_executable(sg
   sg/record.cpp
   sg/replay.cpp
   sg/status.cpp
+  sg/watch.cpp
   sg/plugin_check_exec.cpp
 )
 target_link_libraries(sg PRIVATE sg_dds sg_io sg::core sg_warnings nlohmann_json::nlohmann_json)
@@ -14,9 +15,9 @@ target_link_libraries(sg PRIVATE sg_dds sg_io sg::core sg_warnings nlohmann_json
 # sgd: the service. The cycle thread (cycle_loop), the I/O thread (io_loop)
 # and its pose intake.
 # The service's parts, a library so that tests drive the intake without DDS.
-add_library(sgd_service STATIC sgd/cycle_loop.cpp sgd/io_loop.cpp sgd/pose_intake.cpp)
+add_library(sgd_service STATIC sgd/condition_service.cpp sgd/cycle_loop.cpp sgd/io_loop.cpp sgd/pose_intake.cpp)
 target_include_directories(sgd_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sgd)
-target_link_libraries(sgd_service PUBLIC sg_dds sg_io sg::core Threads::Threads PRIVATE sg_warnings)
+target_link_libraries(sgd_service PUBLIC sg_dds sg_io sg::core sg::conditions Threads::Threads PRIVATE sg_warnings)
 add_executable(sgd sgd/main.cpp)
 target_link_libraries(sgd PRIVATE sgd_service sg_warnings)
 

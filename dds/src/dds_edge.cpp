@@ -24,6 +24,12 @@ const dds_topic_descriptor_t* descriptor(Topic t) {
     case Topic::kEvents: return &sg_msgs_msg_dds__SceneGraphEvent__desc;
     case Topic::kStatus: return &sg_msgs_msg_dds__Status__desc;
     case Topic::kDiagnostics: return &diagnostic_msgs_msg_dds__DiagnosticArray__desc;
+    case Topic::kConditions: return &sg_msgs_msg_dds__Conditions__desc;
+    case Topic::kCheckRequest: return &sg_msgs_srv_dds__Check_Request__desc;
+    case Topic::kCheckReply: return &sg_msgs_srv_dds__Check_Response__desc;
+    case Topic::kWatchRequest: return &sg_msgs_srv_dds__Watch_Request__desc;
+    case Topic::kWatchReply: return &sg_msgs_srv_dds__Watch_Response__desc;
+    case Topic::kCount: break;
   }
   return nullptr;
 }
@@ -35,6 +41,12 @@ const char* leaf(Topic t) {
     case Topic::kEvents: return "scene_graph_events";
     case Topic::kStatus: return "status";
     case Topic::kDiagnostics: return "diagnostics";
+    case Topic::kConditions: return "conditions";
+    case Topic::kCheckRequest: return "checkRequest";
+    case Topic::kCheckReply: return "checkReply";
+    case Topic::kWatchRequest: return "watchRequest";
+    case Topic::kWatchReply: return "watchReply";
+    case Topic::kCount: break;
   }
   return "";
 }
@@ -55,6 +67,7 @@ dds_qos_t* qos_of(Topic t, bool writer) {
     case Topic::kSceneGraph:
     case Topic::kStatus:
     case Topic::kDiagnostics:
+    case Topic::kConditions:
       dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
       dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
       break;
@@ -62,6 +75,15 @@ dds_qos_t* qos_of(Topic t, bool writer) {
       dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kEventsDepth);
       dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
       break;
+    // rmw_qos_profile_services_default: reliable, volatile, keep-last 10.
+    case Topic::kCheckRequest:
+    case Topic::kCheckReply:
+    case Topic::kWatchRequest:
+    case Topic::kWatchReply:
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 10);
+      dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+      break;
+    case Topic::kCount: break;
   }
   if (writer) {
     const dds_data_representation_id_t xcdr1[] = {DDS_DATA_REPRESENTATION_XCDR1};
@@ -108,12 +130,25 @@ void release_domain() {
 
 }  // namespace
 
+namespace {
+bool is_request(Topic t) { return t == Topic::kCheckRequest || t == Topic::kWatchRequest; }
+bool is_reply(Topic t) { return t == Topic::kCheckReply || t == Topic::kWatchReply; }
+}  // namespace
+
+// rmw_cyclonedds rmw_node.cpp make_fqtopic(): "rq" + service + "Request",
+// "rr" + service + "Reply"; "rt" + topic.
 std::string topic_name(Topic t, std::string_view cell) {
   if (t == Topic::kDiagnostics) return "rt/diagnostics";
-  return "rt/sg/" + std::string(cell) + "/" + leaf(t);
+  const char* prefix = is_request(t) ? "rq/sg/" : is_reply(t) ? "rr/sg/" : "rt/sg/";
+  return prefix + std::string(cell) + "/" + leaf(t);
 }
 
-std::string ros_topic_name(Topic t, std::string_view cell) { return topic_name(t, cell).substr(2); }
+std::string ros_topic_name(Topic t, std::string_view cell) {
+  std::string name = topic_name(t, cell).substr(2);
+  if (is_request(t)) name.resize(name.size() - std::string_view("Request").size());
+  if (is_reply(t)) name.resize(name.size() - std::string_view("Reply").size());
+  return name;
+}
 
 std::string cyclonedds_uri_problem() {
   const char* env = std::getenv("CYCLONEDDS_URI");
@@ -170,7 +205,7 @@ Expected<Participant> Participant::create(const std::optional<std::filesystem::p
 
 Participant::Participant(Participant&& other) noexcept
     : domain_(other.domain_), participant_(other.participant_), cell_(std::move(other.cell_)) {
-  for (int i = 0; i < 5; ++i) topics_[i] = other.topics_[i];
+  topics_ = other.topics_;
   other.domain_ = 0;
   other.participant_ = 0;
 }
@@ -184,7 +219,7 @@ Participant::~Participant() {
 // holds only the topics it uses (under DDS Security, the ones its
 // permissions name).
 dds_entity_t Participant::topic_of(Topic t) const {
-  dds_entity_t& topic = topics_[static_cast<int>(t)];
+  dds_entity_t& topic = topics_[static_cast<std::size_t>(t)];
   if (topic <= 0) topic = dds_create_topic(participant_, descriptor(t), topic_name(t, cell_).c_str(), nullptr, nullptr);
   return topic;
 }
@@ -199,13 +234,15 @@ void set_history(dds_qos_t* q, std::int32_t depth) {
 }
 }  // namespace
 
-Expected<dds_entity_t> Participant::endpoint(bool writer, Topic t, std::optional<std::int32_t> history_depth) const {
+Expected<dds_entity_t> Participant::endpoint(bool writer, Topic t, std::optional<std::int32_t> history_depth,
+                                             std::string_view user_data) const {
   const std::string what =
       std::string(writer ? "cannot create a writer of " : "cannot create a reader of ") + topic_name(t, cell_);
   const dds_entity_t topic = topic_of(t);
   if (topic < 0) return Error{dds_error(what.c_str(), topic)};
   dds_qos_t* q = qos_of(t, writer);
   if (history_depth) set_history(q, *history_depth);
+  if (!user_data.empty()) dds_qset_userdata(q, user_data.data(), user_data.size());
   const dds_entity_t e =
       writer ? dds_create_writer(participant_, topic, q, nullptr) : dds_create_reader(participant_, topic, q, nullptr);
   dds_delete_qos(q);
@@ -220,6 +257,12 @@ Expected<dds_entity_t> Participant::reader(Topic t, std::int32_t history_depth) 
 }
 Expected<dds_entity_t> Participant::writer(Topic t, std::int32_t history_depth) const {
   return endpoint(true, t, history_depth);
+}
+Expected<dds_entity_t> Participant::reader(Topic t, std::int32_t history_depth, std::string_view user_data) const {
+  return endpoint(false, t, history_depth, user_data);
+}
+Expected<dds_entity_t> Participant::writer(Topic t, std::int32_t history_depth, std::string_view user_data) const {
+  return endpoint(true, t, history_depth, user_data);
 }
 
 std::vector<std::string> Participant::cells_seen(std::chrono::milliseconds wait) const {

@@ -12,7 +12,10 @@ find_package(std_msgs REQUIRED)
 find_package(geometry_msgs REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
+  "msg/Binding.msg"
+  "msg/Conditions.msg"
   "msg/InputErrorCount.msg"
+  "msg/Literal.msg"
   "msg/ObjectPose.msg"
   "msg/PoseArray.msg"
   "msg/SceneGraph.msg"
@@ -20,6 +23,9 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/SourceStatus.msg"
   "msg/Status.msg"
   "msg/Triplet.msg"
+  "msg/WatchState.msg"
+  "srv/Check.srv"
+  "srv/Watch.srv"
   DEPENDENCIES builtin_interfaces std_msgs geometry_msgs)
 
 ament_export_dependencies(rosidl_default_runtime)

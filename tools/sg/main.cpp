@@ -16,6 +16,7 @@ int dot_main(int argc, char** argv);
 int record_main(int argc, char** argv);
 int replay_main(int argc, char** argv);
 int status_main(int argc, char** argv);
+int watch_main(int argc, char** argv);
 int plugin_check_main(int argc, char** argv);
 }
 
@@ -36,6 +37,7 @@ constexpr Command kCommands[] = {
     {"replay", "publish a pose log as a live pose stream", sg::tools::replay_main},
     {"status", "print sgd's status of a cell: cycles, overruns, step() time, errors, stale objects",
      sg::tools::status_main},
+    {"watch", "wait until a condition holds in a live cell (sgd's check and watch services)", sg::tools::watch_main},
     {"plugin-check",
      "check a plugin against the plugin contract: ABI, parameters, and in a child process zero "
      "allocations, determinism, time per call, errors, crashes of evaluate",

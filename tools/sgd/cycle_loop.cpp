@@ -66,6 +66,8 @@ bool CycleLoop::push(ChangeRecord::Kind kind, std::uint64_t cycle, std::int64_t 
     rec.relation = t.relation;
     rec.subject_appearance = state_.object(t.subject).appearance;
     rec.object_appearance = state_.object(t.object).appearance;
+    rec.subject_type = state_.object(t.subject).type;
+    rec.object_type = state_.object(t.object).type;
     const std::string_view s = state_.object_id(t.subject), o = state_.object_id(t.object);
     std::memcpy(rec.subject.data(), s.data(), std::min(s.size(), kMaxIdLength));
     std::memcpy(rec.object.data(), o.data(), std::min(o.size(), kMaxIdLength));

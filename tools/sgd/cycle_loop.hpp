@@ -30,6 +30,7 @@ struct ChangeRecord {
   std::int64_t stamp_ns = 0;  // the newest pose's time in this cycle (the source's clock), exactly
   RelationId relation{};
   std::uint64_t subject_appearance = 0, object_appearance = 0;  // ObjectSlot::appearance: the stable order
+  TypeId subject_type{}, object_type{};  // the objects' types (the condition graph's, condition_service.hpp)
   std::array<char, kMaxIdLength + 1> subject{};  // NUL-terminated
   std::array<char, kMaxIdLength + 1> object{};
 };

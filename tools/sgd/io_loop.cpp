@@ -105,7 +105,8 @@ std::optional<OtherSgd> find_other_sgd(dds_entity_t status_reader, std::uint64_t
 
 IoLoop::IoLoop(const Service& s)
     : s_(s),
-      waiter_(s.participant, {s.endpoints.poses}),
+      waiter_(s.participant, {s.endpoints.poses, s.endpoints.conditions.check_requests,
+                              s.endpoints.conditions.watch_requests}),
       intake_(s.model, s.loop.mailbox(),
               [this](const std::string& line) {
                 ++log_lines_;
@@ -114,10 +115,17 @@ IoLoop::IoLoop(const Service& s)
                 }
               }),
       publisher_(s.identity.run_id),
+      conditions_(s.model, s.endpoints.conditions, s.identity.run_id, s.condition_limits),
       next_status_(s.started),
       next_retire_(s.started),
       publications_(dds_create_reader(s.participant.handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr)),
       subscriptions_(dds_create_reader(s.participant.handle(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr)) {}
+
+Expected<Ok> IoLoop::configure() {
+  std::vector<cond::Action> actions = s_.actions;
+  std::vector<ConfiguredWatch> watches = s_.watches;
+  return conditions_.configure(std::move(actions), std::move(watches));
+}
 
 int IoLoop::run() {
   // The I/O thread wakes on poses, and at least twice a cycle to drain the
@@ -137,7 +145,9 @@ int IoLoop::run() {
     }
     drain_changes();
     if (publisher_.snapshot_due()) publish_snapshot();
+    conditions_.serve();
     if (now >= next_status_) {
+      conditions_.forget_gone_clients();
       watch_qos();
       watch_foreign_endpoints();
       publish_status();
@@ -177,17 +187,20 @@ void IoLoop::drain_changes() {
         added_.clear();
         removed_.clear();
         publisher_.reset();  // a gap: subscribers heal from the snapshot
+        conditions_.reset();
         break;
       case ChangeRecord::kAdded: {
         Change c = change_of(rec);
         graph_.insert_or_assign(c.first, c.second);
         added_.push_back(std::move(c));
+        conditions_.take(rec);
         break;
       }
       case ChangeRecord::kRemoved: {
         Change c = change_of(rec);
         graph_.erase(c.first);
         removed_.push_back(std::move(c));
+        conditions_.take(rec);
         break;
       }
       case ChangeRecord::kEndOfCycle: {
@@ -195,6 +208,9 @@ void IoLoop::drain_changes() {
         if (const std::optional<dds::GraphEvent> ev =
                 publisher_.end_cycle(rec.cycle, rec.stamp_ns, std::move(added), std::move(removed))) {
           dds_write(s_.endpoints.events, &event_message_.fill(*ev));
+          conditions_.end_cycle(ev->event_number, publisher_.event_number(), rec.stamp_ns);
+        } else {
+          conditions_.end_cycle(std::nullopt, publisher_.event_number(), rec.stamp_ns);
         }
         break;
       }
@@ -224,7 +240,10 @@ void IoLoop::watch_qos() {
   const std::pair<dds_entity_t, dds::Topic> writers[] = {{s_.endpoints.graph, dds::Topic::kSceneGraph},
                                                          {s_.endpoints.events, dds::Topic::kEvents},
                                                          {s_.endpoints.status, dds::Topic::kStatus},
-                                                         {s_.endpoints.diagnostics, dds::Topic::kDiagnostics}};
+                                                         {s_.endpoints.diagnostics, dds::Topic::kDiagnostics},
+                                                         {s_.endpoints.conditions.conditions, dds::Topic::kConditions},
+                                                         {s_.endpoints.conditions.check_replies, dds::Topic::kCheckReply},
+                                                         {s_.endpoints.conditions.watch_replies, dds::Topic::kWatchReply}};
   for (const auto& [writer, topic] : writers) {
     dds_offered_incompatible_qos_status_t off{};
     if (dds_get_offered_incompatible_qos_status(writer, &off) == DDS_RETCODE_OK && off.total_count_change > 0) {
@@ -246,7 +265,12 @@ void IoLoop::watch_foreign_endpoints() {
       {Topic::kPoses, sg_msgs_msg_dds__PoseArray__desc.m_typename},
       {Topic::kSceneGraph, sg_msgs_msg_dds__SceneGraph__desc.m_typename},
       {Topic::kEvents, sg_msgs_msg_dds__SceneGraphEvent__desc.m_typename},
-      {Topic::kStatus, sg_msgs_msg_dds__Status__desc.m_typename}};
+      {Topic::kStatus, sg_msgs_msg_dds__Status__desc.m_typename},
+      {Topic::kConditions, sg_msgs_msg_dds__Conditions__desc.m_typename},
+      {Topic::kCheckRequest, sg_msgs_srv_dds__Check_Request__desc.m_typename},
+      {Topic::kCheckReply, sg_msgs_srv_dds__Check_Response__desc.m_typename},
+      {Topic::kWatchRequest, sg_msgs_srv_dds__Watch_Request__desc.m_typename},
+      {Topic::kWatchReply, sg_msgs_srv_dds__Watch_Response__desc.m_typename}};
   auto check = [&](const dds_builtintopic_endpoint_t& e, const char* what) {
     const std::string_view name = dds::text_of(e.topic_name), type = dds::text_of(e.type_name);
     for (const auto& [topic, ours] : topics) {
@@ -355,6 +379,12 @@ void IoLoop::publish_status() {
   msg.stale_objects_ = {static_cast<uint32_t>(stale.size()), static_cast<uint32_t>(stale.size()),
                         reinterpret_cast<char(*)[64]>(stale.data()), false};
   dds::copy_string(msg.realtime_, s_.realtime);
+  msg.requests_answered_ = conditions_.answered();
+  msg.requests_refused_ = conditions_.refused();
+  msg.request_queue_capacity_ = static_cast<std::uint32_t>(conditions_.queue_capacity());
+  msg.watches_ = static_cast<std::uint32_t>(conditions_.watches().size());
+  msg.watch_capacity_ = static_cast<std::uint32_t>(conditions_.watches().capacity());
+  msg.watches_refused_ = conditions_.watches().refused();
   dds_write(s_.endpoints.status, &msg);
 
   // The same for ROS 2's diagnostics tools (rqt_runtime_monitor, the
@@ -385,7 +415,11 @@ void IoLoop::publish_status() {
       {"sources", std::to_string(sources.size())},
       {"run_id", hex(s_.identity.run_id)},
       {"pid", std::to_string(s_.identity.pid)},
-      {"realtime", s_.realtime}};
+      {"realtime", s_.realtime},
+      {"requests_answered", std::to_string(msg.requests_answered_)},
+      {"requests_refused", std::to_string(msg.requests_refused_)},
+      {"watches", std::to_string(msg.watches_) + "/" + std::to_string(msg.watch_capacity_)},
+      {"watches_refused", std::to_string(msg.watches_refused_)}};
   // Every string first, then the pointers the sample holds into them.
   std::vector<std::string> texts;
   for (const auto& [key, value] : values) {

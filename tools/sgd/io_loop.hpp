@@ -12,6 +12,7 @@
 #include <tuple>
 #include <vector>
 
+#include "condition_service.hpp"
 #include "cycle_loop.hpp"
 #include "pose_intake.hpp"
 #include "sg/dds/dds_edge.hpp"
@@ -37,6 +38,7 @@ Identity new_identity();
 struct Endpoints {
   dds_entity_t poses = 0, graph = 0, events = 0, status = 0, diagnostics = 0;
   dds_entity_t status_reader = 0;  // other sgd of the cell
+  ConditionEndpoints conditions;   // the check and watch services, the conditions topic
 };
 
 // Another sgd of the cell, as its status says it; nullopt if none spoke
@@ -63,11 +65,18 @@ struct Service {
   std::string realtime;  // what the real-time set-up obtained, as Status_ says it
   Clock::time_point started;
   Identity identity;
+  ConditionLimits condition_limits;
+  // The cell's actions and watches (its config's), for the condition service.
+  std::vector<cond::Action> actions;
+  std::vector<ConfiguredWatch> watches;
 };
 
 class IoLoop {
  public:
   explicit IoLoop(const Service& s);
+  // Registers the service's actions and watches: an error when a watch
+  // does not fit.
+  Expected<Ok> configure();
 
   // Until SIGINT or SIGTERM (0), or until an older sgd of the same cell is
   // found (1, said on stderr).
@@ -100,6 +109,7 @@ class IoLoop {
   std::uint64_t log_lines_ = 0;
   PoseIntake intake_;
   dds::GraphPublisher publisher_;
+  ConditionService conditions_;
   std::map<Key, io::NamedTriplet> graph_;  // the graph, as folded from the change queue
   std::vector<Change> added_, removed_;
   dds::SceneGraphMessage graph_message_;

@@ -35,7 +35,11 @@ topics in ROS 2 naming (a ROS 2 node on rmw_cyclonedds sees /sg/<cell>/...):
 poses in on rt/sg/<cell>/poses from any number of sources (every sample read),
 the graph out on rt/sg/<cell>/scene_graph (the whole graph, transient-local),
 its changes on rt/sg/<cell>/scene_graph_events (numbered without gaps), and
-rt/sg/<cell>/status and rt/diagnostics once a second. Bad input is refused and
+rt/sg/<cell>/status and rt/diagnostics once a second. Conditions of the
+language (docs/CONDITIONS.md) are answered by the check service
+/sg/<cell>/check; watches, added and removed by the watch service
+/sg/<cell>/watch, are re-evaluated when a relation they use changes and
+their truths published on rt/sg/<cell>/conditions. Bad input is refused and
 counted, never passed on. A second sgd for a cell that has one refuses to
 start. SIGINT or SIGTERM ends it within a second.
 Exit status: 0 on a clean stop; 2 on bad arguments or config (a Cyclone DDS
@@ -52,6 +56,8 @@ struct Options {
   std::filesystem::path config = sg::cli::default_cell_config();
   std::string cell;  // empty: [cell].name of the config
   std::optional<std::filesystem::path> dds_config;
+  std::optional<std::filesystem::path> actions;
+  sg::service::ConditionLimits limits;
 };
 
 // Options from argv; an exit code instead when the tool must stop here.
@@ -65,6 +71,20 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
   sg::tools::add_dds_config_option(app, o.dds_config)
       ->description("a Cyclone DDS config (config/dds/loopback.xml for a machine with no\n"
                     "network); default: CYCLONEDDS_URI or Cyclone's own");
+  app.add_option("--actions", o.actions,
+                 "the cell's actions (TOML [[action]], docs/CONDITIONS.md), for the check service's action checks")
+      ->option_text("ACTIONS.toml");
+  app.add_option("--watch-capacity", o.limits.watch_capacity, "at most N watches (default 256); more are refused")
+      ->option_text("N")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1024}));
+  app.add_option("--request-queue", o.limits.queue_capacity,
+                 "at most N service requests wait (default 64); more are refused and counted")
+      ->option_text("N")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{65536}));
+  app.add_option("--history", o.limits.history_events,
+                 "a check can be answered at any of the last N events (default 1024)")
+      ->option_text("N")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 20));
   if (const auto exit = line.parse(argc, argv)) return *exit;
   return o;
 }
@@ -104,15 +124,30 @@ sg::Expected<Endpoints> open_endpoints(const sg::dds::Participant& participant, 
   auto events = participant.writer(Topic::kEvents);
   auto status = participant.writer(Topic::kStatus);
   auto diagnostics = participant.writer(Topic::kDiagnostics);
-  for (const auto* e : {&poses, &graph, &events, &status, &diagnostics}) {
+  // The services' requests: deep enough for a flood to reach the request
+  // queue, which refuses and counts what does not fit.
+  auto check_requests = participant.reader(Topic::kCheckRequest, 1024);
+  auto check_replies = participant.writer(Topic::kCheckReply);
+  auto watch_requests = participant.reader(Topic::kWatchRequest, 1024);
+  auto watch_replies = participant.writer(Topic::kWatchReply);
+  auto conditions = participant.writer(Topic::kConditions);
+  for (const auto* e : {&poses, &graph, &events, &status, &diagnostics, &check_requests, &check_replies,
+                        &watch_requests, &watch_replies, &conditions}) {
     if (!*e) return e->error();
   }
-  return Endpoints{*poses, *graph, *events, *status, *diagnostics, status_reader};
+  return Endpoints{*poses,
+                   *graph,
+                   *events,
+                   *status,
+                   *diagnostics,
+                   status_reader,
+                   {*check_requests, *check_replies, *watch_requests, *watch_replies, *conditions}};
 }
 
 // The service on a loaded cell: DDS, the cycle thread, then the I/O loop
 // until a signal.
-int serve(const sg::CellModel& model, const std::string& cell, const Options& o) {
+int serve(const sg::CellModel& model, const std::string& cell, const Options& o,
+          std::vector<sg::cond::Action> actions) {
   bool bad_config = false;
   sg::Expected<sg::dds::Participant> participant = sg::dds::Participant::create(o.dds_config, cell, &bad_config);
   if (!participant) {
@@ -148,9 +183,15 @@ int serve(const sg::CellModel& model, const std::string& cell, const Options& o)
   std::optional<std::string> realtime = start_cycle_thread(model, loop);
   if (!realtime) return sg::cli::kExitFailure;
 
-  const Service service{cell, model, loop, *participant, *endpoints, std::move(*realtime), started, identity};
+  const Service service{cell,    model,    loop,     *participant, *endpoints, std::move(*realtime),
+                        started, identity, o.limits, std::move(actions), {}};
   announce(service);
   IoLoop io(service);
+  if (const sg::Expected<sg::Ok> configured = io.configure(); !configured) {
+    std::cerr << "sgd: " << configured.error().message << '\n';
+    loop.stop();
+    return sg::cli::kExitBadInput;
+  }
   const int exit = io.run();
   loop.stop();
   io.report_stop();
@@ -177,7 +218,16 @@ int run(const Options& o) {
               << ", the bound ROS 2 bindings take); sgd cannot publish such a graph whole\n";
     return sg::cli::kExitBadInput;
   }
-  return serve(*model, cell, o);
+  std::vector<sg::cond::Action> actions;
+  if (o.actions) {
+    sg::Expected<std::vector<sg::cond::Action>> loaded = sg::cond::load_actions(*o.actions, *model);
+    if (!loaded) {
+      std::cerr << "sgd: " << loaded.error().message << '\n';
+      return sg::cli::kExitBadInput;
+    }
+    actions = std::move(*loaded);
+  }
+  return serve(*model, cell, o, std::move(actions));
 }
 
 int run_tool(int argc, char** argv) {

@@ -41,3 +41,12 @@ SourceStatus[<=256] sources
 string<=63[<=1024] stale_objects
 # What the real-time set-up obtained.
 string<=255 realtime
+# Condition checks and watches (docs/DDS.md "Conditions and watches").
+# Requests answered (check and watch services), and those refused because the request queue was full.
+uint64 requests_answered
+uint64 requests_refused
+uint32 request_queue_capacity
+uint32 watches
+uint32 watch_capacity
+# Watches refused because the watch list was full.
+uint64 watches_refused

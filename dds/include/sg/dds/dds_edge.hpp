@@ -11,6 +11,7 @@
 
 #include <dds/dds.h>
 
+#include <array>
 #include <chrono>
 #include <climits>
 #include <cstdint>
@@ -47,12 +48,31 @@ inline constexpr int kPosesDepth = 1024;
 // message's sequence, as ROS 2 bindings take it).
 inline constexpr std::uint32_t kMaxGraphTriplets = 65535;
 
-enum class Topic { kPoses, kSceneGraph, kEvents, kStatus, kDiagnostics };
+// The services' request and reply topics (docs/DDS.md "Conditions and
+// watches") are named and typed as rmw_cyclonedds names a ROS 2 service's:
+// service /sg/<cell>/check is DDS topics rq/sg/<cell>/checkRequest (type
+// sg_msgs::srv::dds_::Check_Request_) and rr/sg/<cell>/checkReply
+// (Check_Response_).
+enum class Topic {
+  kPoses,
+  kSceneGraph,
+  kEvents,
+  kStatus,
+  kDiagnostics,
+  kConditions,
+  kCheckRequest,
+  kCheckReply,
+  kWatchRequest,
+  kWatchReply,
+  kCount
+};
 
 // "rt/sg/<cell>/poses", ...; "rt/diagnostics" (ROS 2's /diagnostics, shared by
-// every node of the domain) for kDiagnostics.
+// every node of the domain) for kDiagnostics; "rq/sg/<cell>/checkRequest",
+// "rr/sg/<cell>/checkReply", ... for the services.
 std::string topic_name(Topic t, std::string_view cell);
-// The ROS 2 name of the same topic: "/sg/<cell>/poses".
+// The ROS 2 name of the same topic: "/sg/<cell>/poses"; of a service's
+// request or reply topic, the service's: "/sg/<cell>/check".
 std::string ros_topic_name(Topic t, std::string_view cell);
 
 // Owns a participant and the topics of one cell. Move-only.
@@ -86,6 +106,10 @@ class Participant {
   static constexpr std::int32_t kKeepAll = 0;
   Expected<dds_entity_t> reader(Topic t, std::int32_t history_depth) const;
   Expected<dds_entity_t> writer(Topic t, std::int32_t history_depth) const;
+  // The same with USER_DATA `user_data` (a service client's
+  // "clientid=...;", service.hpp).
+  Expected<dds_entity_t> reader(Topic t, std::int32_t history_depth, std::string_view user_data) const;
+  Expected<dds_entity_t> writer(Topic t, std::int32_t history_depth, std::string_view user_data) const;
 
   // The cells whose scene graph some participant of the domain writes now
   // (from DDS's built-in publication topic), sorted: what a tool that heard
@@ -97,11 +121,12 @@ class Participant {
   Participant() = default;
   // The topic, made on first use (negative: Cyclone's error).
   dds_entity_t topic_of(Topic t) const;
-  Expected<dds_entity_t> endpoint(bool writer, Topic t, std::optional<std::int32_t> history_depth) const;
+  Expected<dds_entity_t> endpoint(bool writer, Topic t, std::optional<std::int32_t> history_depth,
+                                  std::string_view user_data = {}) const;
   dds_entity_t domain_ = 0;
   dds_entity_t participant_ = 0;
   std::string cell_;
-  mutable dds_entity_t topics_[5] = {0, 0, 0, 0, 0};
+  mutable std::array<dds_entity_t, static_cast<std::size_t>(Topic::kCount)> topics_{};
 };
 
 // "" when the process can read the Cyclone config that CYCLONEDDS_URI names

@@ -1,0 +1,524 @@
+#include "condition_service.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+#include "sg/io/text.hpp"
+#include "sg/pose.hpp"
+
+namespace sg::service {
+
+// --- GraphHistory
+
+void GraphHistory::reset() {
+  facts_.clear();
+  objects_.clear();
+  events_.clear();
+  pending_ = Event{};
+}
+
+void GraphHistory::count_object(const std::string& id, TypeId type, int by) {
+  auto it = objects_.find(id);
+  if (it == objects_.end()) {
+    if (by < 0) return;
+    objects_.emplace(id, std::make_pair(type, static_cast<std::uint32_t>(by)));
+    pending_objects_changed_ = true;
+    return;
+  }
+  it->second.second = static_cast<std::uint32_t>(static_cast<int>(it->second.second) + by);
+  if (it->second.second == 0) {
+    objects_.erase(it);
+    pending_objects_changed_ = true;
+  }
+}
+
+void GraphHistory::add(Fact f) {
+  const auto [it, fresh] =
+      facts_.insert_or_assign(Key{f.relation, f.subject, f.object}, Types{f.subject_type, f.object_type});
+  (void)it;
+  if (fresh) {
+    count_object(f.subject, f.subject_type, 1);
+    if (f.object != f.subject) count_object(f.object, f.object_type, 1);
+  }
+  pending_.added.push_back(std::move(f));
+}
+
+void GraphHistory::remove(const Fact& f) {
+  if (facts_.erase(Key{f.relation, f.subject, f.object}) == 0) return;
+  count_object(f.subject, f.subject_type, -1);
+  if (f.object != f.subject) count_object(f.object, f.object_type, -1);
+  pending_.removed.push_back(f);
+}
+
+void GraphHistory::end_event(std::uint64_t number, std::int64_t stamp_ns) {
+  changed_relations_.clear();
+  for (const auto* list : {&pending_.added, &pending_.removed}) {
+    for (const Fact& f : *list) {
+      if (std::find(changed_relations_.begin(), changed_relations_.end(), f.relation) == changed_relations_.end()) {
+        changed_relations_.push_back(f.relation);
+      }
+    }
+  }
+  objects_changed_ = pending_objects_changed_;
+  pending_objects_changed_ = false;
+  pending_.number = number;
+  pending_.stamp_ns = stamp_ns;
+  if (events_.empty() && newest_ == 0 && oldest_ == 0) base_stamp_ns_ = stamp_ns;
+  events_.push_back(std::move(pending_));
+  pending_ = Event{};
+  newest_ = number;
+  while (events_.size() > depth_) {
+    oldest_ = events_.front().number;
+    base_stamp_ns_ = events_.front().stamp_ns;
+    events_.pop_front();
+  }
+}
+
+void GraphHistory::rebase(std::uint64_t number, std::int64_t stamp_ns) {
+  events_.clear();
+  pending_ = Event{};
+  newest_ = oldest_ = number;
+  base_stamp_ns_ = stamp_ns;
+  changed_relations_.clear();
+  objects_changed_ = true;  // everything may have changed
+  pending_objects_changed_ = false;
+}
+
+std::int64_t GraphHistory::stamp_ns(std::uint64_t number) const {
+  for (const Event& e : events_) {
+    if (e.number == number) return e.stamp_ns;
+  }
+  return base_stamp_ns_;
+}
+
+cond::Graph GraphHistory::graph_at(std::uint64_t number, const CellModel& model) const {
+  cond::Graph g(model);
+  if (number >= newest_) {
+    for (const auto& [id, type] : objects_) g.add_object(id, type.first);
+    for (const auto& [key, types] : facts_) g.add(std::get<1>(key), std::get<0>(key), std::get<2>(key));
+    return g;
+  }
+  // The newest graph with the events after `number` undone, newest first.
+  std::map<Key, Types> facts = facts_;
+  for (auto e = events_.rbegin(); e != events_.rend() && e->number > number; ++e) {
+    for (const Fact& f : e->added) facts.erase(Key{f.relation, f.subject, f.object});
+    for (const Fact& f : e->removed) facts.insert_or_assign(Key{f.relation, f.subject, f.object}, Types{f.subject_type, f.object_type});
+  }
+  for (const auto& [key, types] : facts) {
+    g.add_object(std::get<1>(key), types.first);
+    g.add_object(std::get<2>(key), types.second);
+  }
+  for (const auto& [key, types] : facts) g.add(std::get<1>(key), std::get<0>(key), std::get<2>(key));
+  return g;
+}
+
+// --- ConditionService
+
+namespace {
+
+// Owning storage for a Check_Response_ sample.
+struct CheckReply {
+  sg_msgs_srv_dds__Check_Response_ msg{};
+  std::string error, explanation;
+  std::vector<std::array<char, 64>> variables, nearest;
+  std::vector<std::vector<std::array<char, 64>>> binding_values;
+  std::vector<sg_msgs_msg_dds__Binding_> bindings;
+  std::vector<std::string> literal_texts, missing, present, warnings;
+  std::vector<sg_msgs_msg_dds__Literal_> literals;
+  std::vector<char*> missing_p, present_p, warnings_p;
+
+  static std::array<char, 64> id(std::string_view s) {
+    std::array<char, 64> out{};
+    std::memcpy(out.data(), s.data(), std::min<std::size_t>(s.size(), 63));
+    return out;
+  }
+  static void ids(const std::vector<std::string>& in, std::vector<std::array<char, 64>>& out, std::size_t max) {
+    for (std::size_t i = 0; i < std::min(in.size(), max); ++i) out.push_back(id(in[i]));
+  }
+  template <typename Seq, typename T>
+  static void seq(Seq& s, std::vector<T>& v) {
+    s = {static_cast<uint32_t>(v.size()), static_cast<uint32_t>(v.size()), v.data(), false};
+  }
+  static void seq(dds_sequence_string63& s, std::vector<std::array<char, 64>>& v) {
+    s = {static_cast<uint32_t>(v.size()), static_cast<uint32_t>(v.size()), reinterpret_cast<char(*)[64]>(v.data()),
+         false};
+  }
+  static void strings(dds_sequence_string& s, std::vector<std::string>& texts, std::vector<char*>& ptrs) {
+    for (std::string& t : texts) ptrs.push_back(t.data());
+    s = {static_cast<uint32_t>(ptrs.size()), static_cast<uint32_t>(ptrs.size()), ptrs.data(), false};
+  }
+  const sg_msgs_srv_dds__Check_Response_& fill() {
+    msg.error_ = error.data();
+    msg.explanation_ = explanation.data();
+    seq(msg.variables_, variables);
+    seq(msg.nearest_, nearest);
+    for (auto& v : binding_values) {
+      sg_msgs_msg_dds__Binding_ b{};
+      seq(b.values_, v);
+      bindings.push_back(b);
+    }
+    seq(msg.bindings_, bindings);
+    literals.clear();
+    for (std::size_t i = 0; i < literal_texts.size(); ++i) literals.push_back({literal_texts[i].data(), literal_holds[i]});
+    seq(msg.literals_, literals);
+    strings(msg.missing_, missing, missing_p);
+    strings(msg.present_, present, present_p);
+    strings(msg.warnings_, warnings, warnings_p);
+    return msg;
+  }
+  std::vector<bool> literal_holds;
+};
+
+constexpr std::size_t kMaxVariables = 64;  // the bound of the reply's variables
+constexpr std::uint32_t kMaxBindings = 1024;
+
+std::string bounded_text(const char* s, std::size_t n) { return std::string(s, strnlen(s, n)); }
+
+}  // namespace
+
+ConditionService::ConditionService(const CellModel& model, ConditionEndpoints endpoints, std::uint64_t run_id,
+                                   ConditionLimits limits)
+    : model_(model),
+      ep_(endpoints),
+      run_id_(run_id),
+      limits_(limits),
+      history_(limits.history_events),
+      watches_(model, limits.watch_capacity),
+      queue_(limits.queue_capacity) {}
+
+Expected<Ok> ConditionService::configure(std::vector<cond::Action> actions, std::vector<ConfiguredWatch> watches) {
+  for (cond::Action& a : actions) {
+    std::string name = a.name;
+    actions_.insert_or_assign(std::move(name), std::move(a));
+  }
+  std::vector<std::uint32_t> flipped;
+  std::vector<std::string> added;
+  for (ConfiguredWatch& w : watches) {
+    std::string name = w.name;
+    if (Expected<std::uint32_t> id = add_watch(std::move(w.name), std::move(w.condition), true, 0, flipped); !id) {
+      return Error{"watch '" + name + "': " + id.error().message};
+    }
+    added.push_back(std::move(name));
+  }
+  if (!added.empty()) publish_conditions(flipped, added, {});
+  return Ok{};
+}
+
+void ConditionService::take(const ChangeRecord& rec) {
+  Fact f{rec.subject.data(), rec.subject_type, rec.relation, rec.object.data(), rec.object_type};
+  if (rec.kind == ChangeRecord::kAdded) {
+    history_.add(std::move(f));
+  } else if (rec.kind == ChangeRecord::kRemoved) {
+    history_.remove(f);
+  }
+}
+
+void ConditionService::end_cycle(std::optional<std::uint64_t> event, std::uint64_t standing_at, std::int64_t stamp_ns) {
+  if (event) {
+    history_.end_event(*event, stamp_ns);
+  } else {
+    history_.rebase(standing_at, stamp_ns);
+  }
+  if (watches_.size() == 0) return;
+  const cond::Graph graph = history_.graph_at(history_.newest(), model_);
+  std::vector<cond::WatchFlip> flips;
+  watches_.update(graph, history_.changed_relations(), history_.objects_changed(), flips);
+  if (flips.empty()) return;
+  std::vector<std::uint32_t> flipped;
+  for (const cond::WatchFlip& f : flips) {
+    watch_info_[f.watch].since = history_.newest();
+    flipped.push_back(f.watch);
+  }
+  publish_conditions(flipped, {}, {});
+}
+
+Expected<std::uint32_t> ConditionService::add_watch(std::string name, cond::Condition condition, bool from_config,
+                                                    dds_instance_handle_t owner, std::vector<std::uint32_t>& flipped) {
+  std::vector<RelationId> relations;
+  for (const cond::Node& n : condition.nodes) {
+    if (n.kind == cond::Node::Kind::kAtom) relations.push_back(n.relation_id);
+  }
+  Expected<std::uint32_t> id = watches_.add(std::move(name), std::move(condition));
+  if (!id) return id;
+  watch_info_[*id] = WatchInfo{from_config, owner, history_.newest()};
+  // Its first truth, at the newest event: the other watches the update
+  // evaluates again stand as they were (the graph did not change since).
+  const cond::Graph graph = history_.graph_at(history_.newest(), model_);
+  std::vector<cond::WatchFlip> flips;
+  watches_.update(graph, relations, relations.empty(), flips);
+  for (const cond::WatchFlip& f : flips) {
+    if (f.watch != *id) flipped.push_back(f.watch);
+  }
+  return id;
+}
+
+void ConditionService::publish_conditions(const std::vector<std::uint32_t>& flipped,
+                                          const std::vector<std::string>& added,
+                                          const std::vector<std::string>& removed) {
+  std::vector<std::uint32_t> ids;
+  for (const auto& [id, info] : watch_info_) ids.push_back(id);
+  std::sort(ids.begin(), ids.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return watches_.name(a) < watches_.name(b); });
+  std::vector<sg_msgs_msg_dds__WatchState_> states(ids.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    sg_msgs_msg_dds__WatchState_& s = states[i];
+    dds::copy_string(s.name_, watches_.name(ids[i]));
+    s.condition_ = const_cast<char*>(watches_.condition(ids[i]).text.c_str());
+    s.holds_ = watches_.holds(ids[i]);
+    s.since_event_number_ = watch_info_[ids[i]].since;
+    s.flipped_ = std::find(flipped.begin(), flipped.end(), ids[i]) != flipped.end();
+    s.origin_ = watch_info_[ids[i]].from_config ? sg_msgs_msg_dds__WatchState_Constants_ORIGIN_CONFIG_
+                                                : sg_msgs_msg_dds__WatchState_Constants_ORIGIN_CLIENT_;
+  }
+  auto names = [](const std::vector<std::string>& in) {
+    std::vector<std::array<char, 256>> out(std::min<std::size_t>(in.size(), 1024));
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      std::memcpy(out[i].data(), in[i].data(), std::min<std::size_t>(in[i].size(), 255));
+    }
+    return out;
+  };
+  std::vector<std::array<char, 256>> a = names(added), r = names(removed);
+  sg_msgs_msg_dds__Conditions_ msg{};
+  msg.header_ = dds::header(history_.stamp_ns(history_.newest()));
+  msg.run_id_ = run_id_;
+  msg.event_number_ = history_.newest();
+  msg.watches_ = {static_cast<uint32_t>(states.size()), static_cast<uint32_t>(states.size()), states.data(), false};
+  msg.added_ = {static_cast<uint32_t>(a.size()), static_cast<uint32_t>(a.size()),
+                reinterpret_cast<char(*)[256]>(a.data()), false};
+  msg.removed_ = {static_cast<uint32_t>(r.size()), static_cast<uint32_t>(r.size()),
+                  reinterpret_cast<char(*)[256]>(r.data()), false};
+  dds_write(ep_.conditions, &msg);
+}
+
+void ConditionService::take_requests() {
+  const auto now = Clock::now();
+  dds::take_each<sg_msgs_srv_dds__Check_Request_>(
+      ep_.check_requests, [&](const sg_msgs_srv_dds__Check_Request_& m, const dds_sample_info_t& info) {
+        Request r;
+        r.header = dds::header_of(m);
+        r.writer = info.publication_handle;
+        r.arrived = now;
+        r.condition = dds::text_of(m.condition_);
+        r.action = bounded_text(m.action_, sizeof(m.action_));
+        for (std::uint32_t i = 0; i < m.args_._length; ++i) r.args.push_back(bounded_text(m.args_._buffer[i], 64));
+        r.post = m.post_;
+        r.event_number = m.event_number_;
+        r.max_bindings = m.max_bindings_;
+        if (!queue_.push(r)) refuse_busy(r);
+      });
+  dds::take_each<sg_msgs_srv_dds__Watch_Request_>(
+      ep_.watch_requests, [&](const sg_msgs_srv_dds__Watch_Request_& m, const dds_sample_info_t& info) {
+        Request r;
+        r.watch = true;
+        r.header = dds::header_of(m);
+        r.writer = info.publication_handle;
+        r.arrived = now;
+        r.operation = m.operation_;
+        r.name = bounded_text(m.name_, sizeof(m.name_));
+        r.condition = dds::text_of(m.condition_);
+        if (!queue_.push(r)) refuse_busy(r);
+      });
+}
+
+// rmw_cyclonedds's service waits up to 100 ms for the client's reply reader
+// (rmw_send_response); sgd does not block: a request whose client cannot
+// take the reply yet waits, up to a second, while others are answered.
+bool ConditionService::ready(const Request& r) {
+  if (ready_clients_.count(r.writer) != 0) return true;
+  const dds_entity_t reader = r.watch ? ep_.watch_requests : ep_.check_requests;
+  const dds_entity_t writer = r.watch ? ep_.watch_replies : ep_.check_replies;
+  const dds::ClientPresence p = dds::client_presence(reader, writer, r.writer);
+  if (p == dds::ClientPresence::kYes) ready_clients_.insert(r.writer);
+  return p != dds::ClientPresence::kMaybe || Clock::now() - r.arrived > std::chrono::seconds(1);
+}
+
+void ConditionService::serve() {
+  take_requests();
+  std::vector<Request> still;
+  for (Request& r : waiting_) {
+    if (ready(r)) {
+      r.watch ? answer_watch(r) : answer_check(r);
+    } else {
+      still.push_back(std::move(r));
+    }
+  }
+  waiting_ = std::move(still);
+  for (std::size_t n = 0; n < limits_.per_pass; ++n) {
+    std::optional<Request> r = queue_.pop();
+    if (!r) break;
+    if (!ready(*r)) {
+      if (waiting_.size() < limits_.queue_capacity) {
+        waiting_.push_back(std::move(*r));
+      } else {
+        refuse_busy(*r);
+      }
+      continue;
+    }
+    r->watch ? answer_watch(*r) : answer_check(*r);
+  }
+}
+
+void ConditionService::refuse_busy(const Request& r) {
+  ++refused_busy_;
+  const std::string error = "sgd is busy: " + std::to_string(queue_.size()) + " requests wait (at most " +
+                            std::to_string(limits_.queue_capacity) + "); this one is refused, try again";
+  if (r.watch) {
+    sg_msgs_srv_dds__Watch_Response_ m{};
+    dds::set_header(m, r.header);
+    m.error_ = const_cast<char*>(error.c_str());
+    m.run_id_ = run_id_;
+    m.watches_ = static_cast<std::uint32_t>(watches_.size());
+    m.capacity_ = static_cast<std::uint32_t>(watches_.capacity());
+    dds_write(ep_.watch_replies, &m);
+  } else {
+    CheckReply reply;
+    dds::set_header(reply.msg, r.header);
+    reply.error = error;
+    reply.msg.run_id_ = run_id_;
+    reply.msg.oldest_event_number_ = history_.oldest();
+    reply.msg.newest_event_number_ = history_.newest();
+    dds_write(ep_.check_replies, &reply.fill());
+  }
+}
+
+void ConditionService::answer_check(const Request& r) {
+  ++answered_;
+  CheckReply reply;
+  dds::set_header(reply.msg, r.header);
+  reply.msg.run_id_ = run_id_;
+  reply.msg.oldest_event_number_ = history_.oldest();
+  reply.msg.newest_event_number_ = history_.newest();
+  const std::uint64_t at = r.event_number == 0 ? history_.newest() : r.event_number;
+  std::optional<cond::Answer> answer;
+  if (at > history_.newest()) {
+    reply.error = "event " + std::to_string(at) + " has not happened yet: the newest is " +
+                  std::to_string(history_.newest());
+  } else if (at < history_.oldest()) {
+    reply.error = "event " + std::to_string(at) + " is older than sgd keeps: the oldest it can answer at is " +
+                  std::to_string(history_.oldest()) + " (it keeps the last " +
+                  std::to_string(limits_.history_events) + " events)";
+  } else if (!r.condition.empty() && !r.action.empty()) {
+    reply.error = "give a condition or an action, not both";
+  } else if (!r.action.empty()) {
+    const auto it = actions_.find(r.action);
+    if (it == actions_.end()) {
+      std::string known;
+      for (const auto& [name, a] : actions_) known += (known.empty() ? "" : ", ") + name;
+      reply.error = "the cell has no action '" + io::printable(r.action) + "'" +
+                    (known.empty() ? " (it has none)" : " (it has: " + known + ")");
+    } else {
+      const cond::Graph graph = history_.graph_at(at, model_);
+      Expected<cond::Answer> a = cond::check_action(it->second, r.post, r.args, graph);
+      if (a) {
+        answer = std::move(*a);
+      } else {
+        reply.error = a.error().message;
+      }
+    }
+  } else if (r.condition.empty()) {
+    reply.error = "give a condition, or an action by name";
+  } else {
+    cond::Problem problem;
+    Expected<cond::Condition> c = cond::parse_condition(r.condition, model_, &problem);
+    if (!c) {
+      reply.error = cond::describe(problem, r.condition, "the request");
+    } else {
+      const std::uint32_t max = r.max_bindings == 0 ? 16 : std::min(r.max_bindings, kMaxBindings);
+      answer = cond::evaluate(*c, history_.graph_at(at, model_), max);
+    }
+  }
+  if (answer) {
+    reply.msg.understood_ = true;
+    reply.msg.holds_ = answer->holds;
+    reply.msg.event_number_ = at;
+    reply.msg.stamp_ = dds::clamped_stamp(history_.stamp_ns(at));
+    CheckReply::ids(answer->variables, reply.variables, kMaxVariables);
+    for (const auto& b : answer->bindings) {
+      auto& v = reply.binding_values.emplace_back();
+      CheckReply::ids(b, v, kMaxVariables);
+    }
+    reply.msg.binding_count_ = answer->binding_count;
+    CheckReply::ids(answer->nearest, reply.nearest, kMaxVariables);
+    for (const auto& l : answer->literals) {
+      reply.literal_texts.push_back(l.text);
+      reply.literal_holds.push_back(l.holds);
+    }
+    reply.missing = answer->missing;
+    reply.present = answer->present;
+    reply.warnings = answer->warnings;
+    reply.explanation = cond::explain(*answer);
+  }
+  dds_write(ep_.check_replies, &reply.fill());
+}
+
+void ConditionService::answer_watch(const Request& r) {
+  ++answered_;
+  sg_msgs_srv_dds__Watch_Response_ m{};
+  dds::set_header(m, r.header);
+  m.run_id_ = run_id_;
+  m.event_number_ = history_.newest();
+  std::string error;
+  std::vector<std::uint32_t> flipped;
+  auto find = [&](std::string_view name) -> std::optional<std::uint32_t> {
+    for (const auto& [id, info] : watch_info_) {
+      if (watches_.name(id) == name) return id;
+    }
+    return std::nullopt;
+  };
+  if (r.name.empty() || !printable_utf8(r.name)) {
+    error = "a watch needs a name of printable characters";
+  } else if (r.operation == sg_msgs_srv_dds__Watch_Request_Constants_ADD_) {
+    cond::Problem problem;
+    Expected<cond::Condition> c = cond::parse_condition(r.condition, model_, &problem);
+    if (!c) {
+      error = cond::describe(problem, r.condition, "watch '" + r.name + "'");
+    } else if (Expected<std::uint32_t> id = add_watch(r.name, std::move(*c), false, r.writer, flipped); !id) {
+      error = id.error().message;
+    } else {
+      m.accepted_ = true;
+      m.holds_ = watches_.holds(*id);
+      publish_conditions(flipped, {r.name}, {});
+    }
+  } else if (r.operation == sg_msgs_srv_dds__Watch_Request_Constants_REMOVE_) {
+    const std::optional<std::uint32_t> id = find(r.name);
+    if (!id) {
+      error = "the cell has no watch '" + r.name + "'";
+    } else if (watch_info_[*id].from_config) {
+      error = "watch '" + r.name + "' is the cell config's; a client cannot remove it";
+    } else {
+      watches_.remove(*id);
+      watch_info_.erase(*id);
+      m.accepted_ = true;
+      publish_conditions({}, {}, {r.name});
+    }
+  } else {
+    error = "operation " + std::to_string(r.operation) + " is neither ADD (0) nor REMOVE (1)";
+  }
+  m.error_ = error.data();
+  m.watches_ = static_cast<std::uint32_t>(watches_.size());
+  m.capacity_ = static_cast<std::uint32_t>(watches_.capacity());
+  dds_write(ep_.watch_replies, &m);
+}
+
+void ConditionService::forget_gone_clients() {
+  std::vector<std::string> removed;
+  for (auto it = watch_info_.begin(); it != watch_info_.end();) {
+    if (!it->second.from_config && !dds::publication_matched(ep_.watch_requests, it->second.owner)) {
+      removed.push_back(watches_.name(it->first));
+      watches_.remove(it->first);
+      it = watch_info_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  for (auto it = ready_clients_.begin(); it != ready_clients_.end();) {
+    if (!dds::publication_matched(ep_.check_requests, *it) && !dds::publication_matched(ep_.watch_requests, *it)) {
+      it = ready_clients_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  if (!removed.empty()) publish_conditions({}, {}, removed);
+}
+
+}  // namespace sg::service
