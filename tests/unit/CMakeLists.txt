@@ -60,7 +60,7 @@ add_test(NAME PluginHeader.CompilesAsC11WithTheDocumentedLayout COMMAND sg_plugi
 
 # sgd's parts that make no DDS call: the pose intake and the graph-stream
 # protocol, driven directly (no processes, no network).
-add_executable(sg_service_unit_tests test_pose_intake.cpp test_graph_stream.cpp)
+add_executable(sg_service_unit_tests test_pose_intake.cpp test_graph_stream.cpp test_condition_service.cpp)
 target_include_directories(sg_service_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(sg_service_unit_tests PRIVATE sgd_service sg_dds sg_io sg::core sg_warnings GTest::gtest_main
                       Eigen3::Eigen ${CMAKE_DL_LIBS})

@@ -63,7 +63,6 @@ void GraphHistory::end_event(std::uint64_t number, std::int64_t stamp_ns) {
   pending_objects_changed_ = false;
   pending_.number = number;
   pending_.stamp_ns = stamp_ns;
-  if (events_.empty() && newest_ == 0 && oldest_ == 0) base_stamp_ns_ = stamp_ns;
   events_.push_back(std::move(pending_));
   pending_ = Event{};
   newest_ = number;
