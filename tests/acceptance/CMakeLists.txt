@@ -5,6 +5,7 @@ add_executable(sg_acceptance_tests
   test_own_scenes.cpp
   test_noise.cpp
   test_service.cpp
+  test_conditions_service.cpp
   test_mujoco.cpp
   test_faults.cpp
 )
