@@ -4,6 +4,8 @@
 #include <dds/ddsi/ddsi_sertype.h>
 
 #include <cstring>
+#include <iomanip>
+#include <sstream>
 #include <new>
 #include <stdexcept>
 
@@ -125,6 +127,34 @@ RmwStyleEndpoint::~RmwStyleEndpoint() {
 
 dds_entity_t RmwStyleEndpoint::topic(const std::string& ros_topic, const dds_topic_descriptor_t& idl) {
   if (ros_topic.empty() || ros_topic[0] != '/') throw std::runtime_error("a ROS 2 topic name starts with '/': " + ros_topic);
+  return make_topic("rt" + ros_topic, idl);  // make_fqtopic(ROS_TOPIC_PREFIX, ...)
+}
+
+std::pair<dds_entity_t, dds_entity_t> RmwStyleEndpoint::service_topics(const std::string& ros_service,
+                                                                       const dds_topic_descriptor_t& request,
+                                                                       const dds_topic_descriptor_t& response) {
+  if (ros_service.empty() || ros_service[0] != '/') {
+    throw std::runtime_error("a ROS 2 service name starts with '/': " + ros_service);
+  }
+  // make_fqtopic(ROS_SERVICE_REQUESTER_PREFIX, name, "Request"), (ROS_SERVICE_RESPONSE_PREFIX, name, "Reply")
+  return {make_topic("rq" + ros_service + "Request", request), make_topic("rr" + ros_service + "Reply", response)};
+}
+
+std::string RmwStyleEndpoint::client_user_data() {
+  dds_guid_t guid{};
+  dds_get_guid(participant_, &guid);
+  std::uint8_t id[16];
+  std::memcpy(id, guid.v, 12);
+  const std::uint32_t x = ++client_service_id_;
+  for (std::size_t i = 0, shift = 24; i < 4; i++, shift -= 8) id[12 + i] = static_cast<std::uint8_t>(x >> shift);
+  std::ostringstream os;  // csid_to_string()
+  os << std::hex;
+  os << std::setw(2) << static_cast<int>(id[0]);
+  for (std::size_t i = 1; i < sizeof(id); i++) os << "." << static_cast<int>(id[i]);
+  return "clientid=" + os.str() + ";";
+}
+
+dds_entity_t RmwStyleEndpoint::make_topic(const std::string& dds_name, const dds_topic_descriptor_t& idl) {
   if (idl.m_nkeys != 0) throw std::runtime_error(std::string(idl.m_typename) + " has keys: not a ROS 2 message type");
   // rmw's sertype: keyless, XCDR1 only, no type information, same name.
   auto copy = std::unique_ptr<dds_topic_descriptor_t>(new dds_topic_descriptor_t{
@@ -142,7 +172,6 @@ dds_entity_t RmwStyleEndpoint::topic(const std::string& ros_topic, const dds_top
       {nullptr, 0},  // type_mapping
       DDS_DATA_REPRESENTATION_FLAG_XCDR1,
   });
-  const std::string dds_name = "rt" + ros_topic;  // make_fqtopic(ROS_TOPIC_PREFIX, ...)
   const dds_entity_t t = dds_create_topic(participant_, copy.get(), dds_name.c_str(), nullptr, nullptr);
   if (t < 0) fail("cannot create topic " + dds_name + " of type " + idl.m_typename, t);
   topics_.push_back({t, std::move(copy)});
@@ -179,6 +208,7 @@ dds_qos_t* RmwStyleEndpoint::qos_of(const QosProfile& p) {
     dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
   }
   dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_INFINITY);
+  if (!p.user_data.empty()) dds_qset_userdata(q, p.user_data.data(), p.user_data.size());
   return q;
 }
 

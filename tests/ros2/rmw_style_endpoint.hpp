@@ -45,6 +45,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sg::test::ros2 {
@@ -59,12 +60,17 @@ struct QosProfile {
   std::int32_t depth = 10;
   bool reliable = true;
   bool transient_local = false;
+  // USER_DATA: rmw puts "clientid=<id>;" on a service client's request
+  // writer and reply reader (rmw_node.cpp rmw_init_cs, create_readwrite_qos).
+  std::string user_data;
 
   // rmw_qos_profile_default (rmw/qos_profiles.h): keep-last 10, reliable, volatile.
   static QosProfile ros_default() { return {}; }
   // What a ROS 2 user asks for to get the last sample of a latched topic
   // (rclcpp::QoS(1).reliable().transient_local()).
-  static QosProfile latched(std::int32_t depth = 1) { return {false, depth, true, true}; }
+  static QosProfile latched(std::int32_t depth = 1) { return {false, depth, true, true, {}}; }
+  // rmw_qos_profile_services_default: keep-last 10, reliable, volatile.
+  static QosProfile services_default(std::string user_data) { return {false, 10, true, false, std::move(user_data)}; }
 };
 
 class RmwStyleEndpoint {
@@ -82,6 +88,19 @@ class RmwStyleEndpoint {
   // The DDS topic of ROS 2 topic `ros_topic` ("/sg/cell/poses" -> "rt/sg/cell/poses")
   // for the type idlc generated as `idlc_descriptor`, made as rmw makes it.
   dds_entity_t topic(const std::string& ros_topic, const dds_topic_descriptor_t& idlc_descriptor);
+  // The two topics of ROS 2 service `ros_service` ("/sg/cell/check"), as
+  // rmw_init_cs() names them: "rq" + service + "Request" of the request
+  // type and "rr" + service + "Reply" of the response type. The types
+  // idlc made from sg's .srv begin with rmw's request header (guid, seq),
+  // which rmw's own service sertype (is_request_header) writes and reads
+  // before the message's fields.
+  std::pair<dds_entity_t, dds_entity_t> service_topics(const std::string& ros_service,
+                                                       const dds_topic_descriptor_t& request,
+                                                       const dds_topic_descriptor_t& response);
+  // A client id as rmw's get_unique_csid() makes one (the participant's
+  // GUID prefix, then a counter of the context, big-endian), in USER_DATA
+  // form: "clientid=" + csid_to_string() + ";".
+  std::string client_user_data();
   dds_entity_t writer(dds_entity_t topic, const QosProfile& profile);
   dds_entity_t reader(dds_entity_t topic, const QosProfile& profile);
 
@@ -104,6 +123,8 @@ class RmwStyleEndpoint {
     dds_entity_t handle;
     std::unique_ptr<dds_topic_descriptor_t> descriptor;
   };
+  dds_entity_t make_topic(const std::string& dds_name, const dds_topic_descriptor_t& idlc_descriptor);
+  std::uint32_t client_service_id_ = 0;
   dds_entity_t domain_ = 0;  // 0: not ours
   dds_entity_t participant_ = 0;
   dds_entity_t publisher_ = 0;

@@ -95,7 +95,7 @@ struct CellTopics {
 // needs little; 256 as sg's own writer keeps).
 const QosProfile kPosesQos = QosProfile::ros_default();
 const QosProfile kGraphQos = QosProfile::latched(1);
-const QosProfile kEventsQos{false, 256, true, false};
+const QosProfile kEventsQos{false, 256, true, false, {}};
 const QosProfile kStatusQos = QosProfile::latched(1);
 const QosProfile kDiagnosticsQos = QosProfile::ros_default();
 
@@ -356,7 +356,7 @@ TEST(Ros2Wire, EndpointRoundTripsSerializedSamplesWithAnIdlcPeer) {
   dds_delete_qos(q);
   ASSERT_GT(peer_writer, 0);
   ASSERT_GT(peer_reader, 0);
-  const dds_entity_t raw_reader = ep.reader(topics.poses, QosProfile{false, 64, true, false});
+  const dds_entity_t raw_reader = ep.reader(topics.poses, QosProfile{false, 64, true, false, {}});
   const dds_entity_t raw_writer = ep.writer(topics.poses, kPosesQos);
   ASSERT_TRUE(eventually([&] { return ros2::matched_readers(peer_writer) >= 1 && ros2::matched_writers(peer_reader) >= 1 &&
                                       ros2::matched_readers(raw_writer) >= 1; }, 10s));
@@ -578,7 +578,7 @@ TEST(Ros2Wire, FoxgloveDecodesSgdSamples) {
   const dds_entity_t graph = ep.reader(topics.graph, kGraphQos), graph_raw = ep.reader(topics.graph, kGraphQos);
   const dds_entity_t events = ep.reader(topics.events, kEventsQos), events_raw = ep.reader(topics.events, kEventsQos);
   const dds_entity_t status = ep.reader(topics.status, kStatusQos), status_raw = ep.reader(topics.status, kStatusQos);
-  const dds_entity_t diag_raw = ep.reader(topics.diagnostics, QosProfile{false, 64, true, false});
+  const dds_entity_t diag_raw = ep.reader(topics.diagnostics, QosProfile{false, 64, true, false, {}});
   expect_matched({{"poses writer", poses}},
                  {{"scene_graph reader", graph_raw}, {"events reader", events_raw}, {"status reader", status_raw},
                   {"diagnostics reader", diag_raw}},
@@ -784,6 +784,142 @@ TEST(Ros2Wire, FoxgloveEncodedPosesDriveSgd) {
   EXPECT_EQ(st->source->frames_refused_, 0u);
   EXPECT_EQ(st->source->objects_refused_, 0u);
   EXPECT_EQ(st->source->last_sequence_number_, n);
+  sgd.stop();
+}
+
+}  // namespace
+}  // namespace sg::test
+
+namespace sg::test {
+namespace {
+
+// (3) The check service as a ROS 2 client on rmw_cyclonedds calls it: the
+// request written the way rmw_send_request() writes one (Foxglove's ROS 2
+// writer serialises the Check_Request message from Check.srv; rmw's header,
+// its client's writer instance handle and sequence number, goes before the
+// fields), on rq/sg/<cell>/checkRequest with the client's clientid; the
+// reply taken from rr/sg/<cell>/checkReply as rmw_take_response() takes it
+// (the header first: only a reply with the client's guid is the client's,
+// its sequence number says which request), and its fields decoded by
+// Foxglove's ROS 2 reader from the Check_Response half of Check.srv.
+struct ServiceCall {
+  Bytes header;  // the 16 bytes after the encapsulation
+  nlohmann::json reply;
+};
+
+Bytes with_request_header(const Bytes& message, std::uint64_t guid, std::int64_t seq) {
+  // Serialization.cpp serialize_top_level(cdds_request_wrapper_t): the
+  // encapsulation header, guid and seq as raw (little-endian host) bytes,
+  // then the message's CDR (its alignment counted from after the
+  // encapsulation, so 16 bytes in front shift nothing).
+  Bytes out(message.begin(), message.begin() + 4);
+  const auto* g = reinterpret_cast<const std::uint8_t*>(&guid);
+  const auto* s = reinterpret_cast<const std::uint8_t*>(&seq);
+  out.insert(out.end(), g, g + 8);
+  out.insert(out.end(), s, s + 8);
+  out.insert(out.end(), message.begin() + 4, message.end());
+  return out;
+}
+
+TEST(Ros2Wire, AnRmwStyleClientCallsTheCheckServiceAndFoxgloveDecodesTheReply) {
+  require_node();
+  if (HasFatalFailure()) return;
+  TempDir dir;
+  std::vector<io::LogFrame> frames = stacking_frames(dir);
+  ASSERT_GT(frames.size(), 100u);
+  frames.resize(100);  // state 1: three graspable objects
+  Sgd sgd("check_service");
+  RmwStyleEndpoint ep(kDds);
+  CellTopics topics(ep, sgd.cell());
+  const auto [rq, rr] = ep.service_topics(ros_topic(sgd.cell(), "check"), sg_msgs_srv_dds__Check_Request__desc,
+                                          sg_msgs_srv_dds__Check_Response__desc);
+  EXPECT_STREQ(ep.descriptor_of(rq).m_typename, "sg_msgs::srv::dds_::Check_Request_");
+  char name[256] = {0};
+  ASSERT_GE(dds_get_name(rq, name, sizeof(name)), 0);
+  EXPECT_EQ(std::string(name), "rq/sg/" + sgd.cell() + "/checkRequest");
+  ASSERT_GE(dds_get_name(rr, name, sizeof(name)), 0);
+  EXPECT_EQ(std::string(name), "rr/sg/" + sgd.cell() + "/checkReply");
+  const std::string client_id = ep.client_user_data();
+  const dds_entity_t request_writer = ep.writer(rq, QosProfile::services_default(client_id));
+  const dds_entity_t reply_reader = ep.reader(rr, QosProfile::services_default(client_id));
+  const dds_entity_t poses = ep.writer(topics.poses, kPosesQos);
+  // rmw_service_server_is_available: the request writer and the reply
+  // reader both matched.
+  expect_matched({{"poses writer", poses}, {"check request writer", request_writer}},
+                 {{"check reply reader", reply_reader}}, sgd);
+  if (HasFatalFailure()) return;
+  std::vector<std::int64_t> stamps;
+  for (const auto& f : frames) stamps.push_back(f.t_ns);
+  paced(stamps, [&](std::size_t i) {
+    PoseArrayFill fill(frames[i], i + 1);
+    ASSERT_EQ(dds_write(poses, &fill.msg), DDS_RETCODE_OK);
+  }, [] {});
+
+  dds_instance_handle_t guid = 0;  // rmw: header.guid = info->client.pub->pubiid
+  ASSERT_EQ(dds_get_instance_handle(request_writer, &guid), DDS_RETCODE_OK);
+  std::int64_t seq = 0;
+  auto call = [&](const nlohmann::json& request) {
+    const std::filesystem::path req_file = dir / "request.cdr";
+    const ProcessResult enc = run(node_script("encode-message " + shell_quoted(kIdl) + " sg_msgs/Check_Request '" +
+                                              request.dump() + "' " + shell_quoted(req_file)));
+    EXPECT_EQ(enc.exit_code, 0) << enc.err;
+    const std::string text = slurp(req_file);
+    const Bytes message(text.begin(), text.end());
+    ++seq;
+    RmwStyleEndpoint::write_serialized(request_writer, with_request_header(message, guid, seq));
+    std::optional<ServiceCall> out;
+    const bool replied = eventually([&] {
+      for (Bytes& b : RmwStyleEndpoint::take_serialized(reply_reader)) {
+        if (b.size() < 20) continue;
+        std::uint64_t g = 0;
+        std::int64_t s = 0;
+        std::memcpy(&g, b.data() + 4, 8);
+        std::memcpy(&s, b.data() + 12, 8);
+        if (g != guid || s != seq) continue;  // rmw_take_response's srcfilter, then the sequence number
+        Bytes fields(b.begin(), b.begin() + 4);
+        fields.insert(fields.end(), b.begin() + 20, b.end());
+        write_file(dir / "reply.cdr", fields);
+        const ProcessResult dec =
+            run(node_script("decode " + shell_quoted(kIdl) + " sg_msgs/Check_Response:" + shell_quoted(dir / "reply.cdr")));
+        EXPECT_EQ(dec.exit_code, 0) << dec.err;
+        const nlohmann::json j = nlohmann::json::parse(dec.out);
+        EXPECT_LE(j["bytes"].get<int>() - j["bytes_read"].get<int>(), 3) << j.dump();
+        out = ServiceCall{Bytes(b.begin() + 4, b.begin() + 20), j["message"]};
+      }
+      return out.has_value();
+    }, 10s);
+    EXPECT_TRUE(replied) << "no reply to request " << seq << "; sgd said:\n" << sgd.process().err();
+    return out;
+  };
+
+  std::optional<ServiceCall> r = call({{"condition", "graspable(?x), upright(?x)"}, {"action", ""}, {"args", nlohmann::json::array()},
+                                       {"post", false}, {"event_number", "0n"}, {"max_bindings", 2}});
+  ASSERT_TRUE(r.has_value());
+  const nlohmann::json& m = r->reply;
+  EXPECT_TRUE(m["understood"].get<bool>()) << m.dump();
+  EXPECT_TRUE(m["holds"].get<bool>()) << m.dump();
+  EXPECT_EQ(m["variables"], nlohmann::json::array({"x"}));
+  EXPECT_EQ(m["binding_count"], "3");  // cube_1, cube_2, cone_1; two sent
+  ASSERT_EQ(m["bindings"].size(), 2u) << m.dump();
+  EXPECT_EQ(m["bindings"][0]["values"].size(), 1u);
+  EXPECT_NE(m["event_number"], "0");
+  EXPECT_EQ(m["event_number"], m["newest_event_number"]);
+  EXPECT_NE(m["run_id"], "0");
+  EXPECT_NE(m["explanation"].get<std::string>().find("holds, 3 bindings"), std::string::npos) << m.dump();
+
+  r = call({{"condition", "holding(gripper_1, ?x:cube)"}, {"action", ""}, {"args", nlohmann::json::array()},
+            {"post", false}, {"event_number", "0n"}, {"max_bindings", 0}});
+  ASSERT_TRUE(r.has_value());
+  EXPECT_TRUE(r->reply["understood"].get<bool>());
+  EXPECT_FALSE(r->reply["holds"].get<bool>());
+  EXPECT_EQ(r->reply["binding_count"], "0");
+  EXPECT_FALSE(r->reply["literals"].empty()) << r->reply.dump();
+
+  r = call({{"condition", "graspable(?x"}, {"action", ""}, {"args", nlohmann::json::array()}, {"post", false},
+            {"event_number", "0n"}, {"max_bindings", 0}});
+  ASSERT_TRUE(r.has_value());
+  EXPECT_FALSE(r->reply["understood"].get<bool>());
+  EXPECT_NE(r->reply["error"].get<std::string>().find("^"), std::string::npos) << r->reply.dump();
   sgd.stop();
 }
 

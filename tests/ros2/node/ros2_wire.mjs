@@ -8,6 +8,12 @@
 //     encapsulation header, then CDR) of type PKG/TYPE (sg_msgs/SceneGraph).
 //     Prints one JSON line per FILE: the decoded message (uint64/int64 as
 //     decimal strings), the bytes read and whether any were left over.
+//     PKG/TYPE may be a service's half, PKG/Name_Request or PKG/Name_Response,
+//     read from PKG/srv/Name.srv (the part before or after its '---' line,
+//     as rosidl makes the two messages of a service).
+//   node ros2_wire.mjs encode-message IDL_DIR PKG/TYPE JSON OUT_FILE
+//     Serializes the message JSON (strings "123n" as 64-bit integers) of
+//     type PKG/TYPE and writes the bytes (encapsulation header included).
 //   node ros2_wire.mjs encode IDL_DIR POSE_LOG OUT_FILE SOURCE
 //     POSE_LOG: sg-sim's JSON lines (t, objects[id, type, p, q, closed]).
 //     Serializes each frame as an sg_msgs/PoseArray (stamp = t, frame_id
@@ -34,6 +40,14 @@ function loadMsgFiles(idlDir) {
       else if (entry.name.endsWith(".msg") && path.basename(dir) === "msg") {
         const pkg = path.basename(path.dirname(dir));
         found.set(`${pkg}/${entry.name.slice(0, -4)}`, fs.readFileSync(full, "utf8"));
+      } else if (entry.name.endsWith(".srv") && path.basename(dir) === "srv") {
+        // A service is two messages, Name_Request and Name_Response.
+        const pkg = path.basename(path.dirname(dir));
+        const parts = fs.readFileSync(full, "utf8").split(/^---[ \t]*$/m);
+        if (parts.length !== 2) throw new Error(`${full}: not one '---' line`);
+        const name = entry.name.slice(0, -4);
+        found.set(`${pkg}/${name}_Request`, parts[0]);
+        found.set(`${pkg}/${name}_Response`, parts[1]);
       }
     }
   };
@@ -132,6 +146,14 @@ function nanosecondsOfText(text) {
   return m[1] === "-" ? -ns : ns;
 }
 
+function encodeMessage(idlDir, type, json, outFile) {
+  const writer = new MessageWriter(definitions(idlDir, type));
+  const message = JSON.parse(json, (_key, v) => (typeof v === "string" && /^-?\d+n$/.test(v) ? BigInt(v.slice(0, -1)) : v));
+  const bytes = writer.writeMessage(message);
+  fs.writeFileSync(outFile, bytes);
+  process.stdout.write(JSON.stringify({ bytes: bytes.length }) + "\n");
+}
+
 function encode(idlDir, poseLog, outFile, source) {
   const writer = new MessageWriter(definitions(idlDir, "sg_msgs/PoseArray"));
   const chunks = [];
@@ -178,7 +200,8 @@ try {
   const [command, ...args] = process.argv.slice(2);
   if (command === "decode" && args.length >= 2) decode(args[0], args.slice(1));
   else if (command === "encode" && args.length === 4) encode(...args);
-  else throw new Error("usage: ros2_wire.mjs decode IDL_DIR PKG/TYPE:FILE... | encode IDL_DIR POSE_LOG OUT_FILE SOURCE");
+  else if (command === "encode-message" && args.length === 4) encodeMessage(...args);
+  else throw new Error("usage: ros2_wire.mjs decode IDL_DIR PKG/TYPE:FILE... | encode IDL_DIR POSE_LOG OUT_FILE SOURCE | encode-message IDL_DIR PKG/TYPE JSON OUT_FILE");
 } catch (e) {
   process.stderr.write(`ros2_wire.mjs: ${e instanceof Error ? e.stack ?? e.message : String(e)}\n`);
   process.exit(1);
