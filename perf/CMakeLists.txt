@@ -2,6 +2,8 @@
 if(SG_WITH_DDS)
   add_executable(sg-latency latency/sg_latency.cpp)
   target_link_libraries(sg-latency PRIVATE sg_dds sg_io sg_warnings)
+  add_executable(sg-check-latency latency/sg_check_latency.cpp)
+  target_link_libraries(sg-check-latency PRIVATE sg_dds sg_io sg_warnings)
 endif()
 
 if(SG_ALLOC_PROBE)  # not under a sanitizer (cmake/sanitizers.cmake)
