@@ -204,8 +204,7 @@ Expected<Participant> Participant::create(const std::optional<std::filesystem::p
 }
 
 Participant::Participant(Participant&& other) noexcept
-    : domain_(other.domain_), participant_(other.participant_), cell_(std::move(other.cell_)) {
-  topics_ = other.topics_;
+    : domain_(other.domain_), participant_(other.participant_), cell_(std::move(other.cell_)), topics_(other.topics_) {
   other.domain_ = 0;
   other.participant_ = 0;
 }

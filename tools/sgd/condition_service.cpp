@@ -176,7 +176,7 @@ std::string bounded_text(const char* s, std::size_t n) { return std::string(s, s
 }  // namespace
 
 ConditionService::ConditionService(const CellModel& model, ConditionEndpoints endpoints, std::uint64_t run_id,
-                                   ConditionLimits limits)
+                                   const ConditionLimits& limits)
     : model_(model),
       ep_(endpoints),
       run_id_(run_id),

@@ -104,7 +104,7 @@ struct ConditionEndpoints {
 class ConditionService {
  public:
   using Clock = std::chrono::steady_clock;
-  ConditionService(const CellModel& model, ConditionEndpoints endpoints, std::uint64_t run_id, ConditionLimits limits);
+  ConditionService(const CellModel& model, ConditionEndpoints endpoints, std::uint64_t run_id, const ConditionLimits& limits);
 
   // The seam for the cell's config: its actions (for action checks) and
   // watches (never removed by a client). Call before serving.
