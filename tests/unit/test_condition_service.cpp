@@ -146,6 +146,17 @@ TEST(GraphHistory, KeepsTheLastEventsOnlyAndStartsAgainAfterAReset) {
   EXPECT_TRUE(h.objects_changed());
 }
 
+TEST(GraphHistory, AnAdditionOfWhatIsThereAlreadyIsNoChange) {
+  GraphHistory h(4);
+  h.add(open_gripper());
+  h.end_event(1, 1);
+  h.add(open_gripper());  // a reset's whole graph again, say
+  h.add(on_top("cube_2", "cube_1"));
+  h.end_event(2, 2);
+  EXPECT_TRUE(holds(h.graph_at(1, thesis()), "open(gripper_1), not on_top_of(cube_2, cube_1)"));
+  EXPECT_EQ(h.changed_relations(), std::vector<RelationId>{rel("on_top_of")});
+}
+
 TEST(GraphHistory, SaysWhatTheLastEventChanged) {
   GraphHistory h(4);
   h.add(open_gripper());

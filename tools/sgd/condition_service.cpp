@@ -33,13 +33,10 @@ void GraphHistory::count_object(const std::string& id, TypeId type, int by) {
 }
 
 void GraphHistory::add(Fact f) {
-  const auto [it, fresh] =
-      facts_.insert_or_assign(Key{f.relation, f.subject, f.object}, Types{f.subject_type, f.object_type});
-  (void)it;
-  if (fresh) {
-    count_object(f.subject, f.subject_type, 1);
-    if (f.object != f.subject) count_object(f.object, f.object_type, 1);
-  }
+  // Only what is new is recorded: undoing the event removes what it added.
+  if (!facts_.try_emplace(Key{f.relation, f.subject, f.object}, Types{f.subject_type, f.object_type}).second) return;
+  count_object(f.subject, f.subject_type, 1);
+  if (f.object != f.subject) count_object(f.object, f.object_type, 1);
   pending_.added.push_back(std::move(f));
 }
 
