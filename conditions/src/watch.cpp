@@ -2,7 +2,9 @@
 
 namespace sg::cond {
 
-WatchSet::WatchSet(const CellModel& model, std::size_t capacity) : model_(&model), capacity_(capacity) {}
+// The conditions were checked against the model when parsed; this simple
+// set needs nothing more of it.
+WatchSet::WatchSet(const CellModel& /*model*/, std::size_t capacity) : capacity_(capacity) {}
 
 Expected<std::uint32_t> WatchSet::add(std::string name, Condition condition) {
   for (const Watch& w : watches_) {

@@ -46,7 +46,6 @@ class WatchSet {
     std::set<std::uint32_t> relations;  // RelationId values its atoms use
     bool holds = false;
   };
-  const CellModel* model_;
   std::size_t capacity_;
   std::vector<Watch> watches_;  // by id; removed ones are reused
   std::size_t size_ = 0;
