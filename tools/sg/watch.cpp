@@ -71,9 +71,8 @@ struct CheckResult {
 
 class Watcher {
  public:
-  Watcher(const Options& o, dds::Participant& p, dds::ServiceClient check, dds::ServiceClient watch,
-          dds_entity_t conditions)
-      : o_(o), p_(p), check_(std::move(check)), watch_(std::move(watch)), conditions_(conditions) {}
+  Watcher(const Options& o, dds::ServiceClient check, dds::ServiceClient watch, dds_entity_t conditions)
+      : o_(o), check_(std::move(check)), watch_(std::move(watch)), conditions_(conditions) {}
 
   // A check at `event` (0: the newest); nullopt when no reply came.
   std::optional<CheckResult> check(std::uint64_t event) {
@@ -124,7 +123,6 @@ class Watcher {
 
  private:
   const Options& o_;
-  dds::Participant& p_;
   dds::ServiceClient check_, watch_;
   dds_entity_t conditions_;
   std::string name_;
@@ -168,7 +166,7 @@ int run(const Options& o) {
               << " s; is sgd running for this cell, with the same --dds-config?)\n";
     return cli::kExitFailure;
   }
-  Watcher w(o, *participant, std::move(*check), std::move(*watch), *conditions);
+  Watcher w(o, std::move(*check), std::move(*watch), *conditions);
   const std::optional<CheckResult> first = w.check(0);
   if (!first) {
     std::cerr << "sg watch: sgd did not answer the check within 5 s\n";
