@@ -64,6 +64,7 @@ endif()
 if(SG_WITH_DDS)
   add_subdirectory(idl)
   add_subdirectory(dds)       # sg::dds, <sg/dds/...>: the DDS edge
+  add_subdirectory(client)    # sg::client, <sg/client.hpp>, import sg: for cobot programs
   add_subdirectory(tools)     # sg, sgd, sg-plugin-check
 endif()
 add_subdirectory(sources)     # sg-sim (SG_WITH_MUJOCO), sg-bridge-tcp (SG_WITH_DDS)

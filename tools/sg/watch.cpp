@@ -1,23 +1,20 @@
-// sg watch: waits until a condition holds in a live cell. It asks sgd's
-// check service (/sg/<cell>/check) first; if the condition does not hold
-// yet, it registers it with the watch service (/sg/<cell>/watch) and
-// follows the cell's conditions topic (rt/sg/<cell>/conditions) until the
-// watch flips to true, then removes it (docs/DDS.md "Conditions and
-// watches").
+// sg watch: waits until a condition holds in a live cell: sg::Client's
+// wait_for (docs/CLIENT.md) — a check (/sg/<cell>/check); if the condition
+// does not hold yet, a watch (/sg/<cell>/watch) followed on the cell's
+// conditions topic (rt/sg/<cell>/conditions) until it flips to true, then
+// removed (docs/DDS.md "Conditions and watches").
 
-#include <unistd.h>
-
-#include <array>
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <optional>
 #include <string>
 #include <variant>
 
+#include "sg/client.hpp"
 #include "sg/dds/dds_edge.hpp"
 #include "sg/dds/options.hpp"
 #include "sg/dds/pose_publisher.hpp"
-#include "sg/dds/service.hpp"
 #include "sg/io/cli.hpp"
 #include "sg/io/command_line.hpp"
 #include "sg/number_text.hpp"
@@ -59,157 +56,41 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
   return o;
 }
 
-using Clock = std::chrono::steady_clock;
-
-struct CheckResult {
-  bool understood = false;
-  std::string error;
-  bool holds = false;
-  std::uint64_t event_number = 0;
-  std::string explanation;
-};
-
-class Watcher {
- public:
-  Watcher(const Options& o, dds::ServiceClient check, dds::ServiceClient watch, dds_entity_t conditions)
-      : o_(o), check_(std::move(check)), watch_(std::move(watch)), conditions_(conditions) {}
-
-  // A check at `event` (0: the newest); nullopt when no reply came.
-  std::optional<CheckResult> check(std::uint64_t event) {
-    sg_msgs_srv_dds__Check_Request_ req{};
-    req.condition_ = const_cast<char*>(o_.condition.c_str());
-    req.event_number_ = event;
-    const Expected<std::int64_t> seq = check_.send(req);
-    if (!seq) return std::nullopt;
-    std::optional<CheckResult> out;
-    check_.take_reply<sg_msgs_srv_dds__Check_Response_>(
-        *seq, std::chrono::seconds(5), [&](const sg_msgs_srv_dds__Check_Response_& r) {
-          out = CheckResult{r.understood_, std::string(dds::text_of(r.error_)), r.holds_, r.event_number_,
-                            std::string(dds::text_of(r.explanation_))};
-        });
-    return out;
-  }
-
-  // Adds (or removes) this tool's watch; the reply's error, or "" when accepted.
-  std::optional<std::string> watch(bool add) {
-    sg_msgs_srv_dds__Watch_Request_ req{};
-    req.operation_ = add ? sg_msgs_srv_dds__Watch_Request_Constants_ADD_ : sg_msgs_srv_dds__Watch_Request_Constants_REMOVE_;
-    dds::copy_string(req.name_, name_);
-    req.condition_ = const_cast<char*>(o_.condition.c_str());
-    const Expected<std::int64_t> seq = watch_.send(req);
-    if (!seq) return std::nullopt;
-    std::optional<std::string> out;
-    watch_.take_reply<sg_msgs_srv_dds__Watch_Response_>(
-        *seq, std::chrono::seconds(5), [&](const sg_msgs_srv_dds__Watch_Response_& r) {
-          out = r.accepted_ ? std::string() : std::string(dds::text_of(r.error_));
-        });
-    return out;
-  }
-
-  // The event at which this tool's watch holds, once it does.
-  std::optional<std::uint64_t> holds_now() {
-    std::optional<std::uint64_t> at;
-    dds::take_each<sg_msgs_msg_dds__Conditions_>(conditions_, [&](const sg_msgs_msg_dds__Conditions_& m) {
-      for (std::uint32_t i = 0; i < m.watches_._length; ++i) {
-        const sg_msgs_msg_dds__WatchState_& w = m.watches_._buffer[i];
-        if (name_ == w.name_ && w.holds_) at = w.since_event_number_;
-      }
-    });
-    return at;
-  }
-
-  void set_name(std::string name) { name_ = std::move(name); }
-  [[nodiscard]] dds_entity_t conditions() const noexcept { return conditions_; }
-
- private:
-  const Options& o_;
-  dds::ServiceClient check_, watch_;
-  dds_entity_t conditions_;
-  std::string name_;
-};
-
-void print_holds(const Options& o, const CheckResult& r) {
+void print_answer(const Options& o, const Answer& r) {
   std::cout << o.condition << "\nevent " << r.event_number << ": " << r.explanation << '\n';
 }
 
 int run(const Options& o) {
-  bool bad_config = false;
-  Expected<dds::Participant> participant = dds::Participant::create(o.dds_config, o.cell, &bad_config);
-  if (!participant) {
-    std::cerr << "sg watch: " << participant.error().message << '\n';
-    return bad_config ? cli::kExitBadInput : cli::kExitFailure;
-  }
-  Expected<dds::ServiceClient> check = dds::ServiceClient::create(*participant, dds::Topic::kCheckRequest,
-                                                                  dds::Topic::kCheckReply);
-  Expected<dds::ServiceClient> watch = dds::ServiceClient::create(*participant, dds::Topic::kWatchRequest,
-                                                                  dds::Topic::kWatchReply);
-  Expected<dds_entity_t> conditions = participant->reader(dds::Topic::kConditions);
-  for (const std::string* e : {check ? nullptr : &check.error().message, watch ? nullptr : &watch.error().message,
-                               conditions ? nullptr : &conditions.error().message}) {
-    if (e != nullptr) {
-      std::cerr << "sg watch: " << *e << '\n';
+  try {
+    Client client(o.cell, o.dds_config);
+    install_stop_handlers();
+    const auto start = std::chrono::steady_clock::now();
+    const auto timeout = o.timeout ? std::chrono::duration_cast<std::chrono::milliseconds>(
+                                         std::chrono::duration<double>(*o.timeout))
+                                   : Client::kForever;
+    if (!client.wait_for_service(std::min<std::chrono::milliseconds>(timeout, std::chrono::seconds(10)))) {
+      std::cerr << "sg watch: no sgd serves cell " << o.cell << " (no "
+                << dds::ros_topic_name(dds::Topic::kCheckRequest, o.cell) << " service came within "
+                << number_text(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
+                << " s; is sgd running for this cell, with the same --dds-config?)\n";
       return cli::kExitFailure;
     }
-  }
-  install_stop_handlers();
-  const auto start = Clock::now();
-  const auto deadline = o.timeout ? start + std::chrono::duration_cast<Clock::duration>(
-                                                std::chrono::duration<double>(*o.timeout))
-                                  : Clock::time_point::max();
-  const auto discovery = std::min(deadline, start + std::chrono::seconds(10));
-  auto left = [](Clock::time_point until) {
-    return std::chrono::duration_cast<std::chrono::milliseconds>(std::max(until - Clock::now(), Clock::duration(0)));
-  };
-  if (!check->wait_for_service(left(discovery)) || !watch->wait_for_service(left(discovery))) {
-    std::cerr << "sg watch: no sgd serves cell " << o.cell << " (no " << dds::ros_topic_name(dds::Topic::kCheckRequest, o.cell)
-              << " service came within " << number_text(std::chrono::duration<double>(Clock::now() - start).count())
-              << " s; is sgd running for this cell, with the same --dds-config?)\n";
-    return cli::kExitFailure;
-  }
-  Watcher w(o, std::move(*check), std::move(*watch), *conditions);
-  const std::optional<CheckResult> first = w.check(0);
-  if (!first) {
-    std::cerr << "sg watch: sgd did not answer the check within 5 s\n";
-    return cli::kExitFailure;
-  }
-  if (!first->understood) {
-    std::cerr << "sg watch: " << first->error << '\n';
-    return first->error.rfind("sgd is busy", 0) == 0 ? cli::kExitFailure : cli::kExitBadInput;
-  }
-  if (first->holds) {
-    print_holds(o, *first);
-    return cli::kExitOk;
-  }
-  std::array<char, 256> host{};
-  gethostname(host.data(), host.size() - 1);
-  w.set_name("sg watch " + std::string(host.data()) + ":" + std::to_string(getpid()));
-  if (const std::optional<std::string> error = w.watch(true); !error || !error->empty()) {
-    std::cerr << "sg watch: sgd refused the watch: " << (error ? *error : "no reply within 5 s") << '\n';
-    return cli::kExitFailure;
-  }
-  const dds::Waiter waiter(*participant, {w.conditions()});
-  int exit = cli::kExitFailure;
-  while (!stop_requested() && Clock::now() < deadline) {
-    if (const std::optional<std::uint64_t> at = w.holds_now()) {
-      const std::optional<CheckResult> r = w.check(*at);
-      // The event may be gone from sgd's history by now: then the newest.
-      const std::optional<CheckResult> shown = r && r->understood ? r : w.check(0);
-      if (shown && shown->understood) print_holds(o, *shown);
-      exit = cli::kExitOk;
-      break;
+    const auto spent = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start);
+    const Answer r = client.wait_for(o.condition, o.timeout ? std::max(timeout - spent, std::chrono::milliseconds(0))
+                                                            : Client::kForever,
+                                     [] { return !stop_requested(); });
+    if (!r.understood) {
+      std::cerr << "sg watch: " << r.error << '\n';
+      return r.error.rfind("sgd is busy", 0) == 0 ? cli::kExitFailure : cli::kExitBadInput;
     }
-    waiter.wait(std::min<std::chrono::microseconds>(left(deadline), std::chrono::milliseconds(100)));
-  }
-  if (exit != cli::kExitOk) {
-    const std::optional<CheckResult> r = w.check(0);
-    std::cout << o.condition << '\n';
-    if (r && r->understood) {
-      std::cout << "event " << r->event_number << ": " << r->explanation << '\n';
-    }
+    print_answer(o, r);
+    if (r.holds) return cli::kExitOk;
     std::cerr << "sg watch: " << (stop_requested() ? "stopped" : "timed out") << "; the condition did not hold\n";
+    return cli::kExitFailure;
+  } catch (const ClientError& e) {
+    std::cerr << "sg watch: " << e.what() << '\n';
+    return e.bad_config() ? cli::kExitBadInput : cli::kExitFailure;
   }
-  w.watch(false);
-  return exit;
 }
 
 }  // namespace
