@@ -7,8 +7,12 @@
 #                               examples/plugins/inside/ (the plugin SDK's example)
 #   P/include/sg/plugin.h       the plugin C ABI
 #   P/include/sg/plugin_sdk.hpp the C++ plugin SDK (header-only, on plugin.h)
+#   P/include/sg/client.hpp     the client library of cobot programs (docs/CLIENT.md)
+#   P/lib/libsg_client.so*      (CMAKE_INSTALL_LIBDIR) its shared library, sg::client
+#   P/lib/python3/dist-packages/sg.*.so   import sg, the same client for Python
 #   P/lib/cmake/sg/             sgConfig.cmake, sgConfigVersion.cmake, sgTargets.cmake,
-#                               sg_add_plugin.cmake: find_package(sg) -> sg::plugin_api
+#                               sg_add_plugin.cmake: find_package(sg) -> sg::plugin_api,
+#                               sg::client
 #   P/lib/systemd/system/       sgd@.service (ExecStart = P/bin/sgd)
 #   P/lib/sysusers.d/sg.conf    the unprivileged user `sg` the unit runs as
 #   P/share/doc/sg/             README and docs
@@ -87,6 +91,23 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/dds DESTINATION ${SG_INSTALL_DATA
 install(FILES ${PROJECT_SOURCE_DIR}/core/include/sg/plugin.h ${PROJECT_SOURCE_DIR}/core/include/sg/plugin_sdk.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sg COMPONENT sdk)
 install(TARGETS sg_plugin_api EXPORT sgTargets COMPONENT sdk)
+# The client library (docs/CLIENT.md): its header names no DDS type, and the
+# library links sg::dds (static) privately; only libddsc is left to find at
+# link time, which sgConfig.cmake does (find_dependency(CycloneDDS)).
+if(TARGET sg_client)
+  install(FILES ${PROJECT_SOURCE_DIR}/client/include/sg/client.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sg
+          COMPONENT sdk)
+  install(TARGETS sg_client EXPORT sgTargets
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime NAMELINK_COMPONENT sdk)
+  set(SG_WITH_CLIENT ON)
+else()
+  set(SG_WITH_CLIENT OFF)
+endif()
+set(SG_INSTALL_PYTHONDIR "lib/python3/dist-packages" CACHE STRING
+    "Where import sg's module is installed (relative to the prefix, or absolute)")
+if(TARGET sg_python)
+  install(TARGETS sg_python LIBRARY DESTINATION ${SG_INSTALL_PYTHONDIR} COMPONENT runtime)
+endif()
 install(EXPORT sgTargets NAMESPACE sg:: FILE sgTargets.cmake DESTINATION ${SG_INSTALL_CMAKEDIR} COMPONENT sdk)
 
 file(STRINGS ${PROJECT_SOURCE_DIR}/core/include/sg/plugin.h _sg_abi_line
@@ -100,10 +121,10 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/sgConfig.cmake.in
   ${PROJECT_BINARY_DIR}/cmake/sgConfig.cmake
   INSTALL_DESTINATION ${SG_INSTALL_CMAKEDIR}
   PATH_VARS CMAKE_INSTALL_INCLUDEDIR CMAKE_INSTALL_BINDIR SG_INSTALL_PLUGINDIR SG_INSTALL_DATADIR)
-# The package holds no binary (an INTERFACE target and a function); the
-# loader checks the plugin ABI version exactly, whatever the package version.
+# The loader checks the plugin ABI version exactly, whatever the package
+# version; sg::client is a binary of this architecture.
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/cmake/sgConfigVersion.cmake
-  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
 install(FILES
   ${PROJECT_BINARY_DIR}/cmake/sgConfig.cmake
   ${PROJECT_BINARY_DIR}/cmake/sgConfigVersion.cmake

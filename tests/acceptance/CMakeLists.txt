@@ -9,11 +9,21 @@ add_executable(sg_acceptance_tests
   test_conditions_service.cpp
   test_mujoco.cpp
   test_faults.cpp
+  test_client.cpp
 )
 target_include_directories(sg_acceptance_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration ${PROJECT_SOURCE_DIR}/tests/support)
-target_link_libraries(sg_acceptance_tests PRIVATE sg_dds sg_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(sg_acceptance_tests PRIVATE sg_client_static sg_dds sg_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(sg_acceptance_tests PRIVATE
   SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
-  SG_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-add_dependencies(sg_acceptance_tests sg sg-sim sgd sg_plugins)
+  SG_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  SG_EXAMPLE_STACK="$<TARGET_FILE:sg_example_stack>")
+add_dependencies(sg_acceptance_tests sg sg-sim sgd sg_plugins sg_example_stack)
 gtest_discover_tests(sg_acceptance_tests PROPERTIES TIMEOUT 120)
+
+# import sg (docs/CLIENT.md "Python"): the module and examples/client/stack.py
+# against sgd, as the C++ client's tests above.
+if(TARGET sg_python)
+  add_test(NAME client_python COMMAND ${SG_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_client.py)
+  set_tests_properties(client_python PROPERTIES TIMEOUT 120 LABELS "dds" ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SG_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY};SG_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

@@ -5,6 +5,7 @@
 #      themselves (also after the prefix is moved), and never the source tree;
 #   3. build examples/plugins/inside out of tree against P (find_package(sg)), run its
 #      own tests, install it into P's plugin directory;
+#   3b. build a tiny program out of tree against the installed sg::client, import sg;
 #   4. the installed `sg eval` on the example cell: (cube_1, inside, tray_1) appears
 #      when the cube is lowered into the tray and goes when it is lifted out;
 #   5. the installed systemd unit: ExecStart is P/bin/sgd with options sgd knows, its
@@ -156,6 +157,43 @@ grep -qE "100% tests passed, 0 tests failed out of 2" "$t/inside-ctest.log" ||
   fail "the example's tests did not all run and pass: $(cat "$t/inside-ctest.log")"
 logged "$t/inside-install.log" "$cmake" --install "$t/inside-build"
 [ -f "$P/lib/sg/plugins/inside.so" ] || fail "cmake --install of the example did not put inside.so in $P/lib/sg/plugins"
+
+# --- 3b. a cobot program against the installed sg::client, out of tree -------
+# Compile and link only (tests/acceptance/test_client.cpp runs the client).
+step "a program against the installed sg::client"
+mkdir -p "$t/app"
+cat >"$t/app/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.25)
+project(app LANGUAGES CXX)
+find_package(sg 0.1 REQUIRED)
+add_executable(app main.cpp)
+target_link_libraries(app PRIVATE sg::client)
+CMAKE
+cat >"$t/app/main.cpp" <<'CPP'
+#include <iostream>
+#include <sg/client.hpp>
+int main(int argc, char** argv) {
+  if (argc < 2) return 2;
+  sg::Client client(argv[1]);
+  const sg::Answer a = client.check("open(gripper_1)");
+  std::cout << (a.holds ? "holds" : "does not hold") << '\n';
+  return 0;
+}
+CPP
+logged "$t/app-configure.log" "$cmake" -S "$t/app" -B "$t/app-build" -DCMAKE_PREFIX_PATH="$P" \
+  -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_FIND_USE_SYSTEM_PACKAGE_REGISTRY=OFF
+logged "$t/app-build.log" "$cmake" --build "$t/app-build"
+[ -x "$t/app-build/app" ] || fail "the program against sg::client did not build"
+grep -rqF "cyclonedds" "$t/app-build/CMakeFiles/app.dir/flags.make" &&
+  fail "the program against sg::client got Cyclone's include directories: <sg/client.hpp> should not need them"
+[ -n "$(find "$P/lib" -name 'libsg_client.so.*' 2>/dev/null)" ] || fail "no libsg_client.so installed"
+py_module=$(ls "$P"/lib/python3/dist-packages/sg.*.so 2>/dev/null || true)
+if [ -e "$build/python" ]; then
+  [ -n "$py_module" ] || fail "the build has import sg but lib/python3/dist-packages/sg.*.so is not installed"
+  python=$(sed -n 's/^SG_PYTHON_EXECUTABLE:INTERNAL=//p' "$build/CMakeCache.txt")
+  PYTHONPATH="$P/lib/python3/dist-packages" "${python:-python3}" -c "import sg; sg.Client" ||
+    fail "the installed import sg does not import"
+fi
 
 # --- 4. the installed sg eval on the example cell ----------------------------
 # The config in a directory of its own (no plugins/ beside it): inside.so must
