@@ -21,9 +21,13 @@ set_target_properties(sg_client PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 
                       EXPORT_NAME client)
 
 # import sg: the Python module, built into <build>/python (PYTHONPATH).
+# Not under a sanitizer: a sanitized extension does not load into the
+# interpreter, which is not (its runtime's symbols are missing there).
 find_package(Python3 COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG)
-if(pybind11_FOUND)
+if(SG_SANITIZE)
+  message(STATUS "SG_SANITIZE is set: no Python module (the interpreter is not sanitized)")
+elseif(pybind11_FOUND)
   pybind11_add_module(sg_python MODULE python/sg_module.cpp)
   set_target_properties(sg_python PROPERTIES OUTPUT_NAME sg LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
   target_link_libraries(sg_python PRIVATE sg_client_static)
