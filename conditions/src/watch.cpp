@@ -9,6 +9,7 @@ WatchSet::WatchSet(const CellModel& model, std::size_t capacity)
   for (auto& list : by_relation_) list.reserve(capacity);
   ids_.reserve(capacity);
   fresh_.reserve(capacity);
+  flips_.reserve(capacity);  // an update evaluates a watch once: at most one flip each
 }
 
 Expected<std::uint32_t> WatchSet::add(std::string name, Condition condition) {
@@ -71,19 +72,13 @@ bool WatchSet::remove(std::uint32_t id) {
   return true;
 }
 
-void WatchSet::evaluate(std::uint32_t id, const Graph& graph, std::vector<WatchFlip>& flips) noexcept {
+void WatchSet::evaluate(std::uint32_t id, const Graph& graph) noexcept {
   Watch& w = watches_[id];
   if (w.stamp == stamp_) return;
   w.stamp = stamp_;
   const bool now = w.evaluator->holds(graph);
   ++evaluated_;
-  if (!w.evaluated || now != w.holds) {
-    if (flips.size() < flips.capacity()) {
-      flips.push_back(WatchFlip{id, now});
-    } else {
-      ++dropped_;
-    }
-  }
+  if (!w.evaluated || now != w.holds) flips_.push_back(WatchFlip{id, now});
   w.holds = now;
   w.evaluated = true;
 }
@@ -96,10 +91,11 @@ std::uint32_t WatchSet::name_index(const std::string& id) {
   return static_cast<std::uint32_t>(names_.size() - 1);
 }
 
-void WatchSet::begin(const Graph& graph, std::vector<WatchFlip>& flips) noexcept {
+void WatchSet::begin(const Graph& graph) noexcept {
   ++stamp_;
   evaluated_ = 0;
-  for (const std::uint32_t id : fresh_) evaluate(id, graph, flips);
+  flips_.clear();
+  for (const std::uint32_t id : fresh_) evaluate(id, graph);
   fresh_.clear();
 }
 
@@ -107,17 +103,17 @@ std::uint32_t WatchSet::subject_of(const Pattern& p) const noexcept {
   return p.subject == kAny ? kAny : resolved_[p.subject];
 }
 
-void WatchSet::touched(const Graph& graph, const Triplet& t, std::vector<WatchFlip>& flips) noexcept {
+void WatchSet::touched(const Graph& graph, const Triplet& t) noexcept {
   if (t.relation.value() >= patterns_.size()) return;
   const std::uint32_t s = t.subject.value(), o = t.object.value();
   const auto& list = patterns_[t.relation.value()];
   // Sorted by subject (resolve()): the patterns about s, then those about any.
   const auto by_subject = [this](const Pattern& p, std::uint32_t x) { return subject_of(p) < x; };
   for (auto it = std::lower_bound(list.begin(), list.end(), s, by_subject); it != list.end() && subject_of(*it) == s; ++it) {
-    if (it->object == kAny || resolved_[it->object] == o) evaluate(it->watch, graph, flips);
+    if (it->object == kAny || resolved_[it->object] == o) evaluate(it->watch, graph);
   }
   for (auto it = std::lower_bound(list.begin(), list.end(), kAny, by_subject); it != list.end(); ++it) {
-    if (it->object == kAny || resolved_[it->object] == o) evaluate(it->watch, graph, flips);
+    if (it->object == kAny || resolved_[it->object] == o) evaluate(it->watch, graph);
   }
 }
 
@@ -131,29 +127,28 @@ void WatchSet::resolve(const Graph& graph) noexcept {
 }
 
 std::size_t WatchSet::update(const Graph& graph, std::span<const Triplet> added, std::span<const Triplet> removed,
-                             bool objects_changed, std::vector<WatchFlip>& flips) {
-  begin(graph, flips);
+                             bool objects_changed) {
+  begin(graph);
   if (objects_changed || graph.objects_version() != resolved_version_) {
     // Objects came or left: everything may read otherwise; and the ids the
     // watches name are numbered again.
     resolve(graph);
-    for (const std::uint32_t id : ids_) evaluate(id, graph, flips);
+    for (const std::uint32_t id : ids_) evaluate(id, graph);
     return evaluated_;
   }
-  for (const Triplet& t : added) touched(graph, t, flips);
-  for (const Triplet& t : removed) touched(graph, t, flips);
+  for (const Triplet& t : added) touched(graph, t);
+  for (const Triplet& t : removed) touched(graph, t);
   return evaluated_;
 }
 
-std::size_t WatchSet::update(const Graph& graph, std::span<const RelationId> changed, bool objects_changed,
-                             std::vector<WatchFlip>& flips) {
-  begin(graph, flips);
+std::size_t WatchSet::update(const Graph& graph, std::span<const RelationId> changed, bool objects_changed) {
+  begin(graph);
   if (objects_changed) {
-    for (const std::uint32_t id : ids_) evaluate(id, graph, flips);
+    for (const std::uint32_t id : ids_) evaluate(id, graph);
   } else {
     for (const RelationId r : changed) {
       if (r.value() >= by_relation_.size()) continue;
-      for (const std::uint32_t id : by_relation_[r.value()]) evaluate(id, graph, flips);
+      for (const std::uint32_t id : by_relation_[r.value()]) evaluate(id, graph);
     }
   }
   return evaluated_;

@@ -281,9 +281,6 @@ void watches_beside_step(std::uint32_t cycles, std::uint64_t seed, std::uint32_t
       throw std::runtime_error("watch refused");
     }
   }
-  std::vector<cond::WatchFlip> flips, flips_t;
-  flips.reserve(by_relation.capacity());
-  flips_t.reserve(by_triplet.capacity());
   std::array<RelationId, 64> changed{};
   struct Series {
     std::vector<double> all, changed;
@@ -303,13 +300,11 @@ void watches_beside_step(std::uint32_t cycles, std::uint64_t seed, std::uint32_t
     g.apply(r.added, r.removed);
     const std::size_t n = changed_relations(r, changed);
     const std::int64_t t2 = now_ns();
-    flips.clear();
-    const std::size_t e = by_relation.update(g, std::span(changed.data(), n), objects, flips);
+    const std::size_t e = by_relation.update(g, std::span(changed.data(), n), objects);
     const std::int64_t t3 = now_ns();
-    flips_t.clear();
-    const std::size_t et = by_triplet.update(g, r.added, r.removed, objects, flips_t);
+    const std::size_t et = by_triplet.update(g, r.added, r.removed, objects);
     const std::int64_t t4 = now_ns();
-    if (flips.size() != flips_t.size()) ++disagreed;
+    if (by_relation.flips().size() != by_triplet.flips().size()) ++disagreed;
     if (!measured) continue;
     const bool change = n > 0 || objects;
     const auto record = [change](Series& x, std::int64_t ns, std::size_t evaluated) {
@@ -323,7 +318,7 @@ void watches_beside_step(std::uint32_t cycles, std::uint64_t seed, std::uint32_t
     record(graph_s, t2 - t1, 0);
     record(relation_s, t3 - t2, e);
     record(triplet_s, t4 - t3, et);
-    flipped += flips.size();
+    flipped += by_relation.flips().size();
     changed_cycles += change ? 1 : 0;
     triplets_changed += r.added.size() + r.removed.size();
   }

@@ -184,27 +184,24 @@ TEST(WatchSet, EvaluatesOnlyTheWatchesWhoseRelationsChangedAndReportsFlips) {
   GraphHistory h(4);
   h.add(on_top("cube_2", "cube_1"));
   h.end_event(1, 1);
-  std::vector<cond::WatchFlip> flips;
-  flips.reserve(w.capacity());  // update() appends within the room it is given
   const std::vector<RelationId> changed{rel("on_top_of")};
   // New watches are evaluated at their first update, whatever changed, and
   // each gives its first truth as a flip.
-  EXPECT_EQ(w.update(h.graph_at(1, thesis()), changed, false, flips), 2u);
-  ASSERT_EQ(flips.size(), 2u);
-  EXPECT_EQ(flips[0].watch, *a);
-  EXPECT_TRUE(flips[0].holds);
-  EXPECT_EQ(flips[1].watch, *b);
-  EXPECT_FALSE(flips[1].holds);
+  EXPECT_EQ(w.update(h.graph_at(1, thesis()), changed, false), 2u);
+  ASSERT_EQ(w.flips().size(), 2u);
+  EXPECT_EQ(w.flips()[0].watch, *a);
+  EXPECT_TRUE(w.flips()[0].holds);
+  EXPECT_EQ(w.flips()[1].watch, *b);
+  EXPECT_FALSE(w.flips()[1].holds);
   EXPECT_TRUE(w.holds(*a));
   EXPECT_FALSE(w.holds(*b));
   // After that, only the watches on a changed relation are evaluated.
   h.remove(on_top("cube_2", "cube_1"));
   h.end_event(2, 2);
-  flips.clear();
-  EXPECT_EQ(w.update(h.graph_at(2, thesis()), changed, false, flips), 1u);
-  ASSERT_EQ(flips.size(), 1u);
-  EXPECT_EQ(flips[0].watch, *a);
-  EXPECT_FALSE(flips[0].holds);
+  EXPECT_EQ(w.update(h.graph_at(2, thesis()), changed, false), 1u);
+  ASSERT_EQ(w.flips().size(), 1u);
+  EXPECT_EQ(w.flips()[0].watch, *a);
+  EXPECT_FALSE(w.flips()[0].holds);
   EXPECT_TRUE(w.remove(*b));
   EXPECT_EQ(w.size(), 1u);
   EXPECT_TRUE(w.add("third", parse("open(gripper_1)")));

@@ -80,8 +80,6 @@ TEST(AllocationFree, WatchesAndCompiledConditionsAllocateNothing) {
   }
   ASSERT_EQ(watches.size(), 100u);
   cond::Evaluator query = *cond::Evaluator::compile(*cond::parse_condition(texts.back(), cell.model()));
-  std::vector<cond::WatchFlip> flips;
-  flips.reserve(watches.capacity());
   std::uint64_t evaluated = 0, flipped = 0, held = 0, allocations = 0, cycles = 0, object_changes = 0;
   ASSERT_TRUE(probe::canary());
   std::thread cycle_thread([&] {
@@ -100,9 +98,8 @@ TEST(AllocationFree, WatchesAndCompiledConditionsAllocateNothing) {
           }
         }
       }
-      flips.clear();
-      evaluated += watches.update(graph, std::span(changed.data(), n), objects, flips);
-      flipped += flips.size();
+      evaluated += watches.update(graph, std::span(changed.data(), n), objects);
+      flipped += watches.flips().size();
       held += query.holds(graph) ? 1 : 0;
       object_changes += objects ? 1 : 0;
     };
@@ -124,7 +121,6 @@ TEST(AllocationFree, WatchesAndCompiledConditionsAllocateNothing) {
   EXPECT_GT(flipped, 20u) << "and flip";
   EXPECT_GT(held, 0u);
   EXPECT_EQ(graph.refused(), 0u);
-  EXPECT_EQ(watches.flips_dropped(), 0u);
 }
 
 // Objects coming and going in a reserved graph (ids taken again as other
@@ -143,8 +139,6 @@ TEST(AllocationFree, AReservedGraphsObjectsComingAndGoingAllocateNothing) {
   ASSERT_TRUE(watches.add("tower", *cond::parse_condition("on_top_of(?x, ?y), on_top_of(?y, ?z)", model)));
   ASSERT_TRUE(watches.add("all_up", *cond::parse_condition("forall ?c:cube (upright(?c))", model)));
   ASSERT_TRUE(watches.add("ground", *cond::parse_condition("on_top_of(cube_3, cube_2)", model)));
-  std::vector<cond::WatchFlip> flips;
-  flips.reserve(watches.capacity());
   std::uint64_t allocations = 0, flipped = 0;
   const auto round = [&](std::size_t k) {
     const std::string& leaving = ids[k % ids.size()];
@@ -154,9 +148,8 @@ TEST(AllocationFree, AReservedGraphsObjectsComingAndGoingAllocateNothing) {
       if (k % 3 != 0) graph.insert(*came, up, *came);
       if (const auto below = graph.find(ids[(k + 19) % ids.size()])) graph.insert(*came, on, *below);
     }
-    flips.clear();
-    watches.update(graph, {}, true, flips);
-    flipped += flips.size();
+    watches.update(graph, {}, true);
+    flipped += watches.flips().size();
   };
   for (std::size_t k = 0; k < 200; ++k) round(k);  // warm-up
   ASSERT_TRUE(probe::canary());

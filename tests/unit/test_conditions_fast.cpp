@@ -374,53 +374,46 @@ TEST(Watches, UpdateEvaluatesWhatAChangeTouchesAndSaysWhatFlipped) {
   const std::uint32_t stacked = *set.add("stacked", parse_ok("on_top_of(cube_1, cube_2)"));
   const std::uint32_t free_hand = *set.add("free", parse_ok("not holding(gripper_1, _)"));
   const std::uint32_t all_up = *set.add("up", parse_ok("forall ?c:cube (upright(?c))"));
-  std::vector<WatchFlip> flips;
-  flips.reserve(set.capacity());
   const RelationId on = rel("on_top_of"), holding = rel("holding"), upright = rel("upright");
 
   // First update: every new watch, each with its truth.
-  EXPECT_EQ(set.update(g, {}, false, flips), 3u);
-  ASSERT_EQ(flips.size(), 3u);
-  EXPECT_FALSE(flips[0].holds);
-  EXPECT_TRUE(flips[1].holds);
-  EXPECT_FALSE(flips[2].holds);
+  EXPECT_EQ(set.update(g, {}, false), 3u);
+  ASSERT_EQ(set.flips().size(), 3u);
+  EXPECT_FALSE(set.flips()[0].holds);
+  EXPECT_TRUE(set.flips()[1].holds);
+  EXPECT_FALSE(set.flips()[2].holds);
   EXPECT_TRUE(set.evaluated(stacked));
 
-  flips.clear();
   g.add("cube_1", on, "cube_2");
-  EXPECT_EQ(set.update(g, std::vector<RelationId>{on}, false, flips), 1u) << "only the watch on on_top_of";
-  ASSERT_EQ(flips.size(), 1u);
-  EXPECT_EQ(flips[0].watch, stacked);
-  EXPECT_TRUE(flips[0].holds);
+  EXPECT_EQ(set.update(g, std::vector<RelationId>{on}, false), 1u) << "only the watch on on_top_of";
+  ASSERT_EQ(set.flips().size(), 1u);
+  EXPECT_EQ(set.flips()[0].watch, stacked);
+  EXPECT_TRUE(set.flips()[0].holds);
   EXPECT_TRUE(set.holds(stacked));
 
-  flips.clear();
   g.add("cube_1", upright, "cube_1");
-  EXPECT_EQ(set.update(g, std::vector<RelationId>{upright, on}, false, flips), 2u);
-  EXPECT_TRUE(flips.empty()) << "evaluated, and nothing flipped";
+  EXPECT_EQ(set.update(g, std::vector<RelationId>{upright, on}, false), 2u);
+  EXPECT_TRUE(set.flips().empty()) << "evaluated, and nothing flipped";
 
-  flips.clear();
   g.add("cube_2", upright, "cube_2");
   g.add("gripper_1", holding, "cube_1");
-  EXPECT_EQ(set.update(g, std::vector<RelationId>{upright, holding}, false, flips), 2u);
-  ASSERT_EQ(flips.size(), 2u);
+  EXPECT_EQ(set.update(g, std::vector<RelationId>{upright, holding}, false), 2u);
+  ASSERT_EQ(set.flips().size(), 2u);
   EXPECT_TRUE(set.holds(all_up));
   EXPECT_FALSE(set.holds(free_hand));
 
   // A cube comes, not upright: the forall flips though no relation changed.
-  flips.clear();
   g.add_object("cube_3", type("cube"));
-  EXPECT_EQ(set.update(g, {}, true, flips), 3u);
-  ASSERT_EQ(flips.size(), 1u);
-  EXPECT_EQ(flips[0].watch, all_up);
-  EXPECT_FALSE(flips[0].holds);
+  EXPECT_EQ(set.update(g, {}, true), 3u);
+  ASSERT_EQ(set.flips().size(), 1u);
+  EXPECT_EQ(set.flips()[0].watch, all_up);
+  EXPECT_FALSE(set.flips()[0].holds);
 
-  // No room in `flips`: counted, never allocated.
-  std::vector<WatchFlip> none;
+  // It leaves: the forall flips back; the last update's flips are its own.
   g.remove_object(*g.find("cube_3"));
-  set.update(g, {}, true, none);
-  EXPECT_TRUE(none.empty());
-  EXPECT_EQ(set.flips_dropped(), 1u);
+  EXPECT_EQ(set.update(g, {}, true), 3u);
+  ASSERT_EQ(set.flips().size(), 1u);
+  EXPECT_EQ(set.flips()[0].watch, all_up);
   EXPECT_TRUE(set.holds(all_up));
 }
 
@@ -436,50 +429,42 @@ TEST(Watches, UpdateByTripletsEvaluatesOnlyTheAtomsThatReadThem) {
   const std::uint32_t any_on = *set.add("any", parse_ok("on_top_of(_, _)"));
   const std::uint32_t up = *set.add("up", parse_ok("upright(cube_3)"));
   const std::uint32_t ghost = *set.add("ghost", parse_ok("on_top_of(cube_9, cube_2)"));
-  std::vector<WatchFlip> flips;
-  flips.reserve(set.capacity());
-  EXPECT_EQ(set.update(g, std::span<const Triplet>{}, std::span<const Triplet>{}, false, flips), 5u) << "all new";
+  EXPECT_EQ(set.update(g, std::span<const Triplet>{}, std::span<const Triplet>{}, false), 5u) << "all new";
   const auto triplet = [&](const char* s, const char* r, const char* o) {
     return Triplet{ObjectIndex(*g.find(s)), rel(r), ObjectIndex(*g.find(o))};
   };
   const auto ids_of = [&] {
     std::set<std::uint32_t> out;
-    for (const WatchFlip& f : flips) out.insert(f.watch);
+    for (const WatchFlip& f : set.flips()) out.insert(f.watch);
     return out;
   };
   // cube_3 on cube_1: only the watch on any on_top_of reads it.
-  flips.clear();
   g.add("cube_3", rel("on_top_of"), "cube_1");
   std::vector<Triplet> added = {triplet("cube_3", "on_top_of", "cube_1")};
-  EXPECT_EQ(set.update(g, added, {}, false, flips), 1u);
+  EXPECT_EQ(set.update(g, added, {}, false), 1u);
   EXPECT_EQ(ids_of(), std::set<std::uint32_t>{any_on});
   // cube_1 on cube_2: the ground watch, the one on cube_2, the any; not cube_3's.
-  flips.clear();
   g.add("cube_1", rel("on_top_of"), "cube_2");
   added = {triplet("cube_1", "on_top_of", "cube_2")};
-  EXPECT_EQ(set.update(g, added, {}, false, flips), 3u);
+  EXPECT_EQ(set.update(g, added, {}, false), 3u);
   EXPECT_EQ(ids_of(), (std::set<std::uint32_t>{one_two, on_two})) << "any held already";
   // An attribute: (cube_3, upright, cube_3).
-  flips.clear();
   g.add("cube_3", rel("upright"), "cube_3");
   added = {triplet("cube_3", "upright", "cube_3")};
-  EXPECT_EQ(set.update(g, added, {}, false, flips), 1u);
+  EXPECT_EQ(set.update(g, added, {}, false), 1u);
   EXPECT_EQ(ids_of(), std::set<std::uint32_t>{up});
   // Removed triplets count as much as added ones.
-  flips.clear();
   const std::vector<Triplet> removed = {triplet("cube_1", "on_top_of", "cube_2")};
   g.remove(*g.find("cube_1"), rel("on_top_of"), *g.find("cube_2"));
-  EXPECT_EQ(set.update(g, {}, removed, false, flips), 3u);
+  EXPECT_EQ(set.update(g, {}, removed, false), 3u);
   EXPECT_EQ(ids_of(), (std::set<std::uint32_t>{one_two, on_two}));
   // cube_9 comes: objects changed, everything is evaluated, its id now read.
-  flips.clear();
   g.add_object("cube_9", type("cube"));
   g.add("cube_9", rel("on_top_of"), "cube_2");
-  EXPECT_EQ(set.update(g, {}, {}, true, flips), 5u);
+  EXPECT_EQ(set.update(g, {}, {}, true), 5u);
   EXPECT_EQ(ids_of(), (std::set<std::uint32_t>{on_two, ghost}));
-  flips.clear();
   g.remove(*g.find("cube_9"), rel("on_top_of"), *g.find("cube_2"));
-  EXPECT_EQ(set.update(g, {}, std::vector<Triplet>{triplet("cube_9", "on_top_of", "cube_2")}, false, flips), 3u);
+  EXPECT_EQ(set.update(g, {}, std::vector<Triplet>{triplet("cube_9", "on_top_of", "cube_2")}, false), 3u);
   EXPECT_EQ(ids_of(), (std::set<std::uint32_t>{on_two, ghost}));
   EXPECT_FALSE(set.holds(ghost));
 }

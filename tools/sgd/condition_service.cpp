@@ -217,12 +217,10 @@ void ConditionService::end_cycle(std::optional<std::uint64_t> event, std::uint64
   }
   if (watches_.size() == 0) return;
   const cond::Graph graph = history_.graph_at(history_.newest(), model_);
-  std::vector<cond::WatchFlip> flips;
-  flips.reserve(watches_.capacity());  // update() appends within the room it is given
-  watches_.update(graph, history_.changed_relations(), history_.objects_changed(), flips);
-  if (flips.empty()) return;
+  watches_.update(graph, history_.changed_relations(), history_.objects_changed());
+  if (watches_.flips().empty()) return;
   std::vector<std::uint32_t> flipped;
-  for (const cond::WatchFlip& f : flips) {
+  for (const cond::WatchFlip& f : watches_.flips()) {
     watch_info_[f.watch].since = history_.newest();
     flipped.push_back(f.watch);
   }
@@ -241,10 +239,8 @@ Expected<std::uint32_t> ConditionService::add_watch(std::string name, cond::Cond
   // Its first truth, at the newest event: the other watches the update
   // evaluates again stand as they were (the graph did not change since).
   const cond::Graph graph = history_.graph_at(history_.newest(), model_);
-  std::vector<cond::WatchFlip> flips;
-  flips.reserve(watches_.capacity());  // update() appends within the room it is given
-  watches_.update(graph, relations, relations.empty(), flips);
-  for (const cond::WatchFlip& f : flips) {
+  watches_.update(graph, relations, relations.empty());
+  for (const cond::WatchFlip& f : watches_.flips()) {
     if (f.watch != *id) flipped.push_back(f.watch);
   }
   return id;

@@ -44,11 +44,9 @@ class WatchSet {
   // that use a relation in `changed` (all of them when `objects_changed`:
   // objects came or left, which can change what a variable or `not`/`forall`
   // ranges over), and the watches added since the last update, against
-  // `graph`; appends each watch whose truth flipped to `flips` (the caller
-  // reserves capacity() in it: a flip that finds no room is not appended
-  // but counted in flips_dropped()). Returns how many were evaluated.
-  std::size_t update(const Graph& graph, std::span<const RelationId> changed, bool objects_changed,
-                     std::vector<WatchFlip>& flips);
+  // `graph`. Returns how many were evaluated; flips() says which of them
+  // flipped.
+  std::size_t update(const Graph& graph, std::span<const RelationId> changed, bool objects_changed);
   // The same, finer: told the cycle's changed triplets (numbered as
   // `graph`'s objects: StepResult::added and ::removed when the graph is
   // numbered as the state, Graph::of / sync_objects), it re-evaluates only
@@ -56,7 +54,11 @@ class WatchSet {
   // its ids where it names ids: on_top_of(cube_1, ?y) reads no triplet about
   // cube_2 on cube_3). Real-time after warm-up, no allocation.
   std::size_t update(const Graph& graph, std::span<const Triplet> added, std::span<const Triplet> removed,
-                     bool objects_changed, std::vector<WatchFlip>& flips);
+                     bool objects_changed);
+  // The watches whose truth the last update flipped (each once, in the order
+  // evaluated), with their truth now; valid until the next update. The room
+  // for them is the set's own, allocated with it: none is ever lost.
+  [[nodiscard]] std::span<const WatchFlip> flips() const noexcept { return flips_; }
 
   // Its truth at the last update (false before its first).
   [[nodiscard]] bool holds(std::uint32_t id) const;
@@ -69,8 +71,6 @@ class WatchSet {
   [[nodiscard]] std::size_t capacity() const noexcept { return watches_.size(); }
   // Watches refused because the set was full.
   [[nodiscard]] std::uint64_t refused() const noexcept { return refused_; }
-  // Flips that found no room in `flips`.
-  [[nodiscard]] std::uint64_t flips_dropped() const noexcept { return dropped_; }
   // ids of live watches, for listing, in the order they were added.
   [[nodiscard]] std::span<const std::uint32_t> ids() const noexcept { return ids_; }
 
@@ -92,9 +92,9 @@ class WatchSet {
     std::uint32_t watch;
     std::uint32_t subject, object;
   };
-  void evaluate(std::uint32_t id, const Graph& graph, std::vector<WatchFlip>& flips) noexcept;
-  void begin(const Graph& graph, std::vector<WatchFlip>& flips) noexcept;
-  void touched(const Graph& graph, const Triplet& t, std::vector<WatchFlip>& flips) noexcept;
+  void evaluate(std::uint32_t id, const Graph& graph) noexcept;
+  void begin(const Graph& graph) noexcept;
+  void touched(const Graph& graph, const Triplet& t) noexcept;
   std::uint32_t name_index(const std::string& id);
   void resolve(const Graph& graph) noexcept;
   [[nodiscard]] std::uint32_t subject_of(const Pattern& p) const noexcept;
@@ -107,7 +107,8 @@ class WatchSet {
   std::uint64_t resolved_version_ = 0;
   std::vector<std::uint32_t> ids_;                       // live, in the order added
   std::vector<std::uint32_t> fresh_;                     // not evaluated yet
-  std::uint64_t refused_ = 0, dropped_ = 0, stamp_ = 0;
+  std::vector<WatchFlip> flips_;                         // the last update's; capacity() reserved
+  std::uint64_t refused_ = 0, stamp_ = 0;
   std::size_t evaluated_ = 0;
 };
 
