@@ -107,7 +107,7 @@ TEST(RequestQueue, HoldsAtMostItsCapacityInOrderAndCountsWhatItRefuses) {
 }
 
 TEST(GraphHistory, RebuildsTheGraphAtAnEarlierEvent) {
-  GraphHistory h(8);
+  GraphHistory h(thesis(), 8);
   h.add(open_gripper());
   h.add(on_top("cube_2", "cube_1"));
   h.end_event(1, 100);
@@ -118,47 +118,70 @@ TEST(GraphHistory, RebuildsTheGraphAtAnEarlierEvent) {
   h.end_event(3, 300);
   EXPECT_EQ(h.newest(), 3u);
   EXPECT_EQ(h.oldest(), 0u);
-  EXPECT_FALSE(holds(h.graph_at(3, thesis()), "on_top_of(cube_3, cube_2)"));
-  EXPECT_TRUE(holds(h.graph_at(3, thesis()), "on_top_of(cube_2, cube_1)"));
-  EXPECT_TRUE(holds(h.graph_at(2, thesis()), "on_top_of(cube_3, cube_2), open(gripper_1)"));
-  EXPECT_TRUE(holds(h.graph_at(1, thesis()), "open(gripper_1), not on_top_of(cube_3, cube_2)"));
-  EXPECT_TRUE(holds(h.graph_at(0, thesis()), "not exists ?x:cube (on_top_of(?x, _))"));
+  EXPECT_FALSE(holds(h.graph_at(3), "on_top_of(cube_3, cube_2)"));
+  EXPECT_TRUE(holds(h.graph_at(3), "on_top_of(cube_2, cube_1)"));
+  EXPECT_TRUE(holds(h.graph_at(2), "on_top_of(cube_3, cube_2), open(gripper_1)"));
+  EXPECT_TRUE(holds(h.graph_at(1), "open(gripper_1), not on_top_of(cube_3, cube_2)"));
+  EXPECT_TRUE(holds(h.graph_at(0), "not exists ?x:cube (on_top_of(?x, _))"));
   EXPECT_EQ(h.stamp_ns(2), 200);
   // The objects and their types come with the triplets.
-  EXPECT_TRUE(holds(h.graph_at(2, thesis()), "exists ?g:gripper (open(?g))"));
+  EXPECT_TRUE(holds(h.graph_at(2), "exists ?g:gripper (open(?g))"));
 }
 
 TEST(GraphHistory, KeepsTheLastEventsOnlyAndStartsAgainAfterAReset) {
-  GraphHistory h(2);
+  GraphHistory h(thesis(), 2);
   for (std::uint64_t e = 1; e <= 5; ++e) {
     h.add(on_top("cube_" + std::to_string(e + 1), "cube_" + std::to_string(e)));
     h.end_event(e, static_cast<std::int64_t>(e));
   }
   EXPECT_EQ(h.oldest(), 3u);
   EXPECT_EQ(h.newest(), 5u);
-  EXPECT_TRUE(holds(h.graph_at(3, thesis()), "on_top_of(cube_4, cube_3), not on_top_of(cube_5, cube_4)"));
+  EXPECT_TRUE(holds(h.graph_at(3), "on_top_of(cube_4, cube_3), not on_top_of(cube_5, cube_4)"));
   h.reset();
   h.add(open_gripper());
   h.rebase(7, 70);  // event 6 was skipped: the whole graph stands at 7
   EXPECT_EQ(h.oldest(), 7u);
   EXPECT_EQ(h.newest(), 7u);
-  EXPECT_TRUE(holds(h.graph_at(7, thesis()), "open(gripper_1), not on_top_of(cube_2, cube_1)"));
+  EXPECT_TRUE(holds(h.graph_at(7), "open(gripper_1), not on_top_of(cube_2, cube_1)"));
   EXPECT_TRUE(h.objects_changed());
 }
 
 TEST(GraphHistory, AnAdditionOfWhatIsThereAlreadyIsNoChange) {
-  GraphHistory h(4);
+  GraphHistory h(thesis(), 4);
   h.add(open_gripper());
   h.end_event(1, 1);
   h.add(open_gripper());  // a reset's whole graph again, say
   h.add(on_top("cube_2", "cube_1"));
   h.end_event(2, 2);
-  EXPECT_TRUE(holds(h.graph_at(1, thesis()), "open(gripper_1), not on_top_of(cube_2, cube_1)"));
+  EXPECT_TRUE(holds(h.graph_at(1), "open(gripper_1), not on_top_of(cube_2, cube_1)"));
   EXPECT_EQ(h.changed_relations(), std::vector<RelationId>{rel("on_top_of")});
 }
 
+// The newest graph is kept, not rebuilt: an object is in it while a triplet
+// names it, and an earlier event's graph is the same with the newer undone.
+TEST(GraphHistory, KeepsTheNewestGraphWithTheObjectsItsTripletsName) {
+  GraphHistory h(thesis(), 4);
+  h.add(open_gripper());
+  h.add(on_top("cube_2", "cube_1"));
+  h.end_event(1, 1);
+  EXPECT_EQ(h.graph().object_count(), 3u);
+  h.remove(on_top("cube_2", "cube_1"));
+  h.end_event(2, 2);
+  EXPECT_TRUE(h.objects_changed());
+  EXPECT_EQ(h.graph().object_count(), 1u) << "the cubes went with their only triplet";
+  EXPECT_FALSE(h.graph().find("cube_2"));
+  const cond::Graph before = h.graph_at(1);
+  EXPECT_EQ(before.object_count(), 3u);
+  EXPECT_TRUE(holds(before, "on_top_of(cube_2, cube_1)"));
+  EXPECT_EQ(h.graph().object_count(), 1u) << "graph_at copies: the kept graph is as it was";
+  h.add(on_top("cube_2", "cube_1"));  // back, numbered afresh
+  h.end_event(3, 3);
+  EXPECT_TRUE(holds(h.graph(), "on_top_of(cube_2, cube_1), open(gripper_1)"));
+  EXPECT_TRUE(holds(h.graph_at(2), "not on_top_of(cube_2, cube_1)"));
+}
+
 TEST(GraphHistory, SaysWhatTheLastEventChanged) {
-  GraphHistory h(4);
+  GraphHistory h(thesis(), 4);
   h.add(open_gripper());
   h.end_event(1, 1);
   EXPECT_EQ(h.changed_relations(), std::vector<RelationId>{rel("open")});
@@ -181,13 +204,13 @@ TEST(WatchSet, EvaluatesOnlyTheWatchesWhoseRelationsChangedAndReportsFlips) {
   EXPECT_EQ(w.refused(), 1u);
   EXPECT_FALSE(w.add("tower", parse("open(gripper_1)")));  // name taken; not counted as full
   EXPECT_EQ(w.refused(), 1u);
-  GraphHistory h(4);
+  GraphHistory h(thesis(), 4);
   h.add(on_top("cube_2", "cube_1"));
   h.end_event(1, 1);
   const std::vector<RelationId> changed{rel("on_top_of")};
   // New watches are evaluated at their first update, whatever changed, and
   // each gives its first truth as a flip.
-  EXPECT_EQ(w.update(h.graph_at(1, thesis()), changed, false), 2u);
+  EXPECT_EQ(w.update(h.graph_at(1), changed, false), 2u);
   ASSERT_EQ(w.flips().size(), 2u);
   EXPECT_EQ(w.flips()[0].watch, *a);
   EXPECT_TRUE(w.flips()[0].holds);
@@ -198,7 +221,7 @@ TEST(WatchSet, EvaluatesOnlyTheWatchesWhoseRelationsChangedAndReportsFlips) {
   // After that, only the watches on a changed relation are evaluated.
   h.remove(on_top("cube_2", "cube_1"));
   h.end_event(2, 2);
-  EXPECT_EQ(w.update(h.graph_at(2, thesis()), changed, false), 1u);
+  EXPECT_EQ(w.update(h.graph_at(2), changed, false), 1u);
   ASSERT_EQ(w.flips().size(), 1u);
   EXPECT_EQ(w.flips()[0].watch, *a);
   EXPECT_FALSE(w.flips()[0].holds);
@@ -211,9 +234,9 @@ TEST(WatchSet, EvaluatesOnlyTheWatchesWhoseRelationsChangedAndReportsFlips) {
 // what is checked.
 TEST(ConditionService, ConfiguredWatchesFlipAsTheEventsChangeTheGraph) {
   ConditionService s(thesis(), {}, 7, ConditionLimits{});
-  std::vector<ConfiguredWatch> watches;
-  watches.push_back({"tower", parse("on_top_of(cube_2, cube_1)")});
-  ASSERT_TRUE(s.configure({}, std::move(watches)));
+  cond::CellConditions cell;
+  cell.watches.push_back({"tower", parse("on_top_of(cube_2, cube_1)")});
+  ASSERT_TRUE(s.configure(std::move(cell)));
   ASSERT_EQ(s.watches().size(), 1u);
   auto record = [](ChangeRecord::Kind kind, const Fact& f) {
     ChangeRecord r;
@@ -241,10 +264,10 @@ TEST(ConditionService, RefusesAConfiguredWatchBeyondTheCapacity) {
   ConditionLimits limits;
   limits.watch_capacity = 1;
   ConditionService s(thesis(), {}, 7, limits);
-  std::vector<ConfiguredWatch> watches;
-  watches.push_back({"a", parse("open(gripper_1)")});
-  watches.push_back({"b", parse("open(gripper_1)")});
-  const Expected<Ok> r = s.configure({}, std::move(watches));
+  cond::CellConditions cell;
+  cell.watches.push_back({"a", parse("open(gripper_1)")});
+  cell.watches.push_back({"b", parse("open(gripper_1)")});
+  const Expected<Ok> r = s.configure(std::move(cell));
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("watch 'b'"), std::string::npos) << r.error().message;
   EXPECT_NE(r.error().message.find("full"), std::string::npos) << r.error().message;

@@ -11,40 +11,50 @@ namespace sg::service {
 // --- GraphHistory
 
 void GraphHistory::reset() {
-  facts_.clear();
-  objects_.clear();
+  graph_ = Counted{cond::Graph(*model_), {}};
   events_.clear();
   pending_ = Event{};
 }
 
-void GraphHistory::count_object(const std::string& id, TypeId type, int by) {
-  auto it = objects_.find(id);
-  if (it == objects_.end()) {
-    if (by < 0) return;
-    objects_.emplace(id, std::make_pair(type, static_cast<std::uint32_t>(by)));
-    pending_objects_changed_ = true;
-    return;
-  }
-  it->second.second = static_cast<std::uint32_t>(static_cast<int>(it->second.second) + by);
-  if (it->second.second == 0) {
-    objects_.erase(it);
-    pending_objects_changed_ = true;
-  }
+bool GraphHistory::Counted::insert(const Fact& f, bool& objects) {
+  const auto object = [&](const std::string& id, TypeId type) -> std::optional<std::uint32_t> {
+    if (const auto o = graph.find(id)) return o;
+    const auto o = graph.add_object(id, type);  // an id of the cycle thread's: it fits
+    if (!o) return std::nullopt;
+    if (*o >= uses.size()) uses.resize(*o + 1, 0);
+    uses[*o] = 0;
+    objects = true;
+    return o;
+  };
+  const std::optional<std::uint32_t> s = object(f.subject, f.subject_type);
+  const std::optional<std::uint32_t> o = f.object == f.subject ? s : object(f.object, f.object_type);
+  if (!s || !o || graph.holds(f.relation, *s, *o) || !graph.insert(*s, f.relation, *o)) return false;
+  ++uses[*s];
+  if (*o != *s) ++uses[*o];
+  return true;
+}
+
+bool GraphHistory::Counted::erase(const Fact& f, bool& objects) {
+  const std::optional<std::uint32_t> s = graph.find(f.subject), o = graph.find(f.object);
+  if (!s || !o || !graph.remove(*s, f.relation, *o)) return false;
+  const auto release = [&](std::uint32_t x) {
+    if (--uses[x] == 0) {
+      graph.remove_object(x);
+      objects = true;
+    }
+  };
+  release(*s);
+  if (*o != *s) release(*o);
+  return true;
 }
 
 void GraphHistory::add(Fact f) {
   // Only what is new is recorded: undoing the event removes what it added.
-  if (!facts_.try_emplace(Key{f.relation, f.subject, f.object}, Types{f.subject_type, f.object_type}).second) return;
-  count_object(f.subject, f.subject_type, 1);
-  if (f.object != f.subject) count_object(f.object, f.object_type, 1);
-  pending_.added.push_back(std::move(f));
+  if (graph_.insert(f, pending_objects_changed_)) pending_.added.push_back(std::move(f));
 }
 
 void GraphHistory::remove(const Fact& f) {
-  if (facts_.erase(Key{f.relation, f.subject, f.object}) == 0) return;
-  count_object(f.subject, f.subject_type, -1);
-  if (f.object != f.subject) count_object(f.object, f.object_type, -1);
-  pending_.removed.push_back(f);
+  if (graph_.erase(f, pending_objects_changed_)) pending_.removed.push_back(f);
 }
 
 void GraphHistory::end_event(std::uint64_t number, std::int64_t stamp_ns) {
@@ -87,25 +97,15 @@ std::int64_t GraphHistory::stamp_ns(std::uint64_t number) const {
   return base_stamp_ns_;
 }
 
-cond::Graph GraphHistory::graph_at(std::uint64_t number, const CellModel& model) const {
-  cond::Graph g(model);
-  if (number >= newest_) {
-    for (const auto& [id, type] : objects_) g.add_object(id, type.first);
-    for (const auto& [key, types] : facts_) g.add(std::get<1>(key), std::get<0>(key), std::get<2>(key));
-    return g;
-  }
+cond::Graph GraphHistory::graph_at(std::uint64_t number) const {
   // The newest graph with the events after `number` undone, newest first.
-  std::map<Key, Types> facts = facts_;
+  Counted g = graph_;
+  bool objects = false;
   for (auto e = events_.rbegin(); e != events_.rend() && e->number > number; ++e) {
-    for (const Fact& f : e->added) facts.erase(Key{f.relation, f.subject, f.object});
-    for (const Fact& f : e->removed) facts.insert_or_assign(Key{f.relation, f.subject, f.object}, Types{f.subject_type, f.object_type});
+    for (const Fact& f : e->added) g.erase(f, objects);
+    for (const Fact& f : e->removed) g.insert(f, objects);
   }
-  for (const auto& [key, types] : facts) {
-    g.add_object(std::get<1>(key), types.first);
-    g.add_object(std::get<2>(key), types.second);
-  }
-  for (const auto& [key, types] : facts) g.add(std::get<1>(key), std::get<0>(key), std::get<2>(key));
-  return g;
+  return std::move(g.graph);
 }
 
 // --- ConditionService
@@ -178,23 +178,19 @@ ConditionService::ConditionService(const CellModel& model, ConditionEndpoints en
       ep_(endpoints),
       run_id_(run_id),
       limits_(limits),
-      history_(limits.history_events),
+      history_(model, limits.history_events),
       watches_(model, limits.watch_capacity),
       queue_(limits.queue_capacity) {}
 
-Expected<Ok> ConditionService::configure(std::vector<cond::Action> actions, std::vector<ConfiguredWatch> watches) {
-  for (cond::Action& a : actions) {
-    std::string name = a.name;
-    actions_.insert_or_assign(std::move(name), std::move(a));
-  }
+Expected<Ok> ConditionService::configure(cond::CellConditions conditions) {
+  cell_ = std::move(conditions);
   std::vector<std::uint32_t> flipped;
   std::vector<std::string> added;
-  for (ConfiguredWatch& w : watches) {
-    std::string name = w.name;
-    if (Expected<std::uint32_t> id = add_watch(std::move(w.name), std::move(w.condition), true, 0, flipped); !id) {
-      return Error{"watch '" + name + "': " + id.error().message};
+  for (const cond::Watch& w : cell_.watches) {
+    if (Expected<std::uint32_t> id = add_watch(w.name, w.condition, true, 0, flipped); !id) {
+      return Error{"watch '" + w.name + "': " + id.error().message};
     }
-    added.push_back(std::move(name));
+    added.push_back(w.name);
   }
   if (!added.empty()) publish_conditions(flipped, added, {});
   return Ok{};
@@ -216,8 +212,7 @@ void ConditionService::end_cycle(std::optional<std::uint64_t> event, std::uint64
     history_.rebase(standing_at, stamp_ns);
   }
   if (watches_.size() == 0) return;
-  const cond::Graph graph = history_.graph_at(history_.newest(), model_);
-  watches_.update(graph, history_.changed_relations(), history_.objects_changed());
+  watches_.update(history_.graph(), history_.changed_relations(), history_.objects_changed());
   if (watches_.flips().empty()) return;
   std::vector<std::uint32_t> flipped;
   for (const cond::WatchFlip& f : watches_.flips()) {
@@ -229,17 +224,13 @@ void ConditionService::end_cycle(std::optional<std::uint64_t> event, std::uint64
 
 Expected<std::uint32_t> ConditionService::add_watch(std::string name, cond::Condition condition, bool from_config,
                                                     dds_instance_handle_t owner, std::vector<std::uint32_t>& flipped) {
-  std::vector<RelationId> relations;
-  for (const cond::Node& n : condition.nodes) {
-    if (n.kind == cond::Node::Kind::kAtom) relations.push_back(n.relation_id);
-  }
+  const std::vector<RelationId> relations = condition.relations();
   Expected<std::uint32_t> id = watches_.add(std::move(name), std::move(condition));
   if (!id) return id;
   watch_info_[*id] = WatchInfo{from_config, owner, history_.newest()};
   // Its first truth, at the newest event: the other watches the update
   // evaluates again stand as they were (the graph did not change since).
-  const cond::Graph graph = history_.graph_at(history_.newest(), model_);
-  watches_.update(graph, relations, relations.empty());
+  watches_.update(history_.graph(), relations, relations.empty());
   for (const cond::WatchFlip& f : watches_.flips()) {
     if (f.watch != *id) flipped.push_back(f.watch);
   }
@@ -383,6 +374,15 @@ void ConditionService::answer_check(const Request& r) {
   reply.msg.oldest_event_number_ = history_.oldest();
   reply.msg.newest_event_number_ = history_.newest();
   const std::uint64_t at = r.event_number == 0 ? history_.newest() : r.event_number;
+  const std::uint32_t max = r.max_bindings == 0 ? 16 : std::min(r.max_bindings, kMaxBindings);
+  // The graph at `at`: the kept one at the newest event, else a copy with
+  // the newer events undone.
+  std::optional<cond::Graph> older;
+  const auto graph_at = [&](std::uint64_t n) -> const cond::Graph& {
+    if (n == history_.newest()) return history_.graph();
+    older.emplace(history_.graph_at(n));
+    return *older;
+  };
   std::optional<cond::Answer> answer;
   if (at > history_.newest()) {
     reply.error = "event " + std::to_string(at) + " has not happened yet: the newest is " +
@@ -394,15 +394,14 @@ void ConditionService::answer_check(const Request& r) {
   } else if (!r.condition.empty() && !r.action.empty()) {
     reply.error = "give a condition or an action, not both";
   } else if (!r.action.empty()) {
-    const auto it = actions_.find(r.action);
-    if (it == actions_.end()) {
+    const cond::Action* action = cell_.find_action(r.action);
+    if (action == nullptr) {
       std::string known;
-      for (const auto& [name, a] : actions_) known += (known.empty() ? "" : ", ") + name;
+      for (const cond::Action& a : cell_.actions) known += (known.empty() ? "" : ", ") + a.name;
       reply.error = "the cell has no action '" + io::printable(r.action) + "'" +
                     (known.empty() ? " (it has none)" : " (it has: " + known + ")");
     } else {
-      const cond::Graph graph = history_.graph_at(at, model_);
-      Expected<cond::Answer> a = cond::check_action(it->second, r.post, r.args, graph);
+      Expected<cond::Answer> a = cond::check_action(*action, r.post, r.args, graph_at(at), max);
       if (a) {
         answer = std::move(*a);
       } else {
@@ -417,8 +416,7 @@ void ConditionService::answer_check(const Request& r) {
     if (!c) {
       reply.error = cond::describe(problem, r.condition, "the request");
     } else {
-      const std::uint32_t max = r.max_bindings == 0 ? 16 : std::min(r.max_bindings, kMaxBindings);
-      answer = cond::evaluate(*c, history_.graph_at(at, model_), max);
+      answer = cond::evaluate(*c, graph_at(at), max);
     }
   }
   if (answer) {

@@ -36,12 +36,13 @@ struct Fact {
 };
 
 // The graph as the events leave it, and the changes of the last `depth`
-// events: the graph at any event from oldest() to newest() is rebuilt by
-// undoing the newer ones. The objects of the graph are those its triplets
-// name (with the types the cycle thread gave them).
+// events: the graph at any event from oldest() to newest() is the newest
+// with the newer ones undone. The objects of the graph are those its
+// triplets name (with the types the cycle thread gave them). The newest
+// graph is one cond::Graph, kept change by change, never rebuilt.
 class GraphHistory {
  public:
-  explicit GraphHistory(std::size_t depth) : depth_(depth) {}
+  GraphHistory(const CellModel& model, std::size_t depth) : model_(&model), depth_(depth), graph_{cond::Graph(model), {}} {}
 
   // The change stream broke: the graph is cleared, and the whole one comes
   // as additions before the next rebase().
@@ -57,37 +58,40 @@ class GraphHistory {
   [[nodiscard]] std::uint64_t newest() const noexcept { return newest_; }
   [[nodiscard]] std::uint64_t oldest() const noexcept { return oldest_; }
   [[nodiscard]] std::int64_t stamp_ns(std::uint64_t number) const;
-  // The graph at event `number` (oldest() to newest()).
-  [[nodiscard]] cond::Graph graph_at(std::uint64_t number, const CellModel& model) const;
+  // The graph as the changes so far leave it (at newest(), once closed).
+  [[nodiscard]] const cond::Graph& graph() const noexcept { return graph_.graph; }
+  // A copy of the graph at event `number` (oldest() to newest()).
+  [[nodiscard]] cond::Graph graph_at(std::uint64_t number) const;
   // What the last closed event changed: its relations, and whether the set
   // of objects changed.
   [[nodiscard]] const std::vector<RelationId>& changed_relations() const noexcept { return changed_relations_; }
   [[nodiscard]] bool objects_changed() const noexcept { return objects_changed_; }
 
  private:
-  using Key = std::tuple<RelationId, std::string, std::string>;  // relation, subject, object
-  using Types = std::pair<TypeId, TypeId>;
   struct Event {
     std::uint64_t number = 0;
     std::int64_t stamp_ns = 0;
     std::vector<Fact> added, removed;
   };
-  void count_object(const std::string& id, TypeId type, int by);
+  // A graph with, per object number, how many of its triplets name the
+  // object: an object comes with its first triplet and goes with its last.
+  struct Counted {
+    cond::Graph graph;
+    std::vector<std::uint32_t> uses;
+    // True if the triplet is new (or was there, for erase); `objects` is
+    // set when an object came or went.
+    bool insert(const Fact& f, bool& objects);
+    bool erase(const Fact& f, bool& objects);
+  };
+  const CellModel* model_;
   std::size_t depth_;
-  std::map<Key, Types> facts_;  // the graph at newest_
-  std::map<std::string, std::pair<TypeId, std::uint32_t>, std::less<>> objects_;  // id: type, triplets naming it
+  Counted graph_;  // at newest_, with the pending changes
   std::deque<Event> events_;  // oldest_ + 1 ... newest_
   Event pending_;
   std::uint64_t newest_ = 0, oldest_ = 0;
   std::int64_t base_stamp_ns_ = 0;  // the stamp of event oldest_
   std::vector<RelationId> changed_relations_;
   bool objects_changed_ = false, pending_objects_changed_ = false;
-};
-
-// A watch of the cell's config.
-struct ConfiguredWatch {
-  std::string name;
-  cond::Condition condition;
 };
 
 struct ConditionLimits {
@@ -106,9 +110,9 @@ class ConditionService {
   using Clock = std::chrono::steady_clock;
   ConditionService(const CellModel& model, ConditionEndpoints endpoints, std::uint64_t run_id, const ConditionLimits& limits);
 
-  // The seam for the cell's config: its actions (for action checks) and
-  // watches (never removed by a client). Call before serving.
-  Expected<Ok> configure(std::vector<cond::Action> actions, std::vector<ConfiguredWatch> watches);
+  // The cell's actions (for action checks) and watches (never removed by a
+  // client), as its actions file has them. Call before serving.
+  Expected<Ok> configure(cond::CellConditions conditions);
 
   // The change records, as the I/O loop folds them.
   void reset() { history_.reset(); }
@@ -165,7 +169,7 @@ class ConditionService {
   std::uint64_t run_id_;
   ConditionLimits limits_;
   GraphHistory history_;
-  std::map<std::string, cond::Action, std::less<>> actions_;
+  cond::CellConditions cell_;  // the cell's actions and configured watches
   cond::WatchSet watches_;
   std::map<std::uint32_t, WatchInfo> watch_info_;
   dds::BoundedQueue<Request> queue_;

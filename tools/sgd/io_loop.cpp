@@ -122,9 +122,7 @@ IoLoop::IoLoop(const Service& s)
       subscriptions_(dds_create_reader(s.participant.handle(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr)) {}
 
 Expected<Ok> IoLoop::configure() {
-  std::vector<cond::Action> actions = s_.actions;
-  std::vector<ConfiguredWatch> watches = s_.watches;
-  return conditions_.configure(std::move(actions), std::move(watches));
+  return conditions_.configure(s_.conditions);
 }
 
 int IoLoop::run() {

@@ -66,9 +66,8 @@ struct Service {
   Clock::time_point started;
   Identity identity;
   ConditionLimits condition_limits;
-  // The cell's actions and watches (its config's), for the condition service.
-  std::vector<cond::Action> actions;
-  std::vector<ConfiguredWatch> watches;
+  // The cell's actions and watches (its actions file's), for the condition service.
+  cond::CellConditions conditions;
 };
 
 class IoLoop {

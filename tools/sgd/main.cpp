@@ -145,12 +145,6 @@ sg::Expected<Endpoints> open_endpoints(const sg::dds::Participant& participant, 
                    {*check_requests, *check_replies, *watch_requests, *watch_replies, *conditions}};
 }
 
-std::vector<sg::service::ConfiguredWatch> configured_watches(const sg::cond::CellConditions& conditions) {
-  std::vector<sg::service::ConfiguredWatch> out;
-  for (const sg::cond::Watch& w : conditions.watches) out.push_back({w.name, w.condition});
-  return out;
-}
-
 // The service on a loaded cell: DDS, the cycle thread, then the I/O loop
 // until a signal.
 int serve(const sg::CellModel& model, const std::string& cell, const Options& o, sg::cond::CellConditions conditions) {
@@ -190,7 +184,7 @@ int serve(const sg::CellModel& model, const std::string& cell, const Options& o,
   if (!realtime) return sg::cli::kExitFailure;
 
   const Service service{cell,    model,    loop,     *participant, *endpoints, std::move(*realtime),
-                        started, identity, o.limits, std::move(conditions.actions), configured_watches(conditions)};
+                        started, identity, o.limits, std::move(conditions)};
   announce(service);
   IoLoop io(service);
   if (const sg::Expected<sg::Ok> configured = io.configure(); !configured) {
