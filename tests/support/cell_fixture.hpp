@@ -59,6 +59,17 @@ inline Expected<CellModel> build_model(const std::string& toml) {
   return CellModel::build(*config, dirs);
 }
 
+// The thesis cell with its rules decided at once (immediate_thesis_text()),
+// built once per test process and shared by the tests that only read it.
+inline const CellModel& immediate_thesis_model() {
+  static const CellModel model = [] {
+    Expected<CellModel> m = build_model(immediate_thesis_text());
+    if (!m) throw std::runtime_error(m.error().message);
+    return std::move(*m);
+  }();
+  return model;
+}
+
 class Cell {
  public:
   // `patch` is appended to the thesis cell's TOML text, or replaces it when

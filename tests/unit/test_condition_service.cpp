@@ -14,14 +14,7 @@
 namespace sg::service {
 namespace {
 
-const CellModel& thesis() {
-  static const CellModel model = [] {
-    auto m = test::build_model(test::immediate_thesis_text());
-    if (!m) throw std::runtime_error(m.error().message);
-    return std::move(*m);
-  }();
-  return model;
-}
+const CellModel& thesis() { return test::immediate_thesis_model(); }
 
 RelationId rel(std::string_view name) { return *thesis().find_relation(name); }
 TypeId type(std::string_view name) { return *thesis().find_type(name); }

@@ -15,14 +15,7 @@
 namespace sg::cond {
 namespace {
 
-const CellModel& thesis() {
-  static const CellModel model = [] {
-    auto m = test::build_model(test::immediate_thesis_text());
-    if (!m) throw std::runtime_error(m.error().message);
-    return std::move(*m);
-  }();
-  return model;
-}
+const CellModel& thesis() { return test::immediate_thesis_model(); }
 
 Condition parse_ok(std::string_view text) {
   Problem p;
@@ -438,9 +431,7 @@ TEST(Actions, TheThesisCellNamesItsActions) {
 }
 
 TEST(Actions, ABrokenActionsFileSaysFileLineColumnWithACaret) {
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / ("sg_bad_actions_" + std::to_string(::getpid()) + ".toml");
-  std::ofstream(path) << ("[[action]]\n"
+  const std::filesystem::path path = temp_file("bad_actions", "[[action]]\n"
                       "name = \"stack\"\n"
                       "params = [\"?x:cube\", \"?y:cub\"]\n"
                       "pre = \"holding(gripper_1, ?x)\"\n"

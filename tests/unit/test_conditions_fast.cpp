@@ -15,14 +15,7 @@
 namespace sg::cond {
 namespace {
 
-const CellModel& thesis() {
-  static const CellModel model = [] {
-    auto m = test::build_model(test::immediate_thesis_text());
-    if (!m) throw std::runtime_error(m.error().message);
-    return std::move(*m);
-  }();
-  return model;
-}
+const CellModel& thesis() { return test::immediate_thesis_model(); }
 
 Condition parse_ok(std::string_view text) {
   Problem p;
