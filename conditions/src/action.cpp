@@ -48,24 +48,34 @@ std::optional<Problem> bind_params(Condition& c, const Action& a) {
   return std::nullopt;
 }
 
+// The `name` of an [[action]] or a [[watch]] (`what`): there, plain, and
+// the first of its kind in the file; else said, and nullopt.
+std::optional<std::string> read_name(TomlReader& r, const toml::table& t, std::string_view field, const char* what,
+                                     const char* example, std::set<std::string>& names) {
+  const toml::node* name =
+      r.required(t, field, "name", std::string("the ") + what + "'s name, as name = \"" + example + "\"");
+  if (name == nullptr) return std::nullopt;
+  std::optional<std::string> n = r.string(*name, config::field_of(field, "name"));
+  if (!n) return std::nullopt;
+  if (!plain_name(*n)) {
+    r.error(*name, config::field_of(field, "name"), "'" + *n + "' is not a plain name (letters, digits, '_')");
+    return std::nullopt;
+  }
+  if (!names.insert(*n).second) {
+    r.error(*name, config::field_of(field, "name"), std::string("a second ") + what + " named '" + *n + "'");
+    return std::nullopt;
+  }
+  return n;
+}
+
 void read_action(TomlReader& r, const toml::table& t, std::string_view field, const CellModel& model,
                  std::vector<Action>& out, std::set<std::string>& names) {
   r.check_keys(t, field, {"name", "params", "pre", "post"});
   Action a;
   a.line = config::line_of(t);
-  const toml::node* name = r.required(t, field, "name", "the action's name, as name = \"stack\"");
-  if (name == nullptr) return;
-  const std::optional<std::string> n = r.string(*name, config::field_of(field, "name"));
+  std::optional<std::string> n = read_name(r, t, field, "action", "stack", names);
   if (!n) return;
-  if (!plain_name(*n)) {
-    r.error(*name, config::field_of(field, "name"), "'" + *n + "' is not a plain name (letters, digits, '_')");
-    return;
-  }
-  if (!names.insert(*n).second) {
-    r.error(*name, config::field_of(field, "name"), "a second action named '" + *n + "'");
-    return;
-  }
-  a.name = *n;
+  a.name = std::move(*n);
   const std::string where = "action." + a.name;
   std::vector<std::string_view> types;
   for (const ObjectType& ty : model.types()) types.emplace_back(ty.name);
@@ -131,19 +141,9 @@ void read_watch(TomlReader& r, const toml::table& t, std::string_view field, con
   r.check_keys(t, field, {"name", "condition"});
   Watch w;
   w.line = config::line_of(t);
-  const toml::node* name = r.required(t, field, "name", "the watch's name, as name = \"tower_built\"");
-  if (name == nullptr) return;
-  const std::optional<std::string> n = r.string(*name, config::field_of(field, "name"));
+  std::optional<std::string> n = read_name(r, t, field, "watch", "tower_built", names);
   if (!n) return;
-  if (!plain_name(*n)) {
-    r.error(*name, config::field_of(field, "name"), "'" + *n + "' is not a plain name (letters, digits, '_')");
-    return;
-  }
-  if (!names.insert(*n).second) {
-    r.error(*name, config::field_of(field, "name"), "a second watch named '" + *n + "'");
-    return;
-  }
-  w.name = *n;
+  w.name = std::move(*n);
   const std::string cf = "watch." + w.name + ".condition";
   const toml::node* node = r.required(t, field, "condition", "the condition to watch");
   if (node == nullptr) return;
