@@ -117,6 +117,8 @@ TEST_F(SgCheck, BadInputIsExit2WithItsPlace) {
       {"\"held(cube_1)\" --action pick cube_1", "not both"},
       {"", "a condition or --action NAME [ARG...] is required"},
       {"--at 1,x \"held(cube_1)\"", "--at"},
+      {"--period-ms abc \"held(cube_1)\"", "--period-ms: needs a positive number of milliseconds"},
+      {"--period-ms 0 \"held(cube_1)\"", "--period-ms: needs a positive number of milliseconds"},
   };
   for (const Case& c : cases) {
     const ProcessResult r = check(c.args);

@@ -17,6 +17,7 @@
 #include "sg/conditions/action.hpp"
 #include "sg/conditions/condition.hpp"
 #include "sg/conditions/evaluate.hpp"
+#include "sg/config/toml_reader.hpp"
 #include "sg/io/cli.hpp"
 #include "sg/io/command_line.hpp"
 #include "sg/io/graph_format.hpp"
@@ -27,14 +28,6 @@
 namespace sg::tools {
 namespace {
 
-std::string join(const std::vector<std::string_view>& items, std::string_view sep) {
-  std::string out;
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    if (i > 0) out += sep;
-    out += items[i];
-  }
-  return out;
-}
 
 constexpr const char* kDescription = R"sg(Checks a condition against the scene graph of a pose log, offline: whether it
 holds at each time given, with the bindings of its free variables, and where
@@ -52,10 +45,8 @@ time. Exit 0 when it holds at every time, 1 when it does not at some time,
 log.)sg";
 
 struct Options {
-  std::filesystem::path config;
-  std::filesystem::path poses;
+  LogOptions log;
   std::filesystem::path actions;  // "" : the cell's [cell] actions
-  std::optional<std::int64_t> period_ns;
   std::vector<std::int64_t> at_ns;  // sorted; empty: the end of the log
   std::string condition;
   std::vector<std::string> action;  // name, then its arguments
@@ -66,7 +57,6 @@ struct Options {
 
 std::variant<Options, int> parse_options(int argc, char** argv) {
   Options o;
-  o.config = cli::default_cell_config();
   std::string at_text;
   cli::CommandLine line("sg check", kDescription);
   CLI::App& app = line.app();
@@ -80,17 +70,10 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
       ->expected(1, -1)
       ->option_text("NAME [ARG...]");
   app.add_flag("--post", o.post, "with --action: its effects (post) instead of its precondition");
-  app.add_option("--config", o.config,
-                 "the cell; default: the thesis cell, config/thesis_cell.toml")
-      ->option_text("CELL.toml");
+  add_log_options(app, o.log, "the pose log");
   app.add_option("--actions", o.actions,
                  "the actions file; default: the one the cell's [cell] actions names")
       ->option_text("FILE.toml");
-  app.add_option("--poses", o.poses, "the pose log")->option_text("LOG.jsonl REQUIRED")->required();
-  app.add_option_function<std::string>(
-         "--period-ms", [&o](const std::string& v) { o.period_ns = cli::parse_time(v, io::kMillisecondsDigits); },
-         "the cycle period in ms; default: the cell's [cell].period_ms")
-      ->option_text("P");
   const CLI::Option* at = cli::add_time_list_option(app, "--at", at_text,
                                                     "the times to check at (seconds, exactly);\n"
                                                     "default: the end of the log");
@@ -104,7 +87,6 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
                                                 : "a condition or --action, not both");
   }
   if (o.post && o.action.empty()) return line.usage_error("--post needs --action");
-  if (o.period_ns && *o.period_ns <= 0) return line.usage_error("--period-ms needs a positive number of milliseconds");
   if (at->count() > 0) {
     o.at_ns = cli::parse_time_list(at_text).value();  // time_list() checked it
     std::sort(o.at_ns.begin(), o.at_ns.end());
@@ -149,7 +131,7 @@ void print_answer(const Options& o, const Query& q, std::int64_t t, const cond::
 }
 
 int run(const Options& o) {
-  Expected<CellModel> model = load_cell_model(o.config);
+  Expected<CellModel> model = load_cell_model(o.log.config);
   if (!model) {
     std::cerr << "sg check: " << model.error().message << '\n';
     return cli::kExitBadInput;
@@ -176,7 +158,7 @@ int run(const Options& o) {
       return cli::kExitBadInput;
     }
     if (conditions->file.empty()) {
-      std::cerr << "sg check: " << o.config.string()
+      std::cerr << "sg check: " << o.log.config.string()
                 << " names no actions file ([cell] actions = \"FILE\"); give one with --actions\n";
       return cli::kExitBadInput;
     }
@@ -185,7 +167,7 @@ int run(const Options& o) {
       std::vector<std::string_view> names;
       for (const cond::Action& a : conditions->actions) names.emplace_back(a.name);
       std::cerr << "sg check: " << conditions->file.string() << " has no action '" << o.action.front() << "'"
-                << did_you_mean(o.action.front(), names) << "; its actions: " << join(names, ", ") << '\n';
+                << did_you_mean(o.action.front(), names) << "; its actions: " << config::join(names) << '\n';
       return cli::kExitBadInput;
     }
     q.args.assign(o.action.begin() + 1, o.action.end());
@@ -203,15 +185,15 @@ int run(const Options& o) {
       return cli::kExitBadInput;
     }
     q.post = o.post;
-    q.title = q.action->name + "(" + join(std::vector<std::string_view>(q.args.begin(), q.args.end()), ", ") + ") " +
+    q.title = q.action->name + "(" + config::join(std::vector<std::string_view>(q.args.begin(), q.args.end())) + ") " +
               (o.post ? "post" : "pre");
   }
 
-  const std::int64_t period_ns = o.period_ns ? *o.period_ns : io::round_to_ns(model->config().period_s);
-  std::optional<LogRun> log = LogRun::load("sg check", o.poses, *model, period_ns);
+  const std::int64_t period_ns = o.log.period_for(*model);
+  std::optional<LogRun> log = LogRun::load("sg check", o.log.poses, *model, period_ns);
   if (!log) return cli::kExitBadInput;
   if (log->empty()) {
-    std::cerr << "sg check: " << o.poses.string() << ": no valid frame\n";
+    std::cerr << "sg check: " << o.log.poses.string() << ": no valid frame\n";
     return cli::kExitBadInput;
   }
   SceneState state(*model);

@@ -42,44 +42,19 @@ skipped. Exit 0 on success, 2 on bad arguments, a bad config or an unreadable
 file.)";
 
 struct Options {
-  std::filesystem::path config;
-  std::filesystem::path poses;
-  std::optional<std::int64_t> period_ns;
+  LogOptions log;
   std::vector<std::int64_t> at_ns;  // sorted
   bool has_at = false;
   io::Format format = io::Format::kText;
 };
 
-// --period-ms: milliseconds read as the pose log's times are, at least 1 ns.
-const CLI::Validator& period_ms() {
-  static const CLI::Validator v(
-      [](const std::string& text) {
-        const std::optional<std::int64_t> ns = cli::parse_time(text, io::kMillisecondsDigits);
-        return ns && *ns > 0 ? std::string()
-                             : "needs a positive number of milliseconds (at least 1 ns), not '" + text + "'";
-      },
-      "P");
-  return v;
-}
-
 // Options from argv; an exit code instead when the tool must stop here.
 std::variant<Options, int> parse_options(int argc, char** argv) {
   Options o;
-  o.config = cli::default_cell_config();
   std::string at_text;
   cli::CommandLine line("sg eval", kDescription);
   CLI::App& app = line.app();
-  app.add_option("--config", o.config,
-                 "the cell (types, plugins, thresholds, tables);\n"
-                 "default: the thesis cell, config/thesis_cell.toml")
-      ->option_text("CELL.toml");
-  app.add_option("--poses", o.poses, "the pose log to evaluate")->option_text("LOG.jsonl REQUIRED")->required();
-  app.add_option_function<std::string>(
-         "--period-ms", [&o](const std::string& v) { o.period_ns = cli::parse_time(v, io::kMillisecondsDigits); },
-         "the cycle period in ms, rounded to the nanosecond;\n"
-         "default: the cell's [cell].period_ms (rounded the same way)")
-      ->check(period_ms())
-      ->option_text("P");
+  add_log_options(app, o.log, "the pose log to evaluate");
   const CLI::Option* at = cli::add_time_list_option(
       app, "--at", at_text,
       "print the whole graph as it stood after the last cycle\n"
@@ -108,17 +83,17 @@ void print_changes(const Options& o, const CellModel& model, const SceneState& s
 
 // Loads the cell and the log, evaluates the log, and says what it took.
 int run(const Options& o) {
-  Expected<CellModel> model = load_cell_model(o.config);
+  Expected<CellModel> model = load_cell_model(o.log.config);
   if (!model) {
     std::cerr << "sg eval: " << model.error().message << '\n';
     return cli::kExitBadInput;
   }
   for (const std::string& w : model->warnings()) std::cerr << "sg eval: warning: " << w << '\n';
-  const std::int64_t period_ns = o.period_ns ? *o.period_ns : io::round_to_ns(model->config().period_s);
-  std::optional<LogRun> log = LogRun::load("sg eval", o.poses, *model, period_ns);
+  const std::int64_t period_ns = o.log.period_for(*model);
+  std::optional<LogRun> log = LogRun::load("sg eval", o.log.poses, *model, period_ns);
   if (!log) return cli::kExitBadInput;
   if (log->empty()) {
-    std::cerr << "sg eval: " << o.poses.string() << ": no valid frame\n";
+    std::cerr << "sg eval: " << o.log.poses.string() << ": no valid frame\n";
     return cli::kExitOk;
   }
   SceneState state(*model);

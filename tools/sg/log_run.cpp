@@ -5,7 +5,9 @@
 #include <limits>
 
 #include "sg/io/cell_input.hpp"
+#include "sg/io/command_line.hpp"
 #include "sg/io/cycle_input.hpp"
+#include "sg/io/time_text.hpp"
 #include "sg/number_text.hpp"
 
 namespace sg::tools {
@@ -42,7 +44,37 @@ void take_due(const std::filesystem::path& poses, const SceneState& state, const
   }
 }
 
+// --period-ms: milliseconds read as the pose log's times are, at least 1 ns.
+const CLI::Validator& period_ms() {
+  static const CLI::Validator v(
+      [](const std::string& text) {
+        const std::optional<std::int64_t> ns = cli::parse_time(text, io::kMillisecondsDigits);
+        return ns && *ns > 0 ? std::string()
+                             : "needs a positive number of milliseconds (at least 1 ns), not '" + text + "'";
+      },
+      "P");
+  return v;
+}
+
 }  // namespace
+
+std::int64_t LogOptions::period_for(const CellModel& model) const {
+  return period_ns ? *period_ns : io::round_to_ns(model.config().period_s);
+}
+
+void add_log_options(CLI::App& app, LogOptions& o, const std::string& poses_help) {
+  app.add_option("--config", o.config,
+                 "the cell (types, plugins, thresholds, tables);\n"
+                 "default: the thesis cell, config/thesis_cell.toml")
+      ->option_text("CELL.toml");
+  app.add_option("--poses", o.poses, poses_help)->option_text("LOG.jsonl REQUIRED")->required();
+  app.add_option_function<std::string>(
+         "--period-ms", [&o](const std::string& v) { o.period_ns = cli::parse_time(v, io::kMillisecondsDigits); },
+         "the cycle period in ms, rounded to the nanosecond;\n"
+         "default: the cell's [cell].period_ms (rounded the same way)")
+      ->check(period_ms())
+      ->option_text("P");
+}
 
 void LogRunTotals::add(const StepResult& r, std::chrono::nanoseconds spent) {
   busy += spent;

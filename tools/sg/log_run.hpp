@@ -16,11 +16,32 @@
 #include <vector>
 
 #include "sg/cell_model.hpp"
+#include "sg/io/cli.hpp"
 #include "sg/io/pose_log.hpp"
 #include "sg/scene_state.hpp"
 #include "sg/step.hpp"
 
+namespace CLI {
+class App;
+}
+
 namespace sg::tools {
+
+// What every tool that runs a pose log is told: the cell, the log, and the
+// cycle period.
+struct LogOptions {
+  std::filesystem::path config = cli::default_cell_config();
+  std::filesystem::path poses;
+  std::optional<std::int64_t> period_ns;  // nullopt: the cell's [cell].period_ms
+
+  // The period to run at: --period-ms, or the cell's, rounded to the ns.
+  [[nodiscard]] std::int64_t period_for(const CellModel& model) const;
+};
+
+// --config, --poses (required; `poses_help` says what it is for) and
+// --period-ms (a positive number of milliseconds, read exactly, at least
+// 1 ns), the same in every such tool.
+void add_log_options(CLI::App& app, LogOptions& options, const std::string& poses_help);
 
 // What a run's summary says.
 struct LogRunTotals {
