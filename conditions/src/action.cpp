@@ -5,6 +5,7 @@
 #include <set>
 
 #include "sg/config/toml_reader.hpp"
+#include "sg/pose.hpp"
 #include "sg/suggest.hpp"
 
 namespace sg::cond {
@@ -220,13 +221,25 @@ std::string signature(const Action& action) {
   return out + ")";
 }
 
-Expected<Answer> check_action(const Action& action, bool post, std::span<const std::string> args, const Graph& graph,
-                              std::size_t max_bindings) {
+Expected<Ok> check_arguments(const Action& action, std::span<const std::string> args) {
   if (args.size() > action.params.size()) {
     return Error{action.name + " takes at most " + std::to_string(action.params.size()) + " argument" +
                  (action.params.size() == 1 ? "" : "s") + ", " + signature(action) + ", not " +
                  std::to_string(args.size())};
   }
+  for (const std::string& arg : args) {
+    // An id, as the poses name objects: no condition text, no variable.
+    if (arg.empty() || arg.size() > kMaxIdLength || !printable_utf8(arg) || arg.front() == '?' ||
+        arg.find_first_of("(), \t") != std::string::npos) {
+      return Error{action.name + ": '" + arg + "' is not an object id (a condition is asked alone, not as an argument)"};
+    }
+  }
+  return Ok{};
+}
+
+Expected<Answer> check_action(const Action& action, bool post, std::span<const std::string> args, const Graph& graph,
+                              std::size_t max_bindings) {
+  if (Expected<Ok> fit = check_arguments(action, args); !fit) return fit.error();
   std::map<std::string, std::string> given;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const Action::Param& p = action.params[i];

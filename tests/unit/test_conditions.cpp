@@ -463,6 +463,13 @@ TEST(Actions, ABrokenActionsFileSaysFileLineColumnWithACaret) {
       check_action(thesis_actions()[0], false, std::vector<std::string>{"cube_1", "gripper_1", "cube_2"}, Graph(thesis()));
   ASSERT_FALSE(wrong);
   EXPECT_EQ(wrong.error().message, "pick takes at most 2 arguments, pick(?x, ?g:gripper), not 3");
+  // An argument is an id: a condition or a variable in its place is refused
+  // before any graph is asked (sg check and sgd's service alike).
+  for (const char* arg : {"held(cube_1)", "?x", "", "cube 1"}) {
+    const auto not_an_id = check_action(thesis_actions()[0], false, std::vector<std::string>{arg}, Graph(thesis()));
+    ASSERT_FALSE(not_an_id) << arg;
+    EXPECT_NE(not_an_id.error().message.find("is not an object id"), std::string::npos) << not_an_id.error().message;
+  }
 }
 
 }  // namespace

@@ -171,17 +171,8 @@ int run(const Options& o) {
       return cli::kExitBadInput;
     }
     q.args.assign(o.action.begin() + 1, o.action.end());
-    for (const std::string& arg : q.args) {
-      // An id, as the poses name objects: no condition text, no variable.
-      if (arg.empty() || arg.front() == '?' || arg.find_first_of("(), \t") != std::string::npos) {
-        std::cerr << "sg check: --action " << q.action->name << ": '" << arg
-                  << "' is not an object id (a condition goes alone, without --action)\n";
-        return cli::kExitBadInput;
-      }
-    }
-    if (q.args.size() > q.action->params.size()) {
-      std::cerr << "sg check: " << q.action->name << " takes at most " << q.action->params.size() << " arguments, "
-                << cond::signature(*q.action) << ", not " << q.args.size() << '\n';
+    if (const Expected<Ok> fit = cond::check_arguments(*q.action, q.args); !fit) {
+      std::cerr << "sg check: " << fit.error().message << '\n';
       return cli::kExitBadInput;
     }
     q.post = o.post;

@@ -66,6 +66,10 @@ Expected<CellConditions> load_cell_conditions(const CellModel& model);
 // The actions alone of load_conditions.
 Expected<std::vector<Action>> load_actions(const std::filesystem::path& file, const CellModel& model);
 
+// Whether `args` can be the action's arguments, whatever the graph: at most
+// one per parameter, each an object id (not a variable, not a condition).
+Expected<Ok> check_arguments(const Action& action, std::span<const std::string> args);
+
 // The action's pre (or post) with its parameters bound to `args` (ids, in
 // the order of the parameters), against `graph`. Fewer arguments than
 // parameters leave the last ones free: the answer's variables, bound to
