@@ -65,6 +65,12 @@ inline constexpr double kQuaternionNormTolerance = 1e-2;
 // REAL-TIME safe.
 bool printable_utf8(std::string_view text) noexcept;
 
+// The length of the longest prefix of `text` made of whole, well-formed
+// UTF-8 characters (as printable_utf8 reads them; control characters
+// count): where a text from outside is cut so that it stays UTF-8.
+// REAL-TIME safe.
+std::size_t utf8_prefix(std::string_view text) noexcept;
+
 // Checks what can be checked without the cell. REAL-TIME safe.
 SampleError validate_sample(const PoseSample& sample) noexcept;
 

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "sg/cell_model.hpp"
+#include "sg/pose.hpp"
 
 namespace sg {
 namespace {
@@ -61,24 +62,6 @@ bool well_formed(const sg_explanation& e) noexcept {
   return std::memchr(e.text, '\0', sizeof e.text) != nullptr;
 }
 
-// The length of the longest prefix of s[0, n) that is whole UTF-8 (a C
-// plugin's text may be anything; what tools print and put into JSON must be
-// text).
-std::size_t utf8_prefix(const char* s, std::size_t n) noexcept {
-  std::size_t i = 0;
-  while (i < n) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    const std::size_t length = c < 0x80u ? 1 : (c & 0xE0u) == 0xC0u ? 2 : (c & 0xF0u) == 0xE0u ? 3
-                                                                    : (c & 0xF8u) == 0xF0u ? 4 : 0;
-    if (length == 0 || (length > 1 && c < 0xC2u) || i + length > n) return i;
-    for (std::size_t k = 1; k < length; ++k) {
-      if ((static_cast<unsigned char>(s[i + k]) & 0xC0u) != 0x80u) return i;
-    }
-    i += length;
-  }
-  return i;
-}
-
 }  // namespace
 
 std::string to_text(const sg_measure& m, sg_mode mode) {
@@ -104,7 +87,7 @@ std::string to_text(const sg_measure& m, sg_mode mode) {
     threshold += s.suffix;
   }
   const char* name = m.name != nullptr ? m.name : "?";
-  std::string out = std::string(name, utf8_prefix(name, std::strlen(name))) + " " + value + " " +
+  std::string out = std::string(name, utf8_prefix(name)) + " " + value + " " +
                     relation_sign(m.kind, m.met != 0) + " " + threshold;
   if (m.unit != SG_UNIT_COUNT) out += mode == SG_MODE_DESTROY ? " (destroy)" : " (create)";
   return out;
@@ -117,7 +100,9 @@ std::string to_text(const sg_explanation& e, sg_mode mode) {
     if (!out.empty()) out += "; ";
     out += to_text(e.measures[i], mode);
   }
-  const std::size_t text_length = utf8_prefix(e.text, strnlen(e.text, sizeof e.text));
+  // A plugin's text may be anything; what tools print and put into JSON
+  // must be text.
+  const std::size_t text_length = utf8_prefix(std::string_view(e.text, strnlen(e.text, sizeof e.text)));
   if (text_length > 0) {
     if (!out.empty()) out += "; ";
     out.append(e.text, text_length);

@@ -22,41 +22,65 @@ const char* describe(SampleError e) noexcept {
   return "unknown error";
 }
 
+namespace {
+
+// The well-formed UTF-8 character at p (before end): its length (1-4) and
+// code point; 0 when there is none (a continuation byte first, an overlong
+// form, a surrogate, past U+10FFFF, or cut short).
+int utf8_character(const unsigned char* p, const unsigned char* end, std::uint32_t& cp) noexcept {
+  const unsigned char c = *p;
+  if (c < 0x80) {
+    cp = c;
+    return 1;
+  }
+  int n = 0;
+  if (c >= 0xC2 && c <= 0xDF) {
+    n = 1;
+    cp = c & 0x1Fu;
+  } else if (c >= 0xE0 && c <= 0xEF) {
+    n = 2;
+    cp = c & 0x0Fu;
+  } else if (c >= 0xF0 && c <= 0xF4) {
+    n = 3;
+    cp = c & 0x07u;
+  } else {
+    return 0;  // a continuation byte first, an overlong lead (C0, C1) or past U+10FFFF (F5-FF)
+  }
+  if (end - p <= n) return 0;
+  for (int k = 1; k <= n; ++k) {
+    if ((p[k] & 0xC0u) != 0x80u) return 0;
+    cp = (cp << 6) | (p[k] & 0x3Fu);
+  }
+  const std::uint32_t least[] = {0, 0x80, 0x800, 0x10000};
+  if (cp < least[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return 0;
+  return n + 1;
+}
+
+}  // namespace
+
 bool printable_utf8(std::string_view text) noexcept {
   const auto* p = reinterpret_cast<const unsigned char*>(text.data());
   const auto* end = p + text.size();
   while (p < end) {
-    const unsigned char c = *p;
-    if (c < 0x80) {
-      if (c < 0x20 || c == 0x7F) return false;
-      ++p;
-      continue;
-    }
-    int n = 0;
     std::uint32_t cp = 0;
-    if (c >= 0xC2 && c <= 0xDF) {
-      n = 1;
-      cp = c & 0x1Fu;
-    } else if (c >= 0xE0 && c <= 0xEF) {
-      n = 2;
-      cp = c & 0x0Fu;
-    } else if (c >= 0xF0 && c <= 0xF4) {
-      n = 3;
-      cp = c & 0x07u;
-    } else {
-      return false;  // a continuation byte first, an overlong lead (C0, C1) or past U+10FFFF (F5-FF)
-    }
-    if (end - p <= n) return false;
-    for (int k = 1; k <= n; ++k) {
-      if ((p[k] & 0xC0u) != 0x80u) return false;
-      cp = (cp << 6) | (p[k] & 0x3Fu);
-    }
-    const std::uint32_t least[] = {0, 0x80, 0x800, 0x10000};
-    if (cp < least[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
-    if (cp >= 0x80 && cp <= 0x9F) return false;  // C1 controls
-    p += n + 1;
+    const int n = utf8_character(p, end, cp);
+    if (n == 0 || cp < 0x20 || (cp >= 0x7F && cp <= 0x9F)) return false;  // controls: C0, DEL, C1
+    p += n;
   }
   return true;
+}
+
+std::size_t utf8_prefix(std::string_view text) noexcept {
+  const auto* begin = reinterpret_cast<const unsigned char*>(text.data());
+  const auto* end = begin + text.size();
+  const auto* p = begin;
+  while (p < end) {
+    std::uint32_t cp = 0;
+    const int n = utf8_character(p, end, cp);
+    if (n == 0) break;
+    p += n;
+  }
+  return static_cast<std::size_t>(p - begin);
 }
 
 SampleError validate_sample(const PoseSample& s) noexcept {
