@@ -375,3 +375,43 @@ TEST(SdkExplain, TextPartsAndItsBound) {
 
 }  // namespace
 }  // namespace sg::test
+
+namespace sg::test {
+namespace {
+
+// A plugin whose evaluate or decide throws: the SDK returns SG_ERR_STATE
+// from both entries, and nothing crosses the C boundary.
+template <bool kDecides>
+struct Throws {
+  static constexpr const char* kName = "throws";
+  static constexpr const char* kVersion = "1";
+  static constexpr sg_plugin_kind kKind = SG_KIND_ATTRIBUTE;
+  static constexpr sg_relation_spec kRelations[] = {{"thrown"}};
+  int32_t evaluate(const sdk::Call&) const
+    requires(!kDecides)
+  {
+    throw std::runtime_error("evaluate");
+  }
+  int32_t decide(const sdk::Call&, sdk::Explain&) const
+    requires(kDecides)
+  {
+    throw std::runtime_error("decide");
+  }
+};
+
+TEST(SdkExplain, AnExceptionInEvaluateOrDecideIsAnErrorStatus) {
+  const sg_object_view subject{};
+  const Throws<false> evaluates;
+  const Throws<true> decides;
+  const sg_plugin& e = sdk::descriptor<Throws<false>>;
+  const sg_plugin& d = sdk::descriptor<Throws<true>>;
+  EXPECT_EQ(e.evaluate(&evaluates, 0, SG_MODE_CREATE, &subject, nullptr, nullptr), SG_ERR_STATE);
+  EXPECT_EQ(e.explain, nullptr) << "evaluate alone: no explain";
+  EXPECT_EQ(d.evaluate(&decides, 0, SG_MODE_CREATE, &subject, nullptr, nullptr), SG_ERR_STATE);
+  sg_explanation out{};
+  ASSERT_NE(d.explain, nullptr);
+  EXPECT_EQ(d.explain(&decides, 0, SG_MODE_CREATE, &subject, nullptr, nullptr, &out), SG_ERR_STATE);
+}
+
+}  // namespace
+}  // namespace sg::test

@@ -474,29 +474,18 @@ bool valid_call(const void* instance, sg_relation_index relation, sg_mode mode, 
          is_mode(mode);
 }
 
-// REAL-TIME. P's decide (with `why`) or evaluate, no exception out.
+// REAL-TIME. P's decide (with `why`) or evaluate, no exception out (a
+// try block costs nothing until something is thrown).
 template <class P>
 int32_t decide(const P& self, const Call& call, Explain& why) noexcept {
-  if constexpr (decides<P>) {
-    if constexpr (noexcept(self.decide(call, why))) {
+  try {
+    if constexpr (decides<P>) {
       return self.decide(call, why);
     } else {
-      try {
-        return self.decide(call, why);
-      } catch (...) {
-        return SG_ERR_STATE;
-      }
-    }
-  } else {
-    if constexpr (noexcept(self.evaluate(call))) {
       return self.evaluate(call);
-    } else {
-      try {
-        return self.evaluate(call);
-      } catch (...) {
-        return SG_ERR_STATE;
-      }
     }
+  } catch (...) {
+    return SG_ERR_STATE;
   }
 }
 
