@@ -41,13 +41,13 @@ class Derived {
     switch (call.relation) {
       case kHeld: some(kHolders, holding_, SG_ROLE_OBJECT); break;
       case kBlocked: some(kOnIt, on_top_of_, SG_ROLE_OBJECT); break;
+      // The second count decides nothing once the first is unmet: on the
+      // cycle (evaluate) it is not asked; explain gives it to the reader.
       case kStacked:
-        none(kOnIt, on_top_of_, SG_ROLE_OBJECT);
-        some(kUnderIt, on_top_of_, SG_ROLE_SUBJECT);
+        if (none(kOnIt, on_top_of_, SG_ROLE_OBJECT) || why.explaining()) some(kUnderIt, on_top_of_, SG_ROLE_SUBJECT);
         break;
       default:
-        none(kOnIt, on_top_of_, SG_ROLE_OBJECT);
-        none(kHolders, holding_, SG_ROLE_OBJECT);
+        if (none(kOnIt, on_top_of_, SG_ROLE_OBJECT) || why.explaining()) none(kHolders, holding_, SG_ROLE_OBJECT);
         break;
     }
     return why.verdict();

@@ -117,6 +117,7 @@ class FakeHost {
   // Questions.
   int surface_distance_calls = 0;
   int support_calls = 0;
+  int count_calls = 0;
   uint32_t asked_a = UINT32_MAX;
   uint32_t asked_b = UINT32_MAX;
   double asked_max_tilt_rad = std::numeric_limits<double>::quiet_NaN();
@@ -163,6 +164,7 @@ class FakeHost {
 
   static uint32_t count_relations(void* ctx, uint32_t x, sg_relation_id relation, sg_role role) {
     FakeHost& h = self(ctx);
+    ++h.count_calls;
     if (relation == UINT32_MAX) h.counted_missing_relation = true;
     const auto found = h.counts.find({x, relation, role});
     return found == h.counts.end() ? 0u : found->second;
@@ -1073,6 +1075,25 @@ TEST_F(DerivedPlugin, EveryCombinationOfSupportAndGrasp) {
                                     << c.out_support << ", in_grasp " << c.in_grasp);
     EXPECT_EQ(derived(c.in_support, c.out_support, c.in_grasp, kCreate), c.expected);
     EXPECT_EQ(derived(c.in_support, c.out_support, c.in_grasp, kDestroy), c.expected);
+  }
+}
+
+// On the cycle a count that cannot change the answer is not asked (each is
+// a host query); explain asks for it, to show it.
+TEST_F(DerivedPlugin, EvaluateAsksOnlyTheCountsThatDecide) {
+  derived(1, 1, 1);  // sets the counts: something on x, so stacked and graspable fail at once
+  const sg_object_view x = make_cube(kX);
+  for (const std::uint32_t relation : {2u, 3u}) {  // stacked, graspable
+    SCOPED_TRACE(kDerived[relation]);
+    fake.count_calls = 0;
+    EXPECT_EQ(sut.evaluate_index(relation, kCreate, x, nullptr, fake.host()), SG_DOES_NOT_HOLD);
+    EXPECT_EQ(fake.count_calls, 1);
+    fake.count_calls = 0;
+    sg_explanation out{};
+    EXPECT_EQ(sut.descriptor().explain(sut.instance(), relation, kCreate, &x, nullptr, fake.host(), &out),
+              SG_DOES_NOT_HOLD);
+    EXPECT_EQ(fake.count_calls, 2);
+    EXPECT_EQ(out.measure_count, 2u);
   }
 }
 
