@@ -27,7 +27,7 @@ TEST(Utf8Prefix, KeepsWholeWellFormedCharactersOnly) {
   EXPECT_EQ(utf8_prefix("gap 12 mm \u2264 5 mm"), std::string("gap 12 mm \u2264 5 mm").size());
   EXPECT_EQ(utf8_prefix("10\xC2\xB0"), 4u);             // "10°" whole
   EXPECT_EQ(utf8_prefix("10\xC2"), 2u);                  // a "°" cut short
-  EXPECT_EQ(utf8_prefix("ab\xC0\xAFcd"), 2u);           // an overlong '/'
+  EXPECT_EQ(utf8_prefix("ab\xC0\xAF" "cd"), 2u);           // an overlong '/'
   EXPECT_EQ(utf8_prefix("ab\xED\xA0\x80"), 2u);        // a surrogate
   EXPECT_EQ(utf8_prefix("a\x80"), 1u);                   // a continuation byte first
   EXPECT_EQ(utf8_prefix(std::string_view("a\tb", 3)), 3u);  // controls are characters here
