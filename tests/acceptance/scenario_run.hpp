@@ -2,6 +2,7 @@
 // graphs it passes through: the acceptance harness. Not real-time code.
 #pragma once
 
+#include "thesis_state_sets.hpp"
 #include "thesis_text.hpp"
 
 #include <gtest/gtest.h>
@@ -16,14 +17,6 @@
 
 namespace sg::test {
 
-using Graph = std::set<std::string>;
-
-// "x attr" and "x pred y" shorthand, as docs/SEMANTICS.md "Acceptance" writes the states.
-inline Graph state(std::initializer_list<const char*> facts) {
-  Graph g;
-  for (const char* f : facts) g.insert(f);
-  return g;
-}
 
 inline std::string to_fact(const nlohmann::json& triplet) {
   const std::string s = triplet[0], r = triplet[1], o = triplet[2];

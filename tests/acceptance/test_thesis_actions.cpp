@@ -14,12 +14,6 @@
 namespace sg::test {
 namespace {
 
-struct Operation {
-  std::string action;
-  std::vector<std::string> args;
-  std::size_t before, after;  // the states (0-based, of the test's list) it goes from and to
-};
-
 std::string time_text(double t) {
   char text[32];
   std::snprintf(text, sizeof text, "%.3f", t);  // the cycles fall on whole milliseconds
@@ -78,22 +72,6 @@ void expect_checks_along(const std::string& scenario, const std::vector<Graph>& 
     EXPECT_TRUE(post.back()["holds"].get<bool>()) << what << ": post\n" << post.back().dump(2);
   }
 }
-
-// Test 1: pick cube_1, stack it on cube_2, pick the cone, stack it on cube_1
-// (a stack lets go: its effects include the open gripper).
-const std::vector<Operation> kTest1Operations = {
-    {"pick", {"cube_1", "gripper_1"}, 0, 1},
-    {"stack", {"cube_1", "cube_2", "gripper_1"}, 1, 3},
-    {"pick", {"cone_1", "gripper_1"}, 3, 4},
-    {"stack", {"cone_1", "cube_1", "gripper_1"}, 4, 6},
-};
-
-// Test 2: take cube_3 off the tower, tilt it onto a side, put it down.
-const std::vector<Operation> kTest2Operations = {
-    {"unstack", {"cube_3", "cube_2", "gripper_1"}, 0, 2},
-    {"tilt", {"cube_3", "gripper_1"}, 2, 4},
-    {"place", {"cube_3", "gripper_1"}, 4, 5},
-};
 
 TEST(ThesisActions, Test1Stacking) { expect_checks_along("thesis_test1_stacking.toml", kTest1, kTest1Operations); }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "cell_fixture.hpp"
+#include "thesis_state_sets.hpp"
 #include "sg/conditions/condition.hpp"
 #include "sg/conditions/evaluate.hpp"
 
@@ -269,29 +270,9 @@ const Action& action(const std::vector<Action>& all, const std::string& name) {
 TEST(Actions, TheThesisActionsHoldAcrossBothTests) {
   const std::vector<Action> all = thesis_actions();
   ASSERT_EQ(all.size(), 5u);
-  // state index (sg::test::kTest1 / kTest2) before and after each operation.
-  const std::set<std::string> t1[] = {
-      {"gripper_1 open", "cube_1 upright", "cube_1 graspable", "cube_2 upright", "cube_2 graspable", "cone_1 upright",
-       "cone_1 graspable"},
-      {"gripper_1 closed", "gripper_1 holding cube_1", "cube_1 upright", "cube_1 held", "cube_2 upright",
-       "cube_2 graspable", "cone_1 upright", "cone_1 graspable"},
-      {"gripper_1 closed", "gripper_1 holding cube_1", "cube_1 upright", "cube_1 held", "cube_1 stacked",
-       "cube_1 on_top_of cube_2", "cube_2 upright", "cube_2 blocked", "cone_1 upright", "cone_1 graspable"},
-      {"gripper_1 open", "cube_1 upright", "cube_1 graspable", "cube_1 stacked", "cube_1 on_top_of cube_2",
-       "cube_2 upright", "cube_2 blocked", "cone_1 upright", "cone_1 graspable"},
-      {"gripper_1 closed", "gripper_1 holding cone_1", "cube_1 upright", "cube_1 graspable", "cube_1 stacked",
-       "cube_1 on_top_of cube_2", "cube_2 upright", "cube_2 blocked", "cone_1 upright", "cone_1 held"},
-      {"gripper_1 closed", "gripper_1 holding cone_1", "cone_1 upright", "cone_1 held", "cone_1 stacked",
-       "cone_1 on_top_of cube_1", "cube_1 upright", "cube_1 blocked", "cube_1 on_top_of cube_2", "cube_2 upright",
-       "cube_2 blocked"},
-      {"gripper_1 open", "cone_1 upright", "cone_1 graspable", "cone_1 stacked", "cone_1 on_top_of cube_1",
-       "cube_1 upright", "cube_1 blocked", "cube_1 on_top_of cube_2", "cube_2 upright", "cube_2 blocked"}};
-  struct Step {
-    const char* action;
-    std::vector<std::string> args;
-    int before, after;
-  };
-  auto expect = [&](const auto& states, const Step& s) {
+  // Each operation of the thesis's two tests (test::kTest1Operations), over
+  // the states as SPEC writes them (test::kTest1, kTest2).
+  auto expect = [&](const std::vector<test::Graph>& states, const test::Operation& s) {
     const Action& a = action(all, s.action);
     const auto pre = check_action(a, false, s.args, graph_of(states[s.before]));
     ASSERT_TRUE(pre) << pre.error().message;
@@ -299,39 +280,15 @@ TEST(Actions, TheThesisActionsHoldAcrossBothTests) {
     const auto post = check_action(a, true, s.args, graph_of(states[s.after]));
     ASSERT_TRUE(post);
     EXPECT_TRUE(post->holds) << s.action << " post in state " << s.after << ": " << explain(*post);
-    for (int between = s.before; between < s.after; ++between) {
+    for (std::size_t between = s.before; between < s.after; ++between) {
       const auto early = check_action(a, true, s.args, graph_of(states[between]));
       EXPECT_FALSE(early->holds) << s.action << " post already in state " << between;
       EXPECT_FALSE(early->missing.empty() && early->present.empty()) << "a failure says why";
     }
   };
-  for (const Step& s : {Step{"pick", {"cube_1", "gripper_1"}, 0, 1}, Step{"stack", {"cube_1", "cube_2", "gripper_1"}, 1, 3},
-                        Step{"pick", {"cone_1", "gripper_1"}, 3, 4}, Step{"stack", {"cone_1", "cube_1", "gripper_1"}, 4, 6}}) {
-    expect(t1, s);
-  }
-  // Test 2: unstack the top cube, tilt it onto its side, put it down.
-  std::set<std::string> s3 = {"gripper_1 closed", "gripper_1 holding cube_3", "cube_3 upright", "cube_3 held",
-                              "cube_2 upright", "cube_2 graspable", "cube_2 stacked", "cube_2 on_top_of cube_1",
-                              "cube_1 upright", "cube_1 blocked"};
-  std::set<std::string> tilting = s3, on_side = s3;
-  tilting.erase("cube_3 upright");
-  on_side.erase("cube_3 upright");
-  on_side.insert("cube_3 on_a_side");
-  const std::set<std::string> t2[] = {
-      {"gripper_1 open", "cube_3 upright", "cube_3 graspable", "cube_3 stacked", "cube_3 on_top_of cube_2",
-       "cube_2 upright", "cube_2 blocked", "cube_2 on_top_of cube_1", "cube_1 upright", "cube_1 blocked"},
-      {"gripper_1 closed", "gripper_1 holding cube_3", "cube_3 upright", "cube_3 held", "cube_3 stacked",
-       "cube_3 on_top_of cube_2", "cube_2 upright", "cube_2 blocked", "cube_2 on_top_of cube_1", "cube_1 upright",
-       "cube_1 blocked"},
-      s3,
-      tilting,
-      on_side,
-      {"gripper_1 open", "cube_3 graspable", "cube_3 on_a_side", "cube_2 upright", "cube_2 graspable",
-       "cube_2 stacked", "cube_2 on_top_of cube_1", "cube_1 upright", "cube_1 blocked"}};
-  for (const Step& s : {Step{"unstack", {"cube_3", "cube_2", "gripper_1"}, 0, 2}, Step{"tilt", {"cube_3", "gripper_1"}, 2, 4},
-                        Step{"place", {"cube_3", "gripper_1"}, 4, 5}}) {
-    expect(t2, s);
-  }
+  for (const test::Operation& s : test::kTest1Operations) expect(test::kTest1, s);
+  for (const test::Operation& s : test::kTest2Operations) expect(test::kTest2, s);
+  const auto& t1 = test::kTest1;
   // What fails in between says so: stacking cube_1 is not done while the
   // gripper still holds it over cube_2.
   const auto early = check_action(action(all, "stack"), true, std::vector<std::string>{"cube_1", "cube_2", "gripper_1"}, graph_of(t1[2]));
