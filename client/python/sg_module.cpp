@@ -41,6 +41,12 @@ PYBIND11_MODULE(sg, m) {
       .def_readonly("holds", &sg::Literal::holds)
       .def("__repr__", [](const sg::Literal& l) { return "<sg.Literal " + l.text + (l.holds ? " true>" : " false>"); });
 
+  py::class_<sg::Reason>(m, "Reason")
+      .def_readonly("atom", &sg::Reason::atom)
+      .def_readonly("must_hold", &sg::Reason::must_hold)
+      .def_readonly("why", &sg::Reason::why)
+      .def("__repr__", [](const sg::Reason& r) { return "<sg.Reason " + r.atom + ": " + r.why + ">"; });
+
   py::class_<sg::Answer>(m, "Answer")
       .def_readonly("understood", &sg::Answer::understood)
       .def_readonly("error", &sg::Answer::error)
@@ -56,6 +62,7 @@ PYBIND11_MODULE(sg, m) {
       .def_readonly("missing", &sg::Answer::missing)
       .def_readonly("present", &sg::Answer::present)
       .def_readonly("warnings", &sg::Answer::warnings)
+      .def_readonly("reasons", &sg::Answer::reasons)
       .def_readonly("explanation", &sg::Answer::explanation)
       .def("__bool__", [](const sg::Answer& a) { return a.understood && a.holds; })
       .def("__repr__", &repr);

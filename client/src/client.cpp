@@ -61,6 +61,10 @@ Answer copy_answer(const sg_msgs_srv_dds__Check_Response_& r) {
   a.missing = strings_of(r.missing_);
   a.present = strings_of(r.present_);
   a.warnings = strings_of(r.warnings_);
+  for (std::uint32_t i = 0; i < r.reasons_._length; ++i) {
+    const auto& x = r.reasons_._buffer[i];
+    a.reasons.push_back({std::string(dds::text_of(x.atom_)), x.must_hold_, std::string(dds::text_of(x.why_))});
+  }
   a.explanation = dds::text_of(r.explanation_);
   return a;
 }

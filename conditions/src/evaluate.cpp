@@ -268,29 +268,37 @@ bool admitted(const CellModel& model, RelationId r, TypeId subject, TypeId objec
 
 }  // namespace
 
+std::optional<std::string> unadmitted(const CellModel& model, const Answer::Reason& r, TypeId st, TypeId ot) {
+  const bool attribute = r.object == r.subject;
+  if (admitted(model, r.relation, st, ot, attribute)) return std::nullopt;
+  return "the cell's tables do not admit " + model.relations()[r.relation.value()].name + " for " +
+         (attribute ? "a " + model.types()[st.value()].name
+                    : "a " + model.types()[st.value()].name + " and a " + model.types()[ot.value()].name);
+}
+
+std::string reason_text(const Answer::Reason& r, const Measured& m) {
+  std::string why = to_text(m.raw, m.mode);
+  // The test already decides the way the condition wants; the graph
+  // follows once it has decided so for the dwell (docs/SEMANTICS.md "Dwell").
+  if (m.holds == r.must_hold) {
+    why += std::string(why.empty() ? "" : "; ") + "the test decides so now: the graph follows after its dwell";
+  }
+  return why;
+}
+
 void add_reasons(Answer& answer, const SceneState& state) {
-  const CellModel& model = state.model();
   for (Answer::Reason& r : answer.reasons) {
     const std::optional<ObjectIndex> s = state.find_object(r.subject);
     const std::optional<ObjectIndex> o = state.find_object(r.object);
     if (!s || !o) continue;
     const bool attribute = r.object == r.subject;
-    const TypeId st = state.object(*s).type, ot = state.object(*o).type;
-    if (!admitted(model, r.relation, st, ot, attribute)) {
-      r.why = "the cell's tables do not admit " + model.relations()[r.relation.value()].name + " for " +
-              (attribute ? "a " + model.types()[st.value()].name
-                         : "a " + model.types()[st.value()].name + " and a " + model.types()[ot.value()].name);
+    if (auto no = unadmitted(state.model(), r, state.object(*s).type, state.object(*o).type)) {
+      r.why = std::move(*no);
       continue;
     }
-    const std::optional<Explanation> e =
-        sg::explain(state, r.relation, *s, attribute ? std::nullopt : std::optional<ObjectIndex>(*o));
-    if (!e) continue;
-    r.why = e->text;
-    // The test already decides the way the condition wants; the graph
-    // follows once it has decided so for the dwell (docs/SEMANTICS.md "Dwell").
-    if (e->holds == r.must_hold) {
-      r.why += std::string(r.why.empty() ? "" : "; ") + "the test decides so now: the graph follows after its dwell";
-    }
+    Measured m;
+    if (!measure(state, r.relation, *s, attribute ? std::nullopt : std::optional<ObjectIndex>(*o), m)) continue;
+    r.why = reason_text(r, m);
   }
 }
 

@@ -18,6 +18,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Literal.msg"
   "msg/ObjectPose.msg"
   "msg/PoseArray.msg"
+  "msg/Reason.msg"
   "msg/SceneGraph.msg"
   "msg/SceneGraphEvent.msg"
   "msg/SourceStatus.msg"

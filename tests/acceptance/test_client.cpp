@@ -104,6 +104,18 @@ TEST(Client, ABadConditionATimeoutAWaitThatComesTrueAndOnChangesFlips) {
   EXPECT_GT(a.event_number, 0u);
   EXPECT_FALSE(client.check("on_top_of(cone_1, cube_1)", a.event_number - 1).holds);
   ASSERT_EQ(source.wait_exit(std::chrono::seconds(20)), 0) << source.err();
+  // A failed check at the newest event comes with its reasons.
+  a = client.check("not on_top_of(cone_1, cube_1), on_top_of(cube_1, cone_1)");
+  ASSERT_TRUE(a.understood) << a.error;
+  ASSERT_EQ(a.reasons.size(), 2u) << a.explanation;
+  // In the condition's order: the cone on cube_1 must not be, and is (its
+  // gap within the destroy threshold); a cube is never on a cone.
+  EXPECT_EQ(a.reasons[0].atom, "on_top_of(cone_1, cube_1)");
+  EXPECT_FALSE(a.reasons[0].must_hold);
+  EXPECT_NE(a.reasons[0].why.find("gap "), std::string::npos) << a.reasons[0].why;
+  EXPECT_EQ(a.reasons[1].atom, "on_top_of(cube_1, cone_1)");
+  EXPECT_TRUE(a.reasons[1].must_hold);
+  EXPECT_EQ(a.reasons[1].why, "the cell's tables do not admit on_top_of for a cube and a cone");
 
   // held: the gripper takes cube_1, lets it go, takes the cone, lets it go —
   // four flips, called back from poll(), each at its event.

@@ -96,6 +96,10 @@ class ClientTest(unittest.TestCase):
         a = client.wait_for_action("stack", ["cone_1", "cube_1"], post=True, timeout=20, from_event=0)
         self.assertTrue(a.holds, a.explanation)
         self.assertEqual(source.wait(20), 0)
+        a = client.check("on_top_of(cube_1, cone_1)")  # failed at the newest event: with its reason
+        self.assertEqual([(r.atom, r.must_hold, r.why) for r in a.reasons],
+                         [("on_top_of(cube_1, cone_1)", True,
+                           "the cell's tables do not admit on_top_of for a cube and a cone")])
         deadline = time.monotonic() + 10
         while len(flips) < 4 and time.monotonic() < deadline:
             client.poll(0.1)

@@ -42,6 +42,7 @@ struct Reply {
   std::vector<std::vector<std::string>> bindings;
   std::vector<std::string> missing;
   std::vector<std::pair<std::string, bool>> literals;
+  std::map<std::string, std::string> reasons;  // atom -> why
 };
 
 Reply copy(const sg_msgs_srv_dds__Check_Response_& r) {
@@ -64,6 +65,9 @@ Reply copy(const sg_msgs_srv_dds__Check_Response_& r) {
   for (std::uint32_t i = 0; i < r.missing_._length; ++i) out.missing.emplace_back(r.missing_._buffer[i]);
   for (std::uint32_t i = 0; i < r.literals_._length; ++i) {
     out.literals.emplace_back(r.literals_._buffer[i].text_, r.literals_._buffer[i].holds_);
+  }
+  for (std::uint32_t i = 0; i < r.reasons_._length; ++i) {
+    out.reasons[std::string(dds::text_of(r.reasons_._buffer[i].atom_))] = dds::text_of(r.reasons_._buffer[i].why_);
   }
   return out;
 }
@@ -201,6 +205,23 @@ TEST(ConditionService, ChecksAreAnsweredAtTheNewestEventAndAtEarlierOnes) {
   EXPECT_EQ(r.missing, std::vector<std::string>{"on_top_of(cone_1, cube_1)"});
   ASSERT_EQ(r.literals.size(), 1u);
   EXPECT_FALSE(r.literals[0].second);
+  EXPECT_TRUE(r.reasons.empty());  // measured only for the newest event: the poses of then are gone
+
+  // At the newest event, why not in the deciding plugin's numbers, measured
+  // on sgd's cycle thread: the cone rests on cube_1 (its gap within the
+  // destroy threshold), and the cell's tables admit nothing on a gripper or
+  // a cone.
+  r = client.check("on_top_of(cube_1, cone_1), not on_top_of(cone_1, cube_1), on_top_of(cone_1, gripper_1)");
+  ASSERT_TRUE(r.understood) << r.error;
+  EXPECT_FALSE(r.holds);
+  EXPECT_EQ(r.reasons.size(), 3u) << r.explanation;
+  EXPECT_NE(r.reasons["on_top_of(cone_1, cube_1)"].find("gap "), std::string::npos) << r.explanation;
+  EXPECT_NE(r.reasons["on_top_of(cone_1, cube_1)"].find(" (destroy)"), std::string::npos) << r.explanation;
+  EXPECT_EQ(r.reasons["on_top_of(cone_1, gripper_1)"],
+            "the cell's tables do not admit on_top_of for a cone and a gripper");
+  EXPECT_EQ(r.reasons["on_top_of(cube_1, cone_1)"], "the cell's tables do not admit on_top_of for a cube and a cone");
+  EXPECT_NE(r.explanation.find("present, must not be: on_top_of(cone_1, cube_1) \u2014 gap "), std::string::npos)
+      << r.explanation;
 
   // Older than the history: refused, naming the oldest there is.
   r = client.check("on_top_of(cone_1, cube_1)", newest - 4);
@@ -414,7 +435,7 @@ TEST(SgWatch, ExitsZeroWhenItHoldsOneAtTheTimeoutAndTwoOnBadInput) {
   // Never holds: exit 1 at the timeout, saying what is missing.
   r = run_with_timeout(watch_command(cell, "on_top_of(cube_1, cube_3)", 1), std::chrono::seconds(10));
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.out.find("missing: on_top_of(cube_1, cube_3)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("missing: on_top_of(cube_1, cube_3) \u2014 "), std::string::npos) << r.out;  // and why
   EXPECT_NE(r.err.find("timed out"), std::string::npos) << r.err;
   // A parse error: exit 2, the column and a caret.
   r = run_with_timeout(watch_command(cell, "on_top_of(cube_1 cube_3)", 5), std::chrono::seconds(10));

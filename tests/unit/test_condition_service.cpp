@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <thread>
 
 #include "cell_fixture.hpp"
 #include "condition_service.hpp"
@@ -264,6 +265,69 @@ TEST(ConditionService, RefusesAConfiguredWatchBeyondTheCapacity) {
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("watch 'b'"), std::string::npos) << r.error().message;
   EXPECT_NE(r.error().message.find("full"), std::string::npos) << r.error().message;
+}
+
+
+// The reasons' measures, taken on the cycle thread (CycleLoop): what it
+// answers is what sg::explain measures on the same scene, tag for tag; an
+// object not in the cell is answered unmeasured, never dropped.
+TEST(CycleMeasures, AreTheExplainOfTheCyclesSceneAndAnUnknownObjectIsAnsweredUnmeasured) {
+  test::Cell cell;
+  CycleLoop loop(cell.state(), 0.001, 64);
+  // cube_2 on cube_1 with a 3 mm gap, the cone away on the table.
+  const PoseSample samples[] = {{"cube_1", "cube", {0, 0, 0.025}}, {"cube_2", "cube", {0.005, 0, 0.078}},
+                                {"cone_1", "cone", {0.3, 0, 0.04}}};
+  for (const PoseSample& s : samples) ASSERT_TRUE(loop.mailbox().put(s, 1));
+  ASSERT_TRUE(loop.mailbox().publish());
+  ASSERT_TRUE(loop.start(rt::RealtimeRequest{}).has_value());
+  for (int i = 0; i < 10000 && loop.counters().objects.load() < 3; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_EQ(loop.counters().objects.load(), 3u);
+
+  const auto request = [](std::uint64_t tag, std::string_view relation, std::string_view s, std::string_view o) {
+    MeasureRequest q;
+    q.tag = tag;
+    q.relation = *thesis().find_relation(relation);
+    std::memcpy(q.subject.data(), s.data(), s.size());
+    std::memcpy(q.object.data(), o.data(), o.size());
+    return q;
+  };
+  ASSERT_TRUE(loop.measure_requests().push(request(7, "on_top_of", "cube_2", "cube_1")));
+  ASSERT_TRUE(loop.measure_requests().push(request(8, "on_top_of", "cone_1", "cube_1")));
+  ASSERT_TRUE(loop.measure_requests().push(request(9, "on_top_of", "cube_9", "cube_1")));
+  std::vector<MeasureReply> replies;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (replies.size() < 3 && std::chrono::steady_clock::now() < deadline) {
+    MeasureReply m;
+    if (loop.measure_replies().pop(m)) {
+      replies.push_back(m);
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+  loop.stop();
+  ASSERT_EQ(replies.size(), 3u);
+  EXPECT_EQ(replies[0].tag, 7u);
+  EXPECT_EQ(replies[1].tag, 8u);
+  EXPECT_EQ(replies[2].tag, 9u);
+  EXPECT_FALSE(replies[2].measured);  // cube_9 is not in the cell
+  // The scene stood still: the same measures explain() takes now.
+  for (int i = 0; i < 2; ++i) {
+    const MeasureReply& m = replies[static_cast<std::size_t>(i)];
+    ASSERT_TRUE(m.measured);
+    const std::optional<Explanation> e =
+        explain(cell.state(), "on_top_of", i == 0 ? "cube_2" : "cone_1", std::string_view("cube_1"));
+    ASSERT_TRUE(e.has_value());
+    EXPECT_EQ(m.measures.holds, e->holds);
+    EXPECT_EQ(m.measures.mode, e->mode);
+    EXPECT_EQ(to_text(m.measures.raw, m.measures.mode), e->text);
+  }
+  EXPECT_TRUE(replies[0].measures.holds);  // cube_2 rests on cube_1
+  EXPECT_EQ(replies[0].measures.mode, SG_MODE_DESTROY);
+  EXPECT_FALSE(replies[1].measures.holds);
+  EXPECT_NE(to_text(replies[0].measures.raw, replies[0].measures.mode).find("gap 3 mm"), std::string::npos)
+      << to_text(replies[0].measures.raw, replies[0].measures.mode);
 }
 
 }  // namespace

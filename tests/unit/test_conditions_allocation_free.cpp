@@ -13,6 +13,7 @@
 #include "cell_fixture.hpp"
 #include "sg/conditions/evaluator.hpp"
 #include "sg/conditions/watch.hpp"
+#include "sg/explain.hpp"
 #include "sg/io/pose_log.hpp"
 #include "sg/sim/player.hpp"
 #include "sg/sim/scenario.hpp"
@@ -161,6 +162,40 @@ TEST(AllocationFree, AReservedGraphsObjectsComingAndGoingAllocateNothing) {
   EXPECT_EQ(allocations, 0u);
   EXPECT_GT(flipped, 100u);
   EXPECT_EQ(graph.refused(), 0u);
+}
+
+// What sgd's cycle thread does for a failed check's reasons: sg::measure(),
+// every relation of the cell on every pair (and attribute) of the thesis
+// objects, after each cycle of both thesis tests.
+TEST(AllocationFree, TheReasonsMeasuresAllocateNothing) {
+  Cell cell;
+  const CellModel& model = cell.model();
+  const std::vector<std::vector<PoseSample>> samples = thesis_samples();
+  ASSERT_FALSE(samples.empty());
+  const char* ids[] = {"cube_1", "cube_2", "cube_3", "cone_1", "gripper_1"};
+  std::uint64_t measured = 0, allocations = 0;
+  const auto cycle = [&](std::size_t k) {
+    const std::vector<PoseSample>& frame = samples[k % samples.size()];
+    step(cell.state(), PoseFrame{static_cast<std::int64_t>(k), frame});
+    for (std::size_t r = 0; r < model.relations().size(); ++r) {
+      for (const char* a : ids) {
+        for (const char* b : ids) {
+          const auto s = cell.state().find_object(a), o = cell.state().find_object(b);
+          Measured m;
+          if (s && o && measure(cell.state(), RelationId(static_cast<std::uint16_t>(r)), *s, *o, m)) ++measured;
+        }
+      }
+    }
+  };
+  for (std::size_t k = 0; k < 50; ++k) cycle(k);  // warm-up
+  ASSERT_TRUE(probe::canary());
+  const std::uint64_t before = probe::allocations();
+  probe::arm();
+  for (std::size_t k = 50; k < samples.size() + 50; ++k) cycle(k);
+  probe::disarm();
+  allocations = probe::allocations() - before;
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_GT(measured, samples.size() * 10);  // pairs and attributes measured, not refused
 }
 
 }  // namespace

@@ -122,6 +122,13 @@ struct CheckReply {
   std::vector<std::string> literal_texts, missing, present, warnings;
   std::vector<sg_msgs_msg_dds__Literal_> literals;
   std::vector<char*> missing_p, present_p, warnings_p;
+  struct ReasonText {
+    std::string atom;
+    bool must_hold = true;
+    std::string why;
+  };
+  std::vector<ReasonText> reasons;
+  std::vector<sg_msgs_msg_dds__Reason_> reason_msgs;
 
   static std::array<char, 64> id(std::string_view s) {
     std::array<char, 64> out{};
@@ -160,6 +167,9 @@ struct CheckReply {
     strings(msg.missing_, missing, missing_p);
     strings(msg.present_, present, present_p);
     strings(msg.warnings_, warnings, warnings_p);
+    reason_msgs.clear();
+    for (ReasonText& r : reasons) reason_msgs.push_back({r.atom.data(), r.must_hold, r.why.data()});
+    seq(msg.reasons_, reason_msgs);
     return msg;
   }
   std::vector<bool> literal_holds;
@@ -167,6 +177,7 @@ struct CheckReply {
 
 constexpr std::size_t kMaxVariables = 64;  // the bound of the reply's variables
 constexpr std::uint32_t kMaxBindings = 1024;
+constexpr std::size_t kMaxReasons = 16;  // the bound of the reply's reasons
 
 std::string bounded_text(const char* s, std::size_t n) { return std::string(s, strnlen(s, n)); }
 
@@ -318,6 +329,7 @@ bool ConditionService::ready(const Request& r) {
 }
 
 void ConditionService::serve() {
+  collect_measures();
   take_requests();
   std::vector<Request> still;
   for (Request& r : waiting_) {
@@ -368,12 +380,9 @@ void ConditionService::refuse_busy(const Request& r) {
 
 void ConditionService::answer_check(const Request& r) {
   ++answered_;
-  CheckReply reply;
-  dds::set_header(reply.msg, r.header);
-  reply.msg.run_id_ = run_id_;
-  reply.msg.oldest_event_number_ = history_.oldest();
-  reply.msg.newest_event_number_ = history_.newest();
-  const std::uint64_t at = r.event_number == 0 ? history_.newest() : r.event_number;
+  Checked c;
+  c.request = r;
+  c.at = r.event_number == 0 ? history_.newest() : r.event_number;
   const std::uint32_t max = r.max_bindings == 0 ? 16 : std::min(r.max_bindings, kMaxBindings);
   // The graph at `at`: the kept one at the newest event, else a copy with
   // the newer events undone.
@@ -383,62 +392,137 @@ void ConditionService::answer_check(const Request& r) {
     older.emplace(history_.graph_at(n));
     return *older;
   };
-  std::optional<cond::Answer> answer;
-  if (at > history_.newest()) {
-    reply.error = "event " + std::to_string(at) + " has not happened yet: the newest is " +
-                  std::to_string(history_.newest());
-  } else if (at < history_.oldest()) {
-    reply.error = "event " + std::to_string(at) + " is older than sgd keeps: the oldest it can answer at is " +
-                  std::to_string(history_.oldest()) + " (it keeps the last " +
-                  std::to_string(limits_.history_events) + " events)";
+  if (c.at > history_.newest()) {
+    c.error = "event " + std::to_string(c.at) + " has not happened yet: the newest is " +
+              std::to_string(history_.newest());
+  } else if (c.at < history_.oldest()) {
+    c.error = "event " + std::to_string(c.at) + " is older than sgd keeps: the oldest it can answer at is " +
+              std::to_string(history_.oldest()) + " (it keeps the last " + std::to_string(limits_.history_events) +
+              " events)";
   } else if (!r.condition.empty() && !r.action.empty()) {
-    reply.error = "give a condition or an action, not both";
+    c.error = "give a condition or an action, not both";
   } else if (!r.action.empty()) {
     const cond::Action* action = cell_.find_action(r.action);
     if (action == nullptr) {
       std::string known;
       for (const cond::Action& a : cell_.actions) known += (known.empty() ? "" : ", ") + a.name;
-      reply.error = "the cell has no action '" + io::printable(r.action) + "'" +
-                    (known.empty() ? " (it has none)" : " (it has: " + known + ")");
+      c.error = "the cell has no action '" + io::printable(r.action) + "'" +
+                (known.empty() ? " (it has none)" : " (it has: " + known + ")");
     } else {
-      Expected<cond::Answer> a = cond::check_action(*action, r.post, r.args, graph_at(at), max);
+      Expected<cond::Answer> a = cond::check_action(*action, r.post, r.args, graph_at(c.at), max);
       if (a) {
-        answer = std::move(*a);
+        c.answer = std::move(*a);
       } else {
-        reply.error = a.error().message;
+        c.error = a.error().message;
       }
     }
   } else if (r.condition.empty()) {
-    reply.error = "give a condition, or an action by name";
+    c.error = "give a condition, or an action by name";
   } else {
     cond::Problem problem;
-    Expected<cond::Condition> c = cond::parse_condition(r.condition, model_, &problem);
-    if (!c) {
-      reply.error = cond::describe(problem, r.condition, "the request");
+    Expected<cond::Condition> cond = cond::parse_condition(r.condition, model_, &problem);
+    if (!cond) {
+      c.error = cond::describe(problem, r.condition, "the request");
     } else {
-      answer = cond::evaluate(*c, graph_at(at), max);
+      c.answer = cond::evaluate(*cond, graph_at(c.at), max);
     }
   }
-  if (answer) {
+  if (c.answer && c.at == history_.newest() && ask_measures(c)) {
+    measuring_.push_back(std::move(c));  // sent when its measures are in (collect_measures)
+  } else {
+    send_check(c);
+  }
+}
+
+bool ConditionService::ask_measures(Checked& c) {
+  if (measures_.requests == nullptr || c.answer->holds || measuring_.size() >= limits_.queue_capacity) return false;
+  std::vector<cond::Answer::Reason>& reasons = c.answer->reasons;
+  if (reasons.size() > kMaxReasons) reasons.resize(kMaxReasons);
+  c.tags.assign(reasons.size(), 0);
+  bool asked = false;
+  const cond::Graph& graph = history_.graph();
+  for (std::size_t i = 0; i < reasons.size(); ++i) {
+    cond::Answer::Reason& reason = reasons[i];
+    const std::optional<std::uint32_t> s = graph.find(reason.subject), o = graph.find(reason.object);
+    if (!s || !o) continue;  // an object the graph does not hold: the answer's warnings say so
+    if (auto no = cond::unadmitted(model_, reason, graph.type(*s), graph.type(*o))) {
+      reason.why = std::move(*no);
+      continue;
+    }
+    if (!explains(model_, reason.relation)) continue;
+    MeasureRequest q;
+    q.tag = next_tag_++;
+    q.relation = reason.relation;
+    std::memcpy(q.subject.data(), reason.subject.data(), std::min(reason.subject.size(), kMaxIdLength));
+    std::memcpy(q.object.data(), reason.object.data(), std::min(reason.object.size(), kMaxIdLength));
+    if (!measures_.requests->push(q)) break;  // full: the rest go without their measures
+    c.tags[i] = q.tag;
+    asked = true;
+  }
+  c.deadline = Clock::now() + measures_.patience;
+  return asked;
+}
+
+void ConditionService::collect_measures() {
+  if (measures_.replies == nullptr) return;
+  MeasureReply m;
+  while (measures_.replies->pop(m)) {
+    for (Checked& c : measuring_) {
+      const auto t = std::find(c.tags.begin(), c.tags.end(), m.tag);
+      if (t == c.tags.end()) continue;
+      cond::Answer::Reason& reason = c.answer->reasons[static_cast<std::size_t>(t - c.tags.begin())];
+      if (m.measured) reason.why = cond::reason_text(reason, m.measures);
+      *t = 0;
+      break;
+    }
+  }
+  // Sent when all its measures are in, or at its deadline with those that
+  // are (a cycle thread that stalls delays no reply past it).
+  const auto now = Clock::now();
+  std::vector<Checked> still;
+  for (Checked& c : measuring_) {
+    const bool done = std::all_of(c.tags.begin(), c.tags.end(), [](std::uint64_t t) { return t == 0; });
+    if (done || now >= c.deadline) {
+      send_check(c);
+    } else {
+      still.push_back(std::move(c));
+    }
+  }
+  measuring_ = std::move(still);
+}
+
+void ConditionService::send_check(const Checked& c) {
+  CheckReply reply;
+  dds::set_header(reply.msg, c.request.header);
+  reply.msg.run_id_ = run_id_;
+  reply.msg.oldest_event_number_ = history_.oldest();
+  reply.msg.newest_event_number_ = history_.newest();
+  reply.error = c.error;
+  if (c.answer) {
+    const cond::Answer& answer = *c.answer;
     reply.msg.understood_ = true;
-    reply.msg.holds_ = answer->holds;
-    reply.msg.event_number_ = at;
-    reply.msg.stamp_ = dds::clamped_stamp(history_.stamp_ns(at));
-    CheckReply::ids(answer->variables, reply.variables, kMaxVariables);
-    for (const auto& b : answer->bindings) {
+    reply.msg.holds_ = answer.holds;
+    reply.msg.event_number_ = c.at;
+    reply.msg.stamp_ = dds::clamped_stamp(history_.stamp_ns(c.at));
+    CheckReply::ids(answer.variables, reply.variables, kMaxVariables);
+    for (const auto& b : answer.bindings) {
       auto& v = reply.binding_values.emplace_back();
       CheckReply::ids(b, v, kMaxVariables);
     }
-    reply.msg.binding_count_ = answer->binding_count;
-    CheckReply::ids(answer->nearest, reply.nearest, kMaxVariables);
-    for (const auto& l : answer->literals) {
+    reply.msg.binding_count_ = answer.binding_count;
+    CheckReply::ids(answer.nearest, reply.nearest, kMaxVariables);
+    for (const auto& l : answer.literals) {
       reply.literal_texts.push_back(l.text);
       reply.literal_holds.push_back(l.holds);
     }
-    reply.missing = answer->missing;
-    reply.present = answer->present;
-    reply.warnings = answer->warnings;
-    reply.explanation = cond::explain(*answer);
+    reply.missing = answer.missing;
+    reply.present = answer.present;
+    reply.warnings = answer.warnings;
+    for (const auto& r : answer.reasons) {
+      if (r.why.empty() || reply.reasons.size() == kMaxReasons) continue;
+      reply.reasons.push_back({r.atom, r.must_hold, r.why});
+    }
+    reply.explanation = cond::explain(answer);
   }
   dds_write(ep_.check_replies, &reply.fill());
 }

@@ -105,6 +105,15 @@ struct ConditionEndpoints {
   dds_entity_t check_requests = 0, check_replies = 0, watch_requests = 0, watch_replies = 0, conditions = 0;
 };
 
+// Where a failed check's reasons are measured: the cycle thread's rings
+// (CycleLoop::measure_requests, measure_replies). Without them, answers
+// carry no measures (the tables' refusals still).
+struct MeasureChannel {
+  rt::SpscRing<MeasureRequest>* requests = nullptr;
+  rt::SpscRing<MeasureReply>* replies = nullptr;
+  std::chrono::nanoseconds patience{};  // how long a reply waits for its measures
+};
+
 class ConditionService {
  public:
   using Clock = std::chrono::steady_clock;
@@ -113,6 +122,9 @@ class ConditionService {
   // The cell's actions (for action checks) and watches (never removed by a
   // client), as its actions file has them. Call before serving.
   Expected<Ok> configure(cond::CellConditions conditions);
+  // Failed checks at the newest event get their reasons measured through
+  // `channel`: the reply waits for them, up to channel.patience.
+  void measure_with(MeasureChannel channel) noexcept { measures_ = channel; }
 
   // The change records, as the I/O loop folds them.
   void reset() { history_.reset(); }
@@ -149,6 +161,15 @@ class ConditionService {
     std::uint8_t operation = 0;
     std::string name;
   };
+  // A check answered whose reply waits for its reasons' measures.
+  struct Checked {
+    Request request;
+    std::uint64_t at = 0;  // the event answered at
+    std::string error;
+    std::optional<cond::Answer> answer;
+    std::vector<std::uint64_t> tags;  // per reason: the measure asked and not yet in, or 0
+    Clock::time_point deadline;
+  };
   struct WatchInfo {
     bool from_config = false;
     dds_instance_handle_t owner = 0;  // the request writer of the client that added it
@@ -157,6 +178,9 @@ class ConditionService {
   void take_requests();
   bool ready(const Request& r);  // the client can take the reply
   void answer_check(const Request& r);
+  bool ask_measures(Checked& c);  // false: nothing to measure, send it now
+  void collect_measures();
+  void send_check(const Checked& c);
   void answer_watch(const Request& r);
   void refuse_busy(const Request& r);
   void publish_conditions(const std::vector<std::uint32_t>& flipped, const std::vector<std::string>& added,
@@ -174,6 +198,9 @@ class ConditionService {
   std::map<std::uint32_t, WatchInfo> watch_info_;
   dds::BoundedQueue<Request> queue_;
   std::vector<Request> waiting_;  // answered, but the client cannot take the reply yet
+  MeasureChannel measures_;
+  std::vector<Checked> measuring_;  // at most queue_capacity
+  std::uint64_t next_tag_ = 1;
   std::set<dds_instance_handle_t> ready_clients_;
   std::uint64_t answered_ = 0, refused_busy_ = 0;
 };

@@ -33,7 +33,9 @@ CycleLoop::CycleLoop(SceneState& state, double period_s, std::size_t change_capa
       period_ns_(static_cast<long>(io::round_to_ns(period_s))),
       mailbox_(state.model().config().max_objects),
       changes_(change_capacity),
-      compute_ns_(1 << 16) {}
+      compute_ns_(1 << 16),
+      measure_requests_(kMeasureCapacity),
+      measure_replies_(kMeasureCapacity) {}
 
 CycleLoop::~CycleLoop() { stop(); }
 
@@ -102,6 +104,19 @@ void CycleLoop::emit(const StepResult& r, std::int64_t stamp_ns) noexcept {
   push(ChangeRecord::kEndOfCycle, r.cycle, stamp_ns, {});
 }
 
+void CycleLoop::measure(std::uint64_t cycle) noexcept {
+  MeasureRequest q;
+  for (std::size_t n = 0; n < kMeasuresPerCycle && measure_replies_.free_slots() > 0 && measure_requests_.pop(q); ++n) {
+    MeasureReply a;
+    a.tag = q.tag;
+    a.cycle = cycle;
+    const std::optional<ObjectIndex> s = state_.find_object(q.subject.data());
+    const std::optional<ObjectIndex> o = state_.find_object(q.object.data());
+    a.measured = s && o && sg::measure(state_, q.relation, *s, *o, a.measures);
+    measure_replies_.push(a);
+  }
+}
+
 void CycleLoop::run() noexcept {
   timespec next{};
   clock_gettime(CLOCK_MONOTONIC, &next);
@@ -115,6 +130,7 @@ void CycleLoop::run() noexcept {
     timespec begin{}, end{};
     clock_gettime(CLOCK_MONOTONIC, &begin);
     const StepResult r = step(state_, frame);
+    measure(r.cycle);  // in the cycle's time: it is the cycle's work
     clock_gettime(CLOCK_MONOTONIC, &end);
     compute_ns_.push(static_cast<std::uint32_t>(std::min<long>(diff_ns(end, begin), UINT32_MAX)));
 

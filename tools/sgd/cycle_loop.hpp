@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "sg/cell_model.hpp"
+#include "sg/explain.hpp"
 #include "sg/rt/pose_mailbox.hpp"
 #include "sg/rt/realtime.hpp"
 #include "sg/scene_state.hpp"
@@ -34,6 +35,30 @@ struct ChangeRecord {
   std::array<char, kMaxIdLength + 1> subject{};  // NUL-terminated
   std::array<char, kMaxIdLength + 1> object{};
 };
+
+// The reasons of a failed check (docs/DDS.md "Reasons, measured on the
+// cycle thread"): the I/O thread asks
+// for an atom's measures, the cycle thread measures it after its step with
+// the plugin's explain (sg::measure: real-time, into this record) and
+// answers; the I/O thread puts the measures into words.
+struct MeasureRequest {
+  std::uint64_t tag = 0;
+  RelationId relation{};
+  std::array<char, kMaxIdLength + 1> subject{};  // NUL-terminated
+  std::array<char, kMaxIdLength + 1> object{};   // == subject for an attribute
+};
+struct MeasureReply {
+  std::uint64_t tag = 0;
+  std::uint64_t cycle = 0;  // the cycle whose state was measured
+  // false: an object is not in the cell now, or the plugin cannot explain
+  // (sg::measure's cases).
+  bool measured = false;
+  Measured measures;
+};
+// Measures taken per cycle at most: the bound on what the reasons add to a
+// cycle (each is one plugin call, evaluate's twin).
+inline constexpr std::size_t kMeasuresPerCycle = 8;
+inline constexpr std::size_t kMeasureCapacity = 64;  // requests (and replies) in flight
 
 struct CycleCounters {
   std::atomic<std::uint64_t> cycles{0};
@@ -61,18 +86,24 @@ class CycleLoop {
   rt::PoseMailbox& mailbox() noexcept { return mailbox_; }
   rt::SpscRing<ChangeRecord>& changes() noexcept { return changes_; }
   rt::SpscRing<std::uint32_t>& compute_ns() noexcept { return compute_ns_; }
+  rt::SpscRing<MeasureRequest>& measure_requests() noexcept { return measure_requests_; }
+  rt::SpscRing<MeasureReply>& measure_replies() noexcept { return measure_replies_; }
+  [[nodiscard]] double period_s() const noexcept { return static_cast<double>(period_ns_) * 1e-9; }
   const CycleCounters& counters() const noexcept { return counters_; }
 
  private:
   void run() noexcept;  // REAL-TIME: the cycle thread's body
   void emit(const StepResult& r, std::int64_t stamp_ns) noexcept;
   bool push(ChangeRecord::Kind kind, std::uint64_t cycle, std::int64_t stamp_ns, const Triplet& t) noexcept;
+  void measure(std::uint64_t cycle) noexcept;
 
   SceneState& state_;
   long period_ns_;
   rt::PoseMailbox mailbox_;
   rt::SpscRing<ChangeRecord> changes_;
   rt::SpscRing<std::uint32_t> compute_ns_;
+  rt::SpscRing<MeasureRequest> measure_requests_;
+  rt::SpscRing<MeasureReply> measure_replies_;
   CycleCounters counters_;
   std::atomic<bool> stop_{false};
   bool reset_due_ = false;

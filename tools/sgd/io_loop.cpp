@@ -122,6 +122,11 @@ IoLoop::IoLoop(const Service& s)
       subscriptions_(dds_create_reader(s.participant.handle(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr)) {}
 
 Expected<Ok> IoLoop::configure() {
+  // A failed check's reply waits for its measures: one cycle, and the I/O
+  // loop's next wake; four periods and 50 ms when the cycle thread lags.
+  const auto patience = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(4 * s_.model.config().period_s + 0.05));
+  conditions_.measure_with({&s_.loop.measure_requests(), &s_.loop.measure_replies(), patience});
   return conditions_.configure(s_.conditions);
 }
 

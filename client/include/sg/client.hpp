@@ -43,6 +43,15 @@ struct Literal {
   bool holds = false;
 };
 
+// Why an atom of a failed check is as it is, in the numbers of the plugin
+// that decides it ("gap 12.4 mm > 5 mm (create); overlap 64 % ≥ 20 %
+// (create)"), or why it cannot be (the cell's tables do not admit it).
+struct Reason {
+  std::string atom;  // one of Answer::missing (must_hold) or Answer::present
+  bool must_hold = true;
+  std::string why;
+};
+
 // sgd's answer to a check (idl/sg_msgs/srv/Check.srv), copied out.
 struct Answer {
   // false: sgd did not understand the request (error: a parse error with its
@@ -65,6 +74,9 @@ struct Answer {
   std::vector<std::string> missing, present;
   // Ids the condition names that the graph does not hold.
   std::vector<std::string> warnings;
+  // For its ground missing and present atoms (at most 16), when answered at
+  // the newest event: measured in the cycle after it.
+  std::vector<Reason> reasons;
   // The answer in words, as sg check and sg watch print it.
   std::string explanation;
 };

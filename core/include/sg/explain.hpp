@@ -18,7 +18,10 @@
 
 namespace sg {
 
-struct Explanation {
+// What the plugin measured, without the words: REAL-TIME (measure() fills
+// it without allocating), so a cycle thread can take it and another thread
+// put it into words (sgd does, for its check replies).
+struct Measured {
   RelationId relation;
   ObjectIndex subject;
   ObjectIndex object;  // == subject for attributes and derived attributes
@@ -36,9 +39,19 @@ struct Explanation {
   // every name non-NULL, text NUL-terminated. Measure names point into the
   // plugin's library: valid while the CellModel lives.
   sg_explanation raw{};
+};
+
+struct Explanation : Measured {
   // to_text(raw, mode): "gap 12.4 mm > 5 mm (create); ...".
   std::string text;
 };
+
+// REAL-TIME: the plugin's explain of (subject, relation, object) in `state`
+// into `out`, with the views and host services step() hands evaluate; no
+// allocation, no lock. False (and `out` unspecified) in the cases explain()
+// answers nullopt, below.
+[[nodiscard]] bool measure(const SceneState& state, RelationId relation, ObjectIndex subject,
+                           std::optional<ObjectIndex> object, Measured& out) noexcept;
 
 // The explanation of (subject, relation, object) in `state` as it stands:
 // the plugin's explain with the views and host services step() hands

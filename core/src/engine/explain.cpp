@@ -115,18 +115,17 @@ bool explains(const CellModel& model, RelationId relation) noexcept {
   return model.plugins()[model.relation(relation).plugin].descriptor().explain != nullptr;
 }
 
-std::optional<Explanation> explain(const SceneState& state, RelationId relation, ObjectIndex subject,
-                                   std::optional<ObjectIndex> object) {
+bool measure(const SceneState& state, RelationId relation, ObjectIndex subject, std::optional<ObjectIndex> object,
+             Measured& e) noexcept {
   const CellModel& model = state.model();
-  if (!explains(model, relation)) return std::nullopt;
+  if (!explains(model, relation)) return false;
   const auto live = [&](ObjectIndex i) { return i.valid() && i.value() < state.slot_count() && state.live(i); };
-  if (!live(subject)) return std::nullopt;
+  if (!live(subject)) return false;
   const Relation& rel = model.relation(relation);
   const bool pair = rel.kind == SG_KIND_PREDICATE;
-  if (pair && (!object || !live(*object) || *object == subject)) return std::nullopt;
-  if (!pair && object && *object != subject) return std::nullopt;
+  if (pair && (!object || !live(*object) || *object == subject)) return false;
+  if (!pair && object && *object != subject) return false;
 
-  Explanation e;
   e.relation = relation;
   e.subject = subject;
   e.object = pair ? *object : subject;
@@ -134,13 +133,21 @@ std::optional<Explanation> explain(const SceneState& state, RelationId relation,
   // The threshold that decides the next change (hysteresis); derived
   // attributes as the engine asks them (step.cpp derive()).
   e.mode = rel.kind != SG_KIND_DERIVED && e.present ? SG_MODE_DESTROY : SG_MODE_CREATE;
+  e.raw = sg_explanation{};
   // What step() passes to evaluate: the slots' views and the state's host.
   const LoadedPlugin& plugin = model.plugins()[rel.plugin];
   const int32_t v = plugin.descriptor().explain(plugin.instance(), rel.plugin_relation, e.mode,
                                                 &state.object(e.subject).view,
                                                 pair ? &state.object(e.object).view : nullptr, &state.host(), &e.raw);
-  if ((v != SG_HOLDS && v != SG_DOES_NOT_HOLD) || !well_formed(e.raw)) return std::nullopt;
+  if ((v != SG_HOLDS && v != SG_DOES_NOT_HOLD) || !well_formed(e.raw)) return false;
   e.holds = v == SG_HOLDS;
+  return true;
+}
+
+std::optional<Explanation> explain(const SceneState& state, RelationId relation, ObjectIndex subject,
+                                   std::optional<ObjectIndex> object) {
+  Explanation e;
+  if (!measure(state, relation, subject, object, e)) return std::nullopt;
   e.text = to_text(e.raw, e.mode);
   return e;
 }

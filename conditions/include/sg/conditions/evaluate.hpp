@@ -15,11 +15,16 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "sg/conditions/condition.hpp"
 #include "sg/conditions/graph.hpp"
+
+namespace sg {
+struct Measured;  // sg/explain.hpp
+}
 
 namespace sg::cond {
 
@@ -69,6 +74,15 @@ Answer evaluate(const Condition& condition, const Graph& graph, const std::map<s
 // taken from (Graph::of(state)), with the plugins' explain (sg/explain.hpp).
 // Not real-time: words.
 void add_reasons(Answer& answer, const SceneState& state);
+
+// add_reasons() in its two parts, for a caller whose measures come from
+// elsewhere (sgd measures on its cycle thread and words on its I/O thread).
+// Why `reason` cannot hold whatever the geometry, when the cell's tables do
+// not admit its relation for objects of these types; nullopt when they do.
+std::optional<std::string> unadmitted(const CellModel& model, const Answer::Reason& reason, TypeId subject,
+                                      TypeId object);
+// The reason's `why` from the plugin's measurement of its atom.
+std::string reason_text(const Answer::Reason& reason, const Measured& measured);
 
 // The answer in words: "holds" with the bindings, or "does not hold" with
 // what is missing and present, one line each, with its reason when there is
