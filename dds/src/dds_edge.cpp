@@ -286,22 +286,28 @@ std::vector<std::string> Participant::cells_seen(std::chrono::milliseconds wait)
 }
 
 Waiter::Waiter(const Participant& p, std::initializer_list<dds_entity_t> readers)
-    : waitset_(dds_create_waitset(p.handle())) {
+    : waitset_(dds_create_waitset(p.handle())), guard_(dds_create_guardcondition(p.handle())) {
   for (const dds_entity_t r : readers) {
     const dds_entity_t c = dds_create_readcondition(r, DDS_ANY_STATE);
     dds_waitset_attach(waitset_, c, r);
     conditions_.push_back(c);
   }
+  dds_waitset_attach(waitset_, guard_, guard_);
 }
 
 Waiter::~Waiter() {
   for (const dds_entity_t c : conditions_) dds_delete(c);
+  if (guard_ > 0) dds_delete(guard_);
   if (waitset_ > 0) dds_delete(waitset_);
 }
 
 void Waiter::wait(std::chrono::microseconds timeout) const {
   dds_waitset_wait(waitset_, nullptr, 0, DDS_USECS(timeout.count()));
+  bool woken = false;
+  dds_take_guardcondition(guard_, &woken);  // reset: the next wait() waits again
 }
+
+void Waiter::wake() const { dds_set_guardcondition(guard_, true); }
 
 bool publication_matched(dds_entity_t reader, dds_instance_handle_t writer) {
   std::array<dds_instance_handle_t, 64> handles{};

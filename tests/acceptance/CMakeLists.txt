@@ -12,10 +12,12 @@ add_executable(sg_acceptance_tests
   test_client.cpp
 )
 target_include_directories(sg_acceptance_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration ${PROJECT_SOURCE_DIR}/tests/support)
-target_link_libraries(sg_acceptance_tests PRIVATE sg_client_static sg_dds sg_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(sg_acceptance_tests PRIVATE sg_client_static sgd_service sg_dds sg_warnings GTest::gtest_main nlohmann_json::nlohmann_json
+                      Eigen3::Eigen)
 target_compile_definitions(sg_acceptance_tests PRIVATE
   SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
   SG_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  SG_PLUGIN_DIR_FOR_TESTS="${SG_PLUGIN_OUTPUT_DIR}"
   SG_EXAMPLE_STACK="$<TARGET_FILE:sg_example_stack>")
 add_dependencies(sg_acceptance_tests sg sg-sim sgd sg_plugins sg_example_stack)
 gtest_discover_tests(sg_acceptance_tests PROPERTIES TIMEOUT 120)

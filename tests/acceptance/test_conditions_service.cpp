@@ -9,6 +9,8 @@
 #include <thread>
 
 #include "sg/dds/dds_edge.hpp"
+#include "cell_fixture.hpp"
+#include "condition_service.hpp"
 #include "sg/dds/service.hpp"
 #include "thesis_states.hpp"
 
@@ -405,9 +407,11 @@ TEST(ConditionService, AFloodOfRequestsIsRefusedAndCountedAndTheCycleGoesOn) {
       },
       std::chrono::seconds(20)))
       << replies.size() << " replies";
+  // Answered as they come while sgd keeps up, refused beyond its queue when
+  // it falls behind (how many depends on the machine; the bound itself is
+  // RequestsBeyondTheQueueAreRefusedAsBusyAndCounted's): never lost.
   std::uint64_t refused = 0;
   for (const auto& [seq, busy] : replies) refused += busy ? 1 : 0;
-  EXPECT_GT(refused, 0u);
   EXPECT_LT(refused, static_cast<std::uint64_t>(kFlood));
   std::optional<std::array<std::uint64_t, 5>> after;
   ASSERT_TRUE(eventually(
@@ -420,6 +424,78 @@ TEST(ConditionService, AFloodOfRequestsIsRefusedAndCountedAndTheCycleGoesOn) {
   EXPECT_EQ((*after)[4] - (*before)[4], static_cast<std::uint64_t>(kFlood) - refused);
   // The cycle thread went on counting cycles through it.
   EXPECT_GT((*after)[3], (*before)[3]);
+}
+
+// The request queue's bound, exactly: the service in this process on its
+// own endpoints, ten requests waiting in its reader, one pass. sgd answers
+// on the receive thread as requests come, so a flood over DDS fills the
+// queue only when answering falls behind; here it is made to.
+TEST(ConditionService, RequestsBeyondTheQueueAreRefusedAsBusyAndCounted) {
+  const std::string cell = cell_for("queue");
+  auto sgd_side = dds::Participant::create(std::filesystem::path(kDds), cell);
+  ASSERT_TRUE(sgd_side) << sgd_side.error().message;
+  auto requests = sgd_side->reader(dds::Topic::kCheckRequest, 1024);
+  auto replies = sgd_side->writer(dds::Topic::kCheckReply);
+  auto watch_requests = sgd_side->reader(dds::Topic::kWatchRequest, 1024);
+  auto watch_replies = sgd_side->writer(dds::Topic::kWatchReply);
+  auto conditions = sgd_side->writer(dds::Topic::kConditions);
+  ASSERT_TRUE(requests && replies && watch_requests && watch_replies && conditions);
+  service::ConditionLimits limits;
+  limits.queue_capacity = 2;
+  service::ConditionService svc(immediate_thesis_model(), {*requests, *replies, *watch_requests, *watch_replies, *conditions},
+                                42, limits);
+
+  // A client of its own, keep-all, as the flood's.
+  auto client_side = dds::Participant::create(std::filesystem::path(kDds), cell);
+  ASSERT_TRUE(client_side) << client_side.error().message;
+  const std::string user_data = dds::client_user_data(client_side->handle(), 78);
+  const dds_entity_t writer = *client_side->writer(dds::Topic::kCheckRequest, dds::Participant::kKeepAll, user_data);
+  const dds_entity_t reader = *client_side->reader(dds::Topic::kCheckReply, dds::Participant::kKeepAll, user_data);
+  ASSERT_TRUE(dds::wait_for_reader(writer, std::chrono::seconds(10)));
+  ASSERT_TRUE(dds::wait_for_reader(*replies, std::chrono::seconds(10)));
+  dds_instance_handle_t guid = 0;
+  dds_get_instance_handle(writer, &guid);
+  constexpr int kSent = 10;
+  const std::string text = "exists ?x (open(?x))";
+  for (int i = 1; i <= kSent; ++i) {
+    sg_msgs_srv_dds__Check_Request_ req{};
+    req.rmw_client_guid_ = guid;
+    req.rmw_sequence_number_ = i;
+    req.condition_ = const_cast<char*>(text.c_str());
+    ASSERT_GE(dds_write(writer, &req), 0);
+  }
+  // All ten in the service's reader before the one pass that takes them.
+  ASSERT_TRUE(eventually(
+      [&] {
+        void* samples[kSent + 1] = {nullptr};
+        dds_sample_info_t infos[kSent + 1];
+        const dds_return_t n = dds_read(*requests, samples, infos, kSent + 1, kSent + 1);
+        if (n > 0) dds_return_loan(*requests, samples, n);
+        return n == kSent;
+      },
+      std::chrono::seconds(10)));
+  svc.serve();
+  EXPECT_EQ(svc.refused(), static_cast<std::uint64_t>(kSent) - limits.queue_capacity);
+  // The two queued are answered (once the client can take them), the rest
+  // were told at once.
+  std::map<std::int64_t, bool> seen;  // seq: busy
+  ASSERT_TRUE(eventually(
+      [&] {
+        svc.serve();
+        dds::take_each<sg_msgs_srv_dds__Check_Response_>(reader, [&](const sg_msgs_srv_dds__Check_Response_& r) {
+          if (r.rmw_client_guid_ == guid) {
+            seen[r.rmw_sequence_number_] = !r.understood_ && dds::text_of(r.error_).find("sgd is busy") == 0;
+          }
+        });
+        return seen.size() == kSent;
+      },
+      std::chrono::seconds(10)))
+      << seen.size() << " replies";
+  int busy = 0, answered = 0;
+  for (const auto& [seq, b] : seen) (b ? busy : answered) += 1;
+  EXPECT_EQ(busy, kSent - 2);
+  EXPECT_EQ(answered, 2);
+  EXPECT_EQ(svc.answered(), 2u);
 }
 
 TEST(SgWatch, ExitsZeroWhenItHoldsOneAtTheTimeoutAndTwoOnBadInput) {

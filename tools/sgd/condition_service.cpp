@@ -340,7 +340,16 @@ void ConditionService::serve() {
     }
   }
   waiting_ = std::move(still);
-  for (std::size_t n = 0; n < limits_.per_pass; ++n) {
+  answer_queued(limits_.per_pass);
+}
+
+void ConditionService::serve_arrived(std::size_t max_answers) {
+  take_requests();
+  answer_queued(max_answers);
+}
+
+void ConditionService::answer_queued(std::size_t max_answers) {
+  for (std::size_t n = 0; n < max_answers; ++n) {
     std::optional<Request> r = queue_.pop();
     if (!r) break;
     if (!ready(*r)) {

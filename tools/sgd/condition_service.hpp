@@ -134,14 +134,19 @@ class ConditionService {
   void end_cycle(std::optional<std::uint64_t> event, std::uint64_t standing_at, std::int64_t stamp_ns);
 
   // Takes the requests that came into the queue (replying "busy" to those
-  // beyond it) and answers up to ConditionLimits::per_pass of them.
+  // beyond it) and answers up to ConditionLimits::per_pass of them; and
+  // those that waited for their client or their measures.
   void serve();
+  // Takes the requests that came into the queue, as serve(), and answers
+  // up to `max_answers` of them: the request listener's part.
+  void serve_arrived(std::size_t max_answers);
   // Removes the watches of clients that are gone. Now and then.
   void forget_gone_clients();
 
   [[nodiscard]] std::uint64_t answered() const noexcept { return answered_; }
   [[nodiscard]] std::uint64_t refused() const noexcept { return refused_busy_; }
   [[nodiscard]] std::size_t queue_capacity() const noexcept { return limits_.queue_capacity; }
+  [[nodiscard]] std::size_t queued() const noexcept { return queue_.size(); }
   [[nodiscard]] const cond::WatchSet& watches() const noexcept { return watches_; }
   [[nodiscard]] const GraphHistory& history() const noexcept { return history_; }
 
@@ -176,6 +181,7 @@ class ConditionService {
     std::uint64_t since = 0;
   };
   void take_requests();
+  void answer_queued(std::size_t max_answers);
   bool ready(const Request& r);  // the client can take the reply
   void answer_check(const Request& r);
   bool ask_measures(Checked& c);  // false: nothing to measure, send it now

@@ -105,8 +105,7 @@ std::optional<OtherSgd> find_other_sgd(dds_entity_t status_reader, std::uint64_t
 
 IoLoop::IoLoop(const Service& s)
     : s_(s),
-      waiter_(s.participant, {s.endpoints.poses, s.endpoints.conditions.check_requests,
-                              s.endpoints.conditions.watch_requests}),
+      waiter_(s.participant, {s.endpoints.poses}),  // requests: the listener
       intake_(s.model, s.loop.mailbox(),
               [this](const std::string& line) {
                 ++log_lines_;
@@ -121,11 +120,48 @@ IoLoop::IoLoop(const Service& s)
       publications_(dds_create_reader(s.participant.handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr)),
       subscriptions_(dds_create_reader(s.participant.handle(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr)) {}
 
+IoLoop::~IoLoop() {
+  // Cyclone returns once no callback of the listener runs any more.
+  if (listener_ != nullptr) {
+    dds_set_listener(s_.endpoints.conditions.check_requests, nullptr);
+    dds_set_listener(s_.endpoints.conditions.watch_requests, nullptr);
+    dds_delete_listener(listener_);
+  }
+}
+
+bool IoLoop::ListenerBudget::may_answer(Clock::time_point now) noexcept {
+  if (last != Clock::time_point{}) {
+    const std::int64_t passed = std::chrono::duration_cast<std::chrono::nanoseconds>(now - last).count();
+    debt_ns = std::max<std::int64_t>(0, debt_ns - passed / 2);
+  }
+  last = now;
+  return debt_ns < 2'000'000;
+}
+
+void IoLoop::on_request(dds_entity_t, void* arg) {
+  constexpr std::size_t kPerCall = 4;  // answered in one call at most
+  auto* self = static_cast<IoLoop*>(arg);
+  // Never waits for this loop: while it holds the service (answering what
+  // queued up, folding changes), the requests stay in the reader for it and
+  // the receive thread goes on bringing poses.
+  std::unique_lock<std::mutex> lock(self->conditions_mutex_, std::try_to_lock);
+  if (!lock.owns_lock()) {
+    self->waiter_.wake();
+    return;
+  }
+  const auto start = Clock::now();
+  const bool answer = self->budget_.may_answer(start);
+  self->conditions_.serve_arrived(answer ? kPerCall : 0);
+  self->budget_.spent(Clock::now() - start);
+  if (!answer || self->conditions_.queued() > 0) self->waiter_.wake();  // this loop answers the rest
+}
+
 Expected<Ok> IoLoop::configure() {
   // A failed check's reply waits for its measures: one cycle, and the I/O
   // loop's next wake; four periods and 50 ms when the cycle thread lags.
   const auto patience = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(4 * s_.model.config().period_s + 0.05));
+  const std::lock_guard<std::mutex> lock(conditions_mutex_);
   conditions_.measure_with({&s_.loop.measure_requests(), &s_.loop.measure_replies(), patience});
   return conditions_.configure(s_.conditions);
 }
@@ -135,6 +171,16 @@ int IoLoop::run() {
   // change queue: the cycle thread makes no system call to wake it.
   const auto drain_every = std::chrono::microseconds(
       std::clamp<long>(static_cast<long>(s_.model.config().period_s * 1e6 / 2), 200, 5000));
+  // Requests are answered where they arrive, on Cyclone's receive thread:
+  // no hand-over to this thread on the way (docs/DDS.md "Answered where
+  // they arrive"). This loop serves what must wait: a client that cannot
+  // take its reply yet, the measures of a failed check.
+  if (listener_ == nullptr) {
+    listener_ = dds_create_listener(this);
+    dds_lset_data_available(listener_, &IoLoop::on_request);
+    dds_set_listener(s_.endpoints.conditions.check_requests, listener_);
+    dds_set_listener(s_.endpoints.conditions.watch_requests, listener_);
+  }
   while (!tools::stop_requested()) {
     if (publisher_.snapshot_due()) publish_snapshot();  // first: the empty graph, event 0 (sgd is up)
     waiter_.wait(drain_every);
@@ -148,9 +194,12 @@ int IoLoop::run() {
     }
     drain_changes();
     if (publisher_.snapshot_due()) publish_snapshot();
-    conditions_.serve();
+    {
+      const std::lock_guard<std::mutex> lock(conditions_mutex_);
+      conditions_.serve();
+      if (now >= next_status_) conditions_.forget_gone_clients();
+    }
     if (now >= next_status_) {
-      conditions_.forget_gone_clients();
       watch_qos();
       watch_foreign_endpoints();
       publish_status();
@@ -190,20 +239,20 @@ void IoLoop::drain_changes() {
         added_.clear();
         removed_.clear();
         publisher_.reset();  // a gap: subscribers heal from the snapshot
-        conditions_.reset();
+        with_conditions([&] { conditions_.reset(); });
         break;
       case ChangeRecord::kAdded: {
         Change c = change_of(rec);
         graph_.insert_or_assign(c.first, c.second);
         added_.push_back(std::move(c));
-        conditions_.take(rec);
+        with_conditions([&] { conditions_.take(rec); });
         break;
       }
       case ChangeRecord::kRemoved: {
         Change c = change_of(rec);
         graph_.erase(c.first);
         removed_.push_back(std::move(c));
-        conditions_.take(rec);
+        with_conditions([&] { conditions_.take(rec); });
         break;
       }
       case ChangeRecord::kEndOfCycle: {
@@ -211,9 +260,9 @@ void IoLoop::drain_changes() {
         if (const std::optional<dds::GraphEvent> ev =
                 publisher_.end_cycle(rec.cycle, rec.stamp_ns, std::move(added), std::move(removed))) {
           dds_write(s_.endpoints.events, &event_message_.fill(*ev));
-          conditions_.end_cycle(ev->event_number, publisher_.event_number(), rec.stamp_ns);
+          with_conditions([&] { conditions_.end_cycle(ev->event_number, publisher_.event_number(), rec.stamp_ns); });
         } else {
-          conditions_.end_cycle(std::nullopt, publisher_.event_number(), rec.stamp_ns);
+          with_conditions([&] { conditions_.end_cycle(std::nullopt, publisher_.event_number(), rec.stamp_ns); });
         }
         break;
       }
@@ -382,12 +431,14 @@ void IoLoop::publish_status() {
   msg.stale_objects_ = {static_cast<uint32_t>(stale.size()), static_cast<uint32_t>(stale.size()),
                         reinterpret_cast<char(*)[64]>(stale.data()), false};
   dds::copy_string(msg.realtime_, s_.realtime);
-  msg.requests_answered_ = conditions_.answered();
-  msg.requests_refused_ = conditions_.refused();
-  msg.request_queue_capacity_ = static_cast<std::uint32_t>(conditions_.queue_capacity());
-  msg.watches_ = static_cast<std::uint32_t>(conditions_.watches().size());
-  msg.watch_capacity_ = static_cast<std::uint32_t>(conditions_.watches().capacity());
-  msg.watches_refused_ = conditions_.watches().refused();
+  with_conditions([&] {
+    msg.requests_answered_ = conditions_.answered();
+    msg.requests_refused_ = conditions_.refused();
+    msg.request_queue_capacity_ = static_cast<std::uint32_t>(conditions_.queue_capacity());
+    msg.watches_ = static_cast<std::uint32_t>(conditions_.watches().size());
+    msg.watch_capacity_ = static_cast<std::uint32_t>(conditions_.watches().capacity());
+    msg.watches_refused_ = conditions_.watches().refused();
+  });
   dds_write(s_.endpoints.status, &msg);
 
   // The same for ROS 2's diagnostics tools (rqt_runtime_monitor, the

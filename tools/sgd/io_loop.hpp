@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
+#include <mutex>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -73,6 +74,9 @@ struct Service {
 class IoLoop {
  public:
   explicit IoLoop(const Service& s);
+  ~IoLoop();  // the request listener is gone before the service it calls
+  IoLoop(const IoLoop&) = delete;
+  IoLoop& operator=(const IoLoop&) = delete;
   // Registers the service's actions and watches: an error when a watch
   // does not fit.
   Expected<Ok> configure();
@@ -91,6 +95,21 @@ class IoLoop {
   using Key = std::tuple<std::uint64_t, bool, std::uint32_t, std::uint64_t>;
   using Change = std::pair<Key, io::NamedTriplet>;
 
+  // Cyclone's data-available listener of the check and watch requests:
+  // answers them on the receive thread that took them (docs/DDS.md
+  // "Answered where they arrive").
+  static void on_request(dds_entity_t reader, void* arg);
+  // `f` with the condition service locked: one short step at a time, never
+  // around this thread's graph and event writes (a writer that must wait
+  // for acknowledgements waits for the receive thread, which may be waiting
+  // for this lock in the listener). The service's own writes — replies,
+  // the conditions topic — keep the last few samples, far below the
+  // unacknowledged bytes at which Cyclone makes a writer wait.
+  template <typename F>
+  void with_conditions(F&& f) {
+    const std::lock_guard<std::mutex> lock(conditions_mutex_);
+    f();
+  }
   void take_poses();
   void drain_changes();
   void publish_snapshot();
@@ -108,7 +127,25 @@ class IoLoop {
   std::uint64_t log_lines_ = 0;
   PoseIntake intake_;
   dds::GraphPublisher publisher_;
+  // Served from two threads: this loop (changes, the waiting requests,
+  // status) and the request listener (Cyclone's receive thread).
+  std::mutex conditions_mutex_;
   ConditionService conditions_;
+  dds_listener_t* listener_ = nullptr;
+  // How much of the receive thread the listener may take answering: it runs
+  // up a debt of the time it spends, paid back at half the time that
+  // passes, and answers while the debt is under 2 ms; else it only queues
+  // (refusing beyond the queue) and wakes this loop. So a flood of requests,
+  // or a costly one, takes at most half of that thread (which also brings
+  // the poses) beyond a 2 ms burst; one client calling back to back, a
+  // third of it, is answered there throughout.
+  struct ListenerBudget {
+    Clock::time_point last{};
+    std::int64_t debt_ns = 0;
+    bool may_answer(Clock::time_point now) noexcept;
+    void spent(Clock::duration d) noexcept { debt_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(d).count(); }
+  };
+  ListenerBudget budget_;  // under conditions_mutex_
   std::map<Key, io::NamedTriplet> graph_;  // the graph, as folded from the change queue
   std::vector<Change> added_, removed_;
   dds::SceneGraphMessage graph_message_;

@@ -134,7 +134,8 @@ class Participant {
 // file"). Cyclone itself says only that it cannot create a domain.
 std::string cyclonedds_uri_problem();
 
-// Blocks until one of the readers has data or the timeout passes.
+// Blocks until one of the readers has data, wake() is called, or the
+// timeout passes.
 class Waiter {
  public:
   Waiter(const Participant& p, std::initializer_list<dds_entity_t> readers);
@@ -142,9 +143,12 @@ class Waiter {
   Waiter(const Waiter&) = delete;
   Waiter& operator=(const Waiter&) = delete;
   void wait(std::chrono::microseconds timeout) const;
+  // From any thread: the current or next wait() returns.
+  void wake() const;
 
  private:
   dds_entity_t waitset_ = 0;
+  dds_entity_t guard_ = 0;
   std::vector<dds_entity_t> conditions_;
 };
 
