@@ -337,7 +337,17 @@ std::size_t Client::poll(std::chrono::milliseconds timeout) {
     if (!calls.empty() || Clock::now() >= deadline) break;
     waiter.wait(std::min<std::chrono::microseconds>(left_until(deadline), std::chrono::milliseconds(100)));
   }
-  for (const Impl::Call& c : calls) c.callback(c.holds, c.event);
+  for (std::size_t i = 0; i < calls.size(); ++i) {
+    try {
+      calls[i].callback(calls[i].holds, calls[i].event);
+    } catch (...) {
+      // The caller gets the exception; the flips not called back yet wait
+      // for the next poll(), in order: none is lost.
+      const std::lock_guard lock(impl_->state_mutex);
+      impl_->pending.insert(impl_->pending.begin(), calls.begin() + static_cast<std::ptrdiff_t>(i) + 1, calls.end());
+      throw;
+    }
+  }
   return calls.size();
 }
 

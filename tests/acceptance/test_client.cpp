@@ -95,6 +95,13 @@ TEST(Client, ABadConditionATimeoutAWaitThatComesTrueAndOnChangesFlips) {
   std::vector<std::pair<bool, std::uint64_t>> flips;
   EXPECT_FALSE(client.on_change("held", "exists ?x (held(?x))",
                                 [&](bool holds, std::uint64_t event) { flips.emplace_back(holds, event); }));
+  bool failed_once = false;  // called first: the conditions topic lists watches by name
+  EXPECT_FALSE(client.on_change("a_fails_once", "exists ?x (held(?x))", [&](bool, std::uint64_t) {
+    if (!failed_once) {
+      failed_once = true;
+      throw std::runtime_error("a callback failed");
+    }
+  }));
 
   // The scene plays while the client waits for the tower: it comes true.
   Background source(publish_command(cell));
@@ -118,13 +125,21 @@ TEST(Client, ABadConditionATimeoutAWaitThatComesTrueAndOnChangesFlips) {
   EXPECT_EQ(a.reasons[1].why, "the cell's tables do not admit on_top_of for a cube and a cone");
 
   // held: the gripper takes cube_1, lets it go, takes the cone, lets it go —
-  // four flips, called back from poll(), each at its event.
+  // four flips, called back from poll(), each at its event. A callback
+  // called before held's throws once: poll() passes it on and loses no flip.
+  int thrown = 0;
   ASSERT_TRUE(eventually(
       [&] {
-        client.poll(std::chrono::milliseconds(100));
+        try {
+          client.poll(std::chrono::milliseconds(100));
+        } catch (const std::runtime_error& e) {
+          EXPECT_STREQ(e.what(), "a callback failed");
+          ++thrown;
+        }
         return flips.size() >= 4;
       },
       std::chrono::seconds(10)));
+  EXPECT_EQ(thrown, 1);
   ASSERT_EQ(flips.size(), 4u);
   for (std::size_t i = 0; i < flips.size(); ++i) {
     EXPECT_EQ(flips[i].first, i % 2 == 0) << "flip " << i;

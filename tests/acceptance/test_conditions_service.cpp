@@ -371,6 +371,16 @@ TEST(ConditionService, AWatchBeyondTheCapacityIsRefusedAndCountedAndAGoneClients
   EXPECT_EQ(removed, (std::vector<std::string>{"a", "b"}));
 }
 
+// The check replies to client `guid` that came, by sequence number: true
+// for a refusal ("sgd is busy").
+void take_replies(dds_entity_t reader, dds_instance_handle_t guid, std::map<std::int64_t, bool>& replies) {
+  dds::take_each<sg_msgs_srv_dds__Check_Response_>(reader, [&](const sg_msgs_srv_dds__Check_Response_& r) {
+    if (r.rmw_client_guid_ == guid) {
+      replies[r.rmw_sequence_number_] = !r.understood_ && dds::text_of(r.error_).find("sgd is busy") == 0;
+    }
+  });
+}
+
 TEST(ConditionService, AFloodOfRequestsIsRefusedAndCountedAndTheCycleGoesOn) {
   const std::string cell = cell_for("flood");
   Background sgd(sgd_command(cell, "--request-queue 2"));
@@ -398,11 +408,7 @@ TEST(ConditionService, AFloodOfRequestsIsRefusedAndCountedAndTheCycleGoesOn) {
   std::map<std::int64_t, bool> replies;  // seq: refused
   ASSERT_TRUE(eventually(
       [&] {
-        dds::take_each<sg_msgs_srv_dds__Check_Response_>(reader, [&](const sg_msgs_srv_dds__Check_Response_& r) {
-          if (r.rmw_client_guid_ == guid) {
-            replies[r.rmw_sequence_number_] = !r.understood_ && dds::text_of(r.error_).find("sgd is busy") == 0;
-          }
-        });
+        take_replies(reader, guid, replies);
         return replies.size() == kFlood;
       },
       std::chrono::seconds(20)))
@@ -482,11 +488,7 @@ TEST(ConditionService, RequestsBeyondTheQueueAreRefusedAsBusyAndCounted) {
   ASSERT_TRUE(eventually(
       [&] {
         svc.serve();
-        dds::take_each<sg_msgs_srv_dds__Check_Response_>(reader, [&](const sg_msgs_srv_dds__Check_Response_& r) {
-          if (r.rmw_client_guid_ == guid) {
-            seen[r.rmw_sequence_number_] = !r.understood_ && dds::text_of(r.error_).find("sgd is busy") == 0;
-          }
-        });
+        take_replies(reader, guid, seen);
         return seen.size() == kSent;
       },
       std::chrono::seconds(10)))

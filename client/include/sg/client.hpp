@@ -134,7 +134,9 @@ class Client {
   // Removes watch `name` of this client's; false when it had none.
   bool remove_watch(const std::string& name);
   // Waits up to `timeout` for the conditions topic and calls the callbacks
-  // of the watches that flipped, in order; how many it called.
+  // of the watches that flipped, in order; how many it called. A callback's
+  // exception leaves poll(); the flips not yet called back are kept for the
+  // next poll(), in order.
   std::size_t poll(std::chrono::milliseconds timeout);
 
  private:
