@@ -252,6 +252,22 @@ TEST(ConditionService, ConfiguredWatchesFlipAsTheEventsChangeTheGraph) {
   s.end_cycle(3, 3, 30);
   EXPECT_FALSE(s.watches().holds(0));
   EXPECT_EQ(s.history().newest(), 3u);
+  // The cubes stay in the graph (upright), so the tower's coming and going
+  // reaches the watch as the event's triplets, not as objects changing.
+  const auto upright = [](std::string id) { return Fact{id, type("cube"), rel("upright"), id, type("cube")}; };
+  s.take(record(ChangeRecord::kAdded, upright("cube_1")));
+  s.take(record(ChangeRecord::kAdded, upright("cube_2")));
+  s.end_cycle(4, 4, 40);
+  s.take(record(ChangeRecord::kAdded, on_top("cube_2", "cube_1")));
+  s.end_cycle(5, 5, 50);
+  EXPECT_FALSE(s.history().objects_changed());
+  ASSERT_EQ(s.history().added_triplets().size(), 1u);
+  EXPECT_TRUE(s.watches().holds(0));
+  s.take(record(ChangeRecord::kRemoved, on_top("cube_2", "cube_1")));
+  s.end_cycle(6, 6, 60);
+  EXPECT_FALSE(s.history().objects_changed());
+  ASSERT_EQ(s.history().removed_triplets().size(), 1u);
+  EXPECT_FALSE(s.watches().holds(0));
 }
 
 TEST(ConditionService, RefusesAConfiguredWatchBeyondTheCapacity) {

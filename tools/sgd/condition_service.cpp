@@ -68,6 +68,15 @@ void GraphHistory::end_event(std::uint64_t number, std::int64_t stamp_ns) {
   }
   objects_changed_ = pending_objects_changed_;
   pending_objects_changed_ = false;
+  added_triplets_.clear();
+  removed_triplets_.clear();
+  if (!objects_changed_) {  // every object of the event's triplets is still in the graph
+    const auto triplet = [&](const Fact& f) {
+      return Triplet{ObjectIndex(*graph_.graph.find(f.subject)), f.relation, ObjectIndex(*graph_.graph.find(f.object))};
+    };
+    for (const Fact& f : pending_.added) added_triplets_.push_back(triplet(f));
+    for (const Fact& f : pending_.removed) removed_triplets_.push_back(triplet(f));
+  }
   pending_.number = number;
   pending_.stamp_ns = stamp_ns;
   events_.push_back(std::move(pending_));
@@ -86,6 +95,8 @@ void GraphHistory::rebase(std::uint64_t number, std::int64_t stamp_ns) {
   newest_ = oldest_ = number;
   base_stamp_ns_ = stamp_ns;
   changed_relations_.clear();
+  added_triplets_.clear();
+  removed_triplets_.clear();
   objects_changed_ = true;  // everything may have changed
   pending_objects_changed_ = false;
 }
@@ -223,7 +234,10 @@ void ConditionService::end_cycle(std::optional<std::uint64_t> event, std::uint64
     history_.rebase(standing_at, stamp_ns);
   }
   if (watches_.size() == 0) return;
-  watches_.update(history_.graph(), history_.changed_relations(), history_.objects_changed());
+  // Told the event's triplets: only the watches with an atom that could
+  // read one of them are evaluated again (docs/CONDITIONS.md "Watch sets").
+  watches_.update(history_.graph(), history_.added_triplets(), history_.removed_triplets(),
+                  history_.objects_changed());
   if (watches_.flips().empty()) return;
   std::vector<std::uint32_t> flipped;
   for (const cond::WatchFlip& f : watches_.flips()) {

@@ -66,6 +66,11 @@ class GraphHistory {
   // of objects changed.
   [[nodiscard]] const std::vector<RelationId>& changed_relations() const noexcept { return changed_relations_; }
   [[nodiscard]] bool objects_changed() const noexcept { return objects_changed_; }
+  // Its triplets added and removed, numbered as graph()'s objects (what
+  // WatchSet's finer update reads); empty when objects_changed(), which
+  // tells a watch set to evaluate everything.
+  [[nodiscard]] const std::vector<Triplet>& added_triplets() const noexcept { return added_triplets_; }
+  [[nodiscard]] const std::vector<Triplet>& removed_triplets() const noexcept { return removed_triplets_; }
 
  private:
   struct Event {
@@ -91,6 +96,7 @@ class GraphHistory {
   std::uint64_t newest_ = 0, oldest_ = 0;
   std::int64_t base_stamp_ns_ = 0;  // the stamp of event oldest_
   std::vector<RelationId> changed_relations_;
+  std::vector<Triplet> added_triplets_, removed_triplets_;
   bool objects_changed_ = false, pending_objects_changed_ = false;
 };
 

@@ -120,13 +120,15 @@ IoLoop::IoLoop(const Service& s)
       publications_(dds_create_reader(s.participant.handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr)),
       subscriptions_(dds_create_reader(s.participant.handle(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr)) {}
 
-IoLoop::~IoLoop() {
+IoLoop::~IoLoop() { stop_listening(); }
+
+void IoLoop::stop_listening() {
   // Cyclone returns once no callback of the listener runs any more.
-  if (listener_ != nullptr) {
-    dds_set_listener(s_.endpoints.conditions.check_requests, nullptr);
-    dds_set_listener(s_.endpoints.conditions.watch_requests, nullptr);
-    dds_delete_listener(listener_);
-  }
+  if (listener_ == nullptr) return;
+  dds_set_listener(s_.endpoints.conditions.check_requests, nullptr);
+  dds_set_listener(s_.endpoints.conditions.watch_requests, nullptr);
+  dds_delete_listener(listener_);
+  listener_ = nullptr;
 }
 
 bool IoLoop::ListenerBudget::may_answer(Clock::time_point now) noexcept {
@@ -181,6 +183,12 @@ int IoLoop::run() {
     dds_set_listener(s_.endpoints.conditions.check_requests, listener_);
     dds_set_listener(s_.endpoints.conditions.watch_requests, listener_);
   }
+  // No request is taken once the loop ends: a reply it could not finish
+  // (a failed check's measures come from the cycle thread) is not promised.
+  struct StopListening {
+    IoLoop& loop;
+    ~StopListening() { loop.stop_listening(); }
+  } stop_listening_at_the_end{*this};
   while (!tools::stop_requested()) {
     if (publisher_.snapshot_due()) publish_snapshot();  // first: the empty graph, event 0 (sgd is up)
     waiter_.wait(drain_every);

@@ -99,6 +99,7 @@ class IoLoop {
   // answers them on the receive thread that took them (docs/DDS.md
   // "Answered where they arrive").
   static void on_request(dds_entity_t reader, void* arg);
+  void stop_listening();
   // `f` with the condition service locked: one short step at a time, never
   // around this thread's graph and event writes (a writer that must wait
   // for acknowledgements waits for the receive thread, which may be waiting
