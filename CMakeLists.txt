@@ -59,6 +59,7 @@ add_subdirectory(conditions)  # sg::conditions, <sg/conditions/...>: the conditi
 add_subdirectory(plugins)
 if(SG_WITH_TOOLS)
   add_subdirectory(io)        # sg::io, <sg/io/...>: pose log, graph text, cell input
+  add_subdirectory(demonstration)  # sg::demonstration, <sg/demonstration/...>: demonstrations cut into actions
   add_subdirectory(tools/alloc_probe)   # the allocation probe of sg-perf, sg-plugin-check and the tests
 endif()
 if(SG_WITH_DDS)

@@ -4,6 +4,7 @@ add_executable(sg
   sg/eval.cpp
   sg/log_run.cpp
   sg/check.cpp
+  sg/segment.cpp
   sg/echo.cpp
   sg/dot.cpp
   sg/record.cpp
@@ -12,7 +13,7 @@ add_executable(sg
   sg/watch.cpp
   sg/plugin_check_exec.cpp
 )
-target_link_libraries(sg PRIVATE sg_client_static sg_dds sg_io sg::conditions sg::core sg_warnings nlohmann_json::nlohmann_json)
+target_link_libraries(sg PRIVATE sg_client_static sg_dds sg_io sg::conditions sg::demonstration sg::core sg_warnings nlohmann_json::nlohmann_json)
 
 # sgd: the service. The cycle thread (cycle_loop), the I/O thread (io_loop)
 # and its pose intake.

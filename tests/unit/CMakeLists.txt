@@ -1,4 +1,5 @@
 add_executable(sg_unit_tests
+  test_segment.cpp
   test_triplet_pool.cpp
   test_pose_mailbox.cpp
   test_realtime.cpp
@@ -25,7 +26,7 @@ add_executable(sg_unit_tests
   test_mujoco_model.cpp
 )
 target_include_directories(sg_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/core/src)
-target_link_libraries(sg_unit_tests PRIVATE sg_sim sg::conditions sg::core sg_io sg_warnings GTest::gtest_main Eigen3::Eigen fcl Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(sg_unit_tests PRIVATE sg_sim sg::conditions sg::demonstration sg::core sg_io sg_warnings GTest::gtest_main Eigen3::Eigen fcl Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(sg_unit_tests PRIVATE
   SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
   SG_PLUGIN_DIR_FOR_TESTS="${SG_PLUGIN_OUTPUT_DIR}"

@@ -131,12 +131,8 @@ void print_answer(const Options& o, const Query& q, std::int64_t t, const cond::
 }
 
 int run(const Options& o) {
-  Expected<CellModel> model = load_cell_model(o.log.config);
-  if (!model) {
-    std::cerr << "sg check: " << model.error().message << '\n';
-    return cli::kExitBadInput;
-  }
-  for (const std::string& w : model->warnings()) std::cerr << "sg check: warning: " << w << '\n';
+  std::optional<CellModel> model = o.log.load_cell("sg check");
+  if (!model) return cli::kExitBadInput;
 
   Query q;
   std::optional<cond::Condition> condition;

@@ -83,12 +83,8 @@ void print_changes(const Options& o, const CellModel& model, const SceneState& s
 
 // Loads the cell and the log, evaluates the log, and says what it took.
 int run(const Options& o) {
-  Expected<CellModel> model = load_cell_model(o.log.config);
-  if (!model) {
-    std::cerr << "sg eval: " << model.error().message << '\n';
-    return cli::kExitBadInput;
-  }
-  for (const std::string& w : model->warnings()) std::cerr << "sg eval: warning: " << w << '\n';
+  std::optional<CellModel> model = o.log.load_cell("sg eval");
+  if (!model) return cli::kExitBadInput;
   const std::int64_t period_ns = o.log.period_for(*model);
   std::optional<LogRun> log = LogRun::load("sg eval", o.log.poses, *model, period_ns);
   if (!log) return cli::kExitBadInput;

@@ -58,6 +58,16 @@ const CLI::Validator& period_ms() {
 
 }  // namespace
 
+std::optional<CellModel> LogOptions::load_cell(const std::string& tool) const {
+  Expected<CellModel> model = load_cell_model(config);
+  if (!model) {
+    std::cerr << tool << ": " << model.error().message << '\n';
+    return std::nullopt;
+  }
+  for (const std::string& w : model->warnings()) std::cerr << tool << ": warning: " << w << '\n';
+  return std::move(*model);
+}
+
 std::int64_t LogOptions::period_for(const CellModel& model) const {
   return period_ns ? *period_ns : io::round_to_ns(model.config().period_s);
 }

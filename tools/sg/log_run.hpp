@@ -36,6 +36,9 @@ struct LogOptions {
 
   // The period to run at: --period-ms, or the cell's, rounded to the ns.
   [[nodiscard]] std::int64_t period_for(const CellModel& model) const;
+  // The cell of --config, its warnings said on stderr after `tool` ("sg
+  // eval: warning: ..."); nullopt when it cannot be loaded (said).
+  [[nodiscard]] std::optional<CellModel> load_cell(const std::string& tool) const;
 };
 
 // --config, --poses (required; `poses_help` says what it is for) and

@@ -117,6 +117,13 @@ struct DwellConfig {
   SourcePos pos;
 };
 
+// [segment]: how a demonstration is cut into actions (docs/DEMONSTRATION.md).
+struct SegmentConfig {
+  double settle_s = 0.5;   // an action ends once the graph stayed unchanged this long
+  double flicker_s = 0.1;  // a triplet's change undone within this is flicker, dropped
+  SourcePos pos;
+};
+
 // [realtime]: what sgd (and sg-perf) ask for their cycle thread.
 struct RealtimeConfig {
   std::string policy = "off";  // off | try | require
@@ -140,6 +147,7 @@ struct CellConfig {
   NoiseConfig noise;
   FilterConfig filter;
   DwellConfig dwell;
+  SegmentConfig segment;
   std::vector<TypeConfig> types;
   std::vector<std::filesystem::path> plugin_dirs;  // absolute, from [plugins].search_path
   std::vector<PluginConfig> plugins;

@@ -189,6 +189,15 @@ void read_filter(TomlReader& r, const toml::table& t, CellConfig& c) {
   }
 }
 
+void read_segment(TomlReader& r, const toml::table& t, CellConfig& c) {
+  r.check_keys(t, "segment", {"settle_ms", "flicker_ms"});
+  SegmentConfig& s = c.segment;
+  s.pos = pos_of(r, t);
+  constexpr double kMaxMs = 3'600'000.0;  // an hour: beyond any pause within one demonstration
+  if (const auto* n = t.get("settle_ms")) s.settle_s = number_in(r, *n, "segment.settle_ms", 1, kMaxMs, "ms") / 1000.0;
+  if (const auto* n = t.get("flicker_ms")) s.flicker_s = number_in(r, *n, "segment.flicker_ms", 0, kMaxMs, "ms") / 1000.0;
+}
+
 void read_dwell(TomlReader& r, const toml::table& t, CellConfig& c) {
   DwellConfig& d = c.dwell;
   d.pos = pos_of(r, t);
@@ -389,8 +398,8 @@ void read_plugins(TomlReader& r, const toml::table& root, CellConfig& c) {
 CellConfig read_config(TomlReader& r, const toml::table& root) {
   CellConfig c;
   c.source = r.file();
-  r.check_keys(root, "", {"cell", "change_detection", "capacity", "realtime", "noise", "filter", "dwell", "types",
-                          "plugins", "plugin", "tables"});
+  r.check_keys(root, "", {"cell", "change_detection", "capacity", "realtime", "noise", "filter", "dwell", "segment",
+                          "types", "plugins", "plugin", "tables"});
   if (const auto* n = root.get("cell")) read_cell(r, *r.table(*n, "cell"), c);
   if (const auto* n = root.get("change_detection")) {
     read_change_detection(r, *r.table(*n, "change_detection"), c);
@@ -400,6 +409,7 @@ CellConfig read_config(TomlReader& r, const toml::table& root) {
   if (const auto* n = root.get("noise")) c.noise = read_noise(r, *n, "noise");
   if (const auto* n = root.get("filter")) read_filter(r, *r.table(*n, "filter"), c);
   if (const auto* n = root.get("dwell")) read_dwell(r, *r.table(*n, "dwell"), c);
+  if (const auto* n = root.get("segment")) read_segment(r, *r.table(*n, "segment"), c);
   read_types(r, root, c);
   read_plugins(r, root, c);
   if (const auto* n = root.get("tables")) read_tables(r, *r.table(*n, "tables"), c);
