@@ -5,6 +5,7 @@ add_executable(sg
   sg/log_run.cpp
   sg/check.cpp
   sg/segment.cpp
+  sg/learn.cpp
   sg/echo.cpp
   sg/dot.cpp
   sg/record.cpp

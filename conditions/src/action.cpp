@@ -183,11 +183,16 @@ const Action* CellConditions::find_action(std::string_view name) const {
 Expected<CellConditions> load_conditions(const std::filesystem::path& file, const CellModel& model) {
   const Expected<std::string> text = config::read_toml_file(file, "an actions file");
   if (!text) return text.error();
-  TomlReader r(file, config::ErrorPolicy::kCollect);
+  return parse_conditions(*text, file, model);
+}
+
+Expected<CellConditions> parse_conditions(std::string_view text, const std::filesystem::path& source,
+                                          const CellModel& model) {
+  TomlReader r(source, config::ErrorPolicy::kCollect);
   CellConditions out;
-  out.file = file;
+  out.file = source;
   try {
-    const std::optional<toml::table> doc = r.parse(*text);
+    const std::optional<toml::table> doc = r.parse(text);
     if (doc) {
       r.check_keys(*doc, "", {"action", "watch"});
       read_list(r, *doc, "action", model, read_action, out.actions);

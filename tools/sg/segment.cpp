@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "demonstration_log.hpp"
 #include "log_run.hpp"
 #include "sg/cell_model.hpp"
 #include "sg/demonstration/segment.hpp"
@@ -20,6 +21,35 @@
 #include "sg/scene_state.hpp"
 
 namespace sg::tools {
+
+std::optional<SegmentedLog> segment_log(const std::string& tool, const std::filesystem::path& poses,
+                                        const CellModel& model, std::int64_t period_ns) {
+  std::optional<LogRun> log = LogRun::load(tool, poses, model, period_ns);
+  if (!log) return std::nullopt;
+  SegmentedLog out;
+  std::vector<demo::GraphEvent> events;
+  if (!log->empty()) {
+    SceneState state(model);
+    state.set_period_ns(period_ns);
+    log->run(
+        state, [](std::int64_t) {},
+        [&](std::int64_t t, std::uint64_t, const StepResult& r) {
+          if (!r.changed) return;
+          events.push_back({t, io::named(model, state, r.added), io::named(model, state, r.removed)});
+          for (const Triplet& x : r.added) {
+            for (const ObjectIndex i : {x.subject, x.object}) {
+              out.types[std::string(state.object_id(i))] = model.types()[state.object(i).type.value()].name;
+            }
+          }
+        });
+  }
+  demo::SegmentOptions options;
+  options.settle_ns = io::round_to_ns(model.config().segment.settle_s);
+  options.flicker_ns = io::round_to_ns(model.config().segment.flicker_s);
+  out.segmentation = demo::segment(events, options);
+  return out;
+}
+
 namespace {
 
 constexpr const char* kDescription = R"(Cuts a demonstration into actions. The pose log runs through the engine as
@@ -105,25 +135,9 @@ void print_json(const demo::Segmentation& s) {
 int run(const Options& o) {
   std::optional<CellModel> model = o.log.load_cell("sg segment");
   if (!model) return cli::kExitBadInput;
-  const std::int64_t period_ns = o.log.period_for(*model);
-  std::optional<LogRun> log = LogRun::load("sg segment", o.log.poses, *model, period_ns);
-  if (!log) return cli::kExitBadInput;
-  std::vector<demo::GraphEvent> events;
-  if (!log->empty()) {
-    SceneState state(*model);
-    state.set_period_ns(period_ns);
-    log->run(
-        state, [](std::int64_t) {},
-        [&](std::int64_t t, std::uint64_t, const StepResult& r) {
-          if (!r.changed) return;
-          events.push_back({t, io::named(*model, state, r.added), io::named(*model, state, r.removed)});
-        });
-  }
-  demo::SegmentOptions options;
-  options.settle_ns = io::round_to_ns(model->config().segment.settle_s);
-  options.flicker_ns = io::round_to_ns(model->config().segment.flicker_s);
-  const demo::Segmentation s = demo::segment(events, options);
-  o.format == io::Format::kJson ? print_json(s) : print_text(s);
+  const std::optional<SegmentedLog> s = segment_log("sg segment", o.log.poses, *model, o.log.period_for(*model));
+  if (!s) return cli::kExitBadInput;
+  o.format == io::Format::kJson ? print_json(s->segmentation) : print_text(s->segmentation);
   return cli::kExitOk;
 }
 

@@ -60,6 +60,9 @@ struct CellConditions {
 // (of the parameter's type); a watch's condition of the language. Every
 // problem of the file is said, each with FILE:LINE[:COL].
 Expected<CellConditions> load_conditions(const std::filesystem::path& file, const CellModel& model);
+// The same from text; `source` names it in messages.
+Expected<CellConditions> parse_conditions(std::string_view text, const std::filesystem::path& source,
+                                          const CellModel& model);
 // The cell's own: the file its config names ([cell] actions); none named,
 // none (an empty CellConditions).
 Expected<CellConditions> load_cell_conditions(const CellModel& model);
