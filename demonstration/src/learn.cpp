@@ -214,4 +214,93 @@ std::string to_actions_toml(std::span<const Operator> operators) {
   return out;
 }
 
+namespace {
+
+std::string pddl_atom(const LiftedAtom& a) {
+  return a.subject == a.object ? "(" + a.relation + " ?" + a.subject + ")"
+                               : "(" + a.relation + " ?" + a.subject + " ?" + a.object + ")";
+}
+
+std::string pddl_fact(const NamedTriplet& t) {
+  return t.subject == t.object ? "(" + t.relation + " " + t.subject + ")"
+                               : "(" + t.relation + " " + t.subject + " " + t.object + ")";
+}
+
+std::string pddl_and(const std::vector<std::string>& parts) {
+  if (parts.size() == 1) return parts.front();
+  std::string out = "(and";
+  for (const std::string& p : parts) out += " " + p;
+  return out + ")";
+}
+
+}  // namespace
+
+std::string to_pddl_domain(std::span<const Operator> operators, const std::string& domain,
+                           const std::map<std::string, std::string>& object_types, std::span<const Graph> states) {
+  std::map<std::string, bool> predicates;  // relation -> binary
+  std::set<std::string> types;
+  for (const auto& [id, type] : object_types) types.insert(type);
+  for (const Graph& g : states) {
+    for (const NamedTriplet& t : g) predicates[t.relation] = t.subject != t.object;
+  }
+  for (const Operator& op : operators) {
+    for (const Operator::Literal& l : op.pre) predicates[l.atom.relation] = l.atom.subject != l.atom.object;
+    for (const auto* list : {&op.add, &op.del}) {
+      for (const LiftedAtom& a : *list) predicates[a.relation] = a.subject != a.object;
+    }
+    for (const Operator::Param& p : op.params) {
+      if (!p.type.empty()) types.insert(p.type);
+    }
+  }
+  std::string out = "; Learned by sg learn from demonstrations (docs/DEMONSTRATION.md).\n(define (domain " + domain +
+                    ")\n  (:requirements :strips :typing :negative-preconditions)\n";
+  if (!types.empty()) {
+    out += "  (:types";
+    for (const std::string& t : types) out += " " + t;
+    out += " - object)\n";
+  }
+  out += "  (:predicates";
+  for (const auto& [r, binary] : predicates) out += binary ? " (" + r + " ?a ?b)" : " (" + r + " ?a)";
+  out += ")\n";
+  for (const Operator& op : operators) {
+    out += "  (:action " + op.name + "\n    :parameters (";
+    for (std::size_t i = 0; i < op.params.size(); ++i) {
+      out += (i == 0 ? "?" : " ?") + op.params[i].variable + " - " +
+             (op.params[i].type.empty() ? "object" : op.params[i].type);
+    }
+    out += ")\n";
+    std::vector<std::string> pre;
+    for (const Operator::Literal& l : op.pre) pre.push_back(l.positive ? pddl_atom(l.atom) : "(not " + pddl_atom(l.atom) + ")");
+    if (op.gripper_free_before) out += "    ; and not holding(?g, _), which is not STRIPS\n";
+    if (!pre.empty()) out += "    :precondition " + pddl_and(pre) + "\n";
+    std::vector<std::string> effect;
+    for (const LiftedAtom& a : op.add) effect.push_back(pddl_atom(a));
+    for (const LiftedAtom& a : op.del) effect.push_back("(not " + pddl_atom(a) + ")");
+    out += "    :effect " + pddl_and(effect) + ")\n";
+  }
+  return out + ")\n";
+}
+
+std::string to_pddl_problem(const std::string& domain, const std::string& problem, const Graph& initial,
+                            const Graph& goal, const std::map<std::string, std::string>& types) {
+  std::set<std::string> objects;
+  for (const Graph* g : {&initial, &goal}) {
+    for (const NamedTriplet& t : *g) {
+      objects.insert(t.subject);
+      objects.insert(t.object);
+    }
+  }
+  std::string out = "; The demonstration's initial and final states (sg learn).\n(define (problem " + problem +
+                    ")\n  (:domain " + domain + ")\n  (:objects";
+  for (const std::string& o : objects) {
+    const auto t = types.find(o);
+    out += " " + o + " - " + (t == types.end() ? "object" : t->second);
+  }
+  out += ")\n  (:init";
+  for (const NamedTriplet& t : initial) out += " " + pddl_fact(t);
+  out += ")\n  (:goal (and";
+  for (const NamedTriplet& t : goal) out += " " + pddl_fact(t);
+  return out + ")))\n";
+}
+
 }  // namespace sg::demo

@@ -3,6 +3,8 @@
 // in another scene — the learned stacking holds for a new pair of cubes and
 // fails, with its reasons, on a blocked one.
 
+#include <nlohmann/json.hpp>
+
 #include "thesis_states.hpp"
 
 namespace sg::test {
@@ -64,6 +66,39 @@ TEST(Learn, ExamplesWhoseEffectsUnifyAreOneOperatorWithTheirSupport) {
   r = learn(shell_quoted(clean) + " --out - --min-examples 2");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("nothing to learn"), std::string::npos) << r.err;
+}
+
+// The PDDL domain and problem, read back by a PDDL parser nobody here wrote
+// (pddl-workspace, the VS Code PDDL extension's; tests/demonstration/node,
+// installed by scripts/install-deps). Fails, never skips, without it.
+TEST(Learn, ThePddlDomainAndProblemAreReadByAnotherParser) {
+  TempDir dir;
+  const std::filesystem::path demo = log_of(dir, "thesis_test1_stacking.toml");
+  const std::filesystem::path domain = dir / "cell.pddl", problem = dir / "cell.problem.pddl";
+  const ProcessResult r = learn(shell_quoted(demo) + " --out " + shell_quoted(dir / "learned.toml") + " --pddl " +
+                                shell_quoted(domain));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::filesystem::path reader =
+      std::filesystem::path(SG_SOURCE_CONFIG_DIR).parent_path() / "tests" / "demonstration" / "node" / "pddl_read.mjs";
+  const ProcessResult read = run("node " + shell_quoted(reader) + " " + shell_quoted(domain) + " " + shell_quoted(problem));
+  ASSERT_EQ(read.exit_code, 0) << read.err << "\n(the packages of tests/demonstration/node: scripts/install-deps)";
+  const nlohmann::json j = nlohmann::json::parse(read.out);
+  EXPECT_EQ(j["domain"], "thesis_cell");
+  EXPECT_EQ(j["requirements"], nlohmann::json({":strips", ":typing", ":negative-preconditions"}));
+  EXPECT_EQ(j["types"], nlohmann::json({"cone", "cube", "gripper"}));
+  ASSERT_EQ(j["actions"].size(), 2u) << j.dump(2);
+  const nlohmann::json& place = j["actions"][0];
+  EXPECT_EQ(place["name"], "place_on");
+  EXPECT_EQ(place["parameters"], nlohmann::json({"x:cube", "y:cube", "g:gripper"}));
+  EXPECT_NE(place["precondition"].get<std::string>().find("(not (on_top_of ?x ?y))"), std::string::npos) << place;
+  EXPECT_EQ(place["effect"], "(and (blocked ?y) (on_top_of ?x ?y) (stacked ?x) (not (graspable ?y)))");
+  // The problem: the demonstration's objects, its initial state (state 1
+  // of the test, seven facts) and its final one as the goal.
+  EXPECT_EQ(j["problemDomain"], "thesis_cell");
+  EXPECT_EQ(j["objects"]["cube"], nlohmann::json({"cube_1", "cube_2"}));
+  EXPECT_EQ(j["objects"]["gripper"], nlohmann::json({"gripper_1"}));
+  EXPECT_EQ(j["init"].size(), kTest1.front().size());
+  EXPECT_NE(read_text(problem).find("(on_top_of cone_1 cube_1)"), std::string::npos);
 }
 
 TEST(Learn, BadInputExitsTwoAndADemonstrationWithoutActionsOne) {

@@ -3,6 +3,8 @@
 // (demonstration_log.hpp), the actions lifted and grouped by
 // demo::learn(), written as an actions file sg check and sgd read.
 
+#include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -37,8 +39,23 @@ struct Options {
   LogOptions log;  // its poses unused: the logs are positional
   std::vector<std::filesystem::path> demos;
   std::filesystem::path out;
+  std::filesystem::path pddl;  // "" none
   std::size_t min_examples = 1;
 };
+
+// DOMAIN.pddl -> DOMAIN.problem.pddl, beside it.
+std::filesystem::path problem_path(const std::filesystem::path& domain) {
+  std::filesystem::path p = domain;
+  return p.replace_extension(".problem.pddl");
+}
+
+bool write_file(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream file(path);
+  file << text;
+  if (file) return true;
+  std::cerr << "sg learn: " << path.string() << ": cannot write\n";
+  return false;
+}
 
 std::variant<Options, int> parse_options(int argc, char** argv) {
   Options o;
@@ -48,6 +65,11 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
   app.add_option("--config", o.log.config, "the cell (types, plugins, thresholds, tables, [segment])")
       ->option_text("CELL.toml");
   app.add_option("--out", o.out, "the actions file to write ('-': standard output)")->required()->option_text("FILE.toml");
+  app.add_option("--pddl", o.pddl,
+                 "also a PDDL domain (STRIPS, typing, negative preconditions),\n"
+                 "and beside it DOMAIN.problem.pddl: the first demonstration's\n"
+                 "initial and final states")
+      ->option_text("DOMAIN.pddl");
   app.add_option("--min-examples", o.min_examples, "operators with fewer examples are dropped (default 1)")
       ->option_text("N")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}));
@@ -59,9 +81,11 @@ int run(const Options& o) {
   std::optional<CellModel> model = o.log.load_cell("sg learn");
   if (!model) return cli::kExitBadInput;
   std::vector<demo::Example> examples;
+  std::optional<SegmentedLog> first;
   for (const std::filesystem::path& demo : o.demos) {
     const std::optional<SegmentedLog> s = segment_log("sg learn", demo, *model, o.log.period_for(*model));
     if (!s) return cli::kExitBadInput;
+    if (!first) first = s;
     for (std::size_t i = 0; i < s->segmentation.actions.size(); ++i) {
       examples.push_back({s->segmentation.actions[i], s->types, demo.filename().string() + ", action " + std::to_string(i + 1)});
     }
@@ -83,11 +107,17 @@ int run(const Options& o) {
   }
   if (o.out == "-") {
     std::cout << text;
-  } else {
-    std::ofstream file(o.out);
-    file << text;
-    if (!file) {
-      std::cerr << "sg learn: " << o.out.string() << ": cannot write\n";
+  } else if (!write_file(o.out, text)) {
+    return cli::kExitFailure;
+  }
+  if (!o.pddl.empty()) {
+    const demo::Segmentation& s = first->segmentation;
+    const demo::Graph& goal = s.actions.empty() ? s.initial : s.actions.back().after;
+    const demo::Graph states[] = {s.initial, goal};
+    std::string name = model->config().name;
+    std::replace_if(name.begin(), name.end(), [](char c) { return !std::isalnum(static_cast<unsigned char>(c)) && c != '_'; }, '_');
+    if (!write_file(o.pddl, demo::to_pddl_domain(ops, name, first->types, states)) ||
+        !write_file(problem_path(o.pddl), demo::to_pddl_problem(name, name + "_demonstration", s.initial, goal, first->types))) {
       return cli::kExitFailure;
     }
   }

@@ -69,4 +69,19 @@ std::string atom_text(const LiftedAtom& a);
 // "Actions"), each with its examples and its literals' support as comments.
 std::string to_actions_toml(std::span<const Operator> operators);
 
+// The operators as a PDDL domain: STRIPS with :typing and
+// :negative-preconditions (its requirements stated), the cell's types used
+// as PDDL types under `object`, one predicate per relation (arity from its
+// atoms). `not holding(?g, _)` is not STRIPS (a wildcard): it is left out,
+// in a comment (`open(?g)`, learned beside it, says the same of a gripper).
+// The types are those of the operators' parameters and of `types` (every
+// object of the problem's); the predicates those of the operators and of
+// the facts of `states` (the problem's), so that the problem is of it.
+std::string to_pddl_domain(std::span<const Operator> operators, const std::string& domain,
+                           const std::map<std::string, std::string>& types, std::span<const Graph> states);
+// A problem of that domain: the objects of `initial` with their types, the
+// initial state, and every fact of `goal` as the goal.
+std::string to_pddl_problem(const std::string& domain, const std::string& problem, const Graph& initial,
+                            const Graph& goal, const std::map<std::string, std::string>& types);
+
 }  // namespace sg::demo
