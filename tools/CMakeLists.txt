@@ -6,6 +6,7 @@ add_executable(sg
   sg/check.cpp
   sg/segment.cpp
   sg/learn.cpp
+  sg/task.cpp
   sg/echo.cpp
   sg/dot.cpp
   sg/record.cpp
@@ -14,7 +15,7 @@ add_executable(sg
   sg/watch.cpp
   sg/plugin_check_exec.cpp
 )
-target_link_libraries(sg PRIVATE sg_client_static sg_dds sg_io sg::conditions sg::demonstration sg::core sg_warnings nlohmann_json::nlohmann_json)
+target_link_libraries(sg PRIVATE sg_client_static sg_dds sg_io sg::conditions sg::demonstration sg::toml_reader sg::core sg_warnings nlohmann_json::nlohmann_json)
 
 # sgd: the service. The cycle thread (cycle_loop), the I/O thread (io_loop)
 # and its pose intake.

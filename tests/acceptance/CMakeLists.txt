@@ -5,6 +5,7 @@ add_executable(sg_acceptance_tests
   test_thesis_actions.cpp
   test_segment.cpp
   test_learn.cpp
+  test_task.cpp
   test_own_scenes.cpp
   test_noise.cpp
   test_service.cpp

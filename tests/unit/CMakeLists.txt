@@ -1,6 +1,7 @@
 add_executable(sg_unit_tests
   test_segment.cpp
   test_learn.cpp
+  test_task.cpp
   test_triplet_pool.cpp
   test_pose_mailbox.cpp
   test_realtime.cpp

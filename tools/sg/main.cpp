@@ -14,6 +14,7 @@ int eval_main(int argc, char** argv);
 int check_main(int argc, char** argv);
 int segment_main(int argc, char** argv);
 int learn_main(int argc, char** argv);
+int task_main(int argc, char** argv);
 int echo_main(int argc, char** argv);
 int dot_main(int argc, char** argv);
 int record_main(int argc, char** argv);
@@ -40,6 +41,8 @@ constexpr Command kCommands[] = {
      sg::tools::segment_main},
     {"learn", "learn operators (pre and effects) from demonstrations' pose logs, as an actions file",
      sg::tools::learn_main},
+    {"task", "keep a demonstration as a task (learn), and follow a new execution of it step by step (follow)",
+     sg::tools::task_main},
     {"echo", "print the live scene graph of a cell (from sgd, over DDS)", sg::tools::echo_main},
     {"dot", "render the live scene graph with Graphviz, again on every change", sg::tools::dot_main},
     {"record", "write the live pose stream of a cell as a pose log", sg::tools::record_main},
