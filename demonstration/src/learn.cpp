@@ -170,12 +170,10 @@ std::vector<Operator> learn(std::span<const Example> examples, const LearnOption
     op.gripper_free_before =
         std::all_of(g.lifted.begin(), g.lifted.end(), [](const Lifted& l) { return l.gripper_free; });
     for (const Example* e : g.examples) op.sources.push_back(e->source);
-    op.name = plain_name(op, options.holding);
-    if (op.name.empty()) op.name = "action_" + std::to_string(out.size() + 1);
-    for (int k = 2; names.count(op.name) != 0; ++k) {
-      const std::string base = plain_name(op, options.holding).empty() ? op.name : plain_name(op, options.holding);
-      op.name = base + "_" + std::to_string(k);
-    }
+    const std::string plain = plain_name(op, options.holding);
+    const std::string base = plain.empty() ? "action_" + std::to_string(out.size() + 1) : plain;
+    op.name = base;
+    for (int k = 2; names.count(op.name) != 0; ++k) op.name = base + "_" + std::to_string(k);
     names.insert(op.name);
     out.push_back(std::move(op));
   }

@@ -60,6 +60,11 @@ void touch(Open& open, const GraphEvent& e, const std::set<std::string>& gripper
 
 }  // namespace
 
+std::string atom_text(const NamedTriplet& t) {
+  return t.subject == t.object ? t.relation + "(" + t.subject + ")"
+                               : t.relation + "(" + t.subject + ", " + t.object + ")";
+}
+
 std::vector<GraphEvent> drop_flicker(std::span<const GraphEvent> events, std::int64_t flicker_ns, std::size_t& dropped) {
   // Each triplet's changes in time order: (event, added?).
   std::map<NamedTriplet, std::vector<std::pair<std::size_t, bool>>> changes;

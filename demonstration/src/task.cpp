@@ -7,10 +7,6 @@
 namespace sg::demo {
 namespace {
 
-std::string atom(const NamedTriplet& t) {
-  return t.subject == t.object ? t.relation + "(" + t.subject + ")" : t.relation + "(" + t.subject + ", " + t.object + ")";
-}
-
 std::string quoted(const std::string& s) {
   std::string out = "\"";
   for (const char c : s) {
@@ -40,11 +36,11 @@ Task task_of(const Segmentation& demonstration, const std::map<std::string, std:
     }
     std::vector<std::string> pre, post;
     for (const NamedTriplet& t : a.before) {
-      if (ids.count(t.subject) != 0 && ids.count(t.object) != 0) pre.push_back(atom(t));
+      if (ids.count(t.subject) != 0 && ids.count(t.object) != 0) pre.push_back(atom_text(t));
     }
-    for (const NamedTriplet& t : a.added) pre.push_back("not " + atom(t));
-    for (const NamedTriplet& t : a.added) post.push_back(atom(t));
-    for (const NamedTriplet& t : a.deleted) post.push_back("not " + atom(t));
+    for (const NamedTriplet& t : a.added) pre.push_back("not " + atom_text(t));
+    for (const NamedTriplet& t : a.added) post.push_back(atom_text(t));
+    for (const NamedTriplet& t : a.deleted) post.push_back("not " + atom_text(t));
     for (const std::string& p : pre) s.pre += (s.pre.empty() ? "" : ", ") + p;
     for (const std::string& p : post) s.post += (s.post.empty() ? "" : ", ") + p;
     if (!s.post.empty() && !s.pre.empty()) task.steps.push_back(std::move(s));

@@ -83,11 +83,6 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
   return o;
 }
 
-std::string atom(const io::NamedTriplet& t) {
-  return t.subject == t.object ? t.relation + "(" + t.subject + ")"
-                               : t.relation + "(" + t.subject + ", " + t.object + ")";
-}
-
 nlohmann::json triplets_json(const auto& list) {
   nlohmann::json out = nlohmann::json::array();
   for (const io::NamedTriplet& t : list) out.push_back({t.subject, t.relation, t.object});
@@ -106,8 +101,8 @@ void print_text(const demo::Segmentation& s) {
     std::cout << "; objects:";
     for (const std::string& o : a.objects) std::cout << ' ' << o;
     std::cout << '\n';
-    for (const io::NamedTriplet& t : a.added) std::cout << "  + " << atom(t) << '\n';
-    for (const io::NamedTriplet& t : a.deleted) std::cout << "  - " << atom(t) << '\n';
+    for (const io::NamedTriplet& t : a.added) std::cout << "  + " << demo::atom_text(t) << '\n';
+    for (const io::NamedTriplet& t : a.deleted) std::cout << "  - " << demo::atom_text(t) << '\n';
   }
 }
 

@@ -57,6 +57,10 @@ struct Segmentation {
   std::size_t flicker_dropped = 0;  // changes dropped as flicker (each add or remove counts)
 };
 
+// "on_top_of(cube_1, cube_2)", "upright(cube_1)": a triplet as an atom of
+// the condition language.
+std::string atom_text(const NamedTriplet& t);
+
 // Events must be in time order. A gripper is an object that is the subject
 // of an `options.holding` triplet somewhere in the events: with one, an
 // action begins when it starts holding an object and ends when the holding
