@@ -5,6 +5,7 @@ add_executable(sg
   sg/log_run.cpp
   sg/check.cpp
   sg/segment.cpp
+  sg/live_actions.cpp
   sg/learn.cpp
   sg/task.cpp
   sg/echo.cpp

@@ -29,6 +29,7 @@ const dds_topic_descriptor_t* descriptor(Topic t) {
     case Topic::kCheckReply: return &sg_msgs_srv_dds__Check_Response__desc;
     case Topic::kWatchRequest: return &sg_msgs_srv_dds__Watch_Request__desc;
     case Topic::kWatchReply: return &sg_msgs_srv_dds__Watch_Response__desc;
+    case Topic::kActions: return &sg_msgs_msg_dds__Action__desc;
     case Topic::kCount: break;
   }
   return nullptr;
@@ -46,6 +47,7 @@ const char* leaf(Topic t) {
     case Topic::kCheckReply: return "checkReply";
     case Topic::kWatchRequest: return "watchRequest";
     case Topic::kWatchReply: return "watchReply";
+    case Topic::kActions: return "actions";
     case Topic::kCount: break;
   }
   return "";
@@ -54,8 +56,20 @@ const char* leaf(Topic t) {
 // docs/DDS.md's table: poses reliable keep-last kPosesDepth (every source of
 // the cell shares the one history); the graph, the status and the
 // diagnostics reliable, transient-local, keep-last 1 so a late joiner gets
-// them at once; events reliable, keep-last N. Writers write XCDR1 only (a
+// them at once; events reliable, keep-last N; actions reliable,
+// transient-local, keep-last kActionsDepth. Writers write XCDR1 only (a
 // ROS 2 node on rmw_cyclonedds reads nothing else); readers take both.
+// Keep-last `depth`, transient-local: a late joiner gets the last `depth`
+// samples. Cyclone keeps for late joiners what the durability service's
+// history says (depth 1 by default), not the writer's history: both are
+// set, as rmw_cyclonedds sets them.
+void transient_local(dds_qos_t* q, std::int32_t depth) {
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
+  dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, depth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
+                              DDS_LENGTH_UNLIMITED);
+}
+
 dds_qos_t* qos_of(Topic t, bool writer) {
   dds_qos_t* q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
@@ -68,12 +82,14 @@ dds_qos_t* qos_of(Topic t, bool writer) {
     case Topic::kStatus:
     case Topic::kDiagnostics:
     case Topic::kConditions:
-      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
-      dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+      transient_local(q, 1);
       break;
     case Topic::kEvents:
       dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kEventsDepth);
       dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+      break;
+    case Topic::kActions:
+      transient_local(q, kActionsDepth);
       break;
     // rmw_qos_profile_services_default: reliable, volatile, keep-last 10.
     case Topic::kCheckRequest:

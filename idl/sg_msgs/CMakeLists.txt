@@ -12,6 +12,7 @@ find_package(std_msgs REQUIRED)
 find_package(geometry_msgs REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
+  "msg/Action.msg"
   "msg/Binding.msg"
   "msg/Conditions.msg"
   "msg/InputErrorCount.msg"

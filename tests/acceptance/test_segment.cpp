@@ -4,6 +4,8 @@
 // cube_1), test 2 into one (cube_3 off the tower, tilted, put on the table)
 // — each with the effects the states of docs/SEMANTICS.md imply.
 
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include "thesis_states.hpp"
@@ -91,7 +93,17 @@ TEST(Segment, Test1UnderNoiseIsTheSameTwoActions) {
 TEST(Segment, BadInputExitsTwoAndAnEmptyLogHasNoAction) {
   TempDir dir;
   EXPECT_EQ(run(bin("sg") + " segment --poses " + shell_quoted(dir / "none.jsonl")).exit_code, 2);
-  EXPECT_EQ(run(bin("sg") + " segment").exit_code, 2);  // --poses is required
+  const ProcessResult neither = run(bin("sg") + " segment");
+  EXPECT_EQ(neither.exit_code, 2);
+  EXPECT_NE(neither.err.find("--poses LOG.jsonl or --cell NAME is required"), std::string::npos) << neither.err;
+  EXPECT_EQ(run(bin("sg") + " segment --cell c1 --poses " + shell_quoted(dir / "none.jsonl")).exit_code, 2);
+  EXPECT_EQ(run(bin("sg") + " segment --cell 'no such' --timeout 1").exit_code, 2);
+  // Live, with no sgd for the cell: said, exit 1.
+  const std::string dds = shell_quoted(std::filesystem::path(SG_SOURCE_CONFIG_DIR) / "dds" / "loopback.xml");
+  const ProcessResult none = run(bin("sg") + " segment --cell nobody_" + std::to_string(getpid()) +
+                                 " --timeout 0.5 --dds-config " + dds);
+  EXPECT_EQ(none.exit_code, 1);
+  EXPECT_NE(none.err.find("no scene graph of cell nobody_"), std::string::npos) << none.err;
   std::ofstream(dir / "cell.toml") << "[segment]\nsettle_ms = -1\n";
   const ProcessResult bad = run(bin("sg") + " segment --config " + shell_quoted(dir / "cell.toml") + " --poses " +
                                 shell_quoted(dir / "none.jsonl"));

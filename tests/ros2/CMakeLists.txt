@@ -16,5 +16,5 @@ target_compile_definitions(sg_ros2_tests PRIVATE
   SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
   SG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SG_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-add_dependencies(sg_ros2_tests sgd sg-sim sg_plugins)
+add_dependencies(sg_ros2_tests sgd sg sg-sim sg_plugins)
 gtest_discover_tests(sg_ros2_tests PROPERTIES TIMEOUT 120 LABELS ros2)  # one label: a list would not pass through

@@ -6,7 +6,8 @@
 // status; (2) the serialised samples sgd writes decode, with the .msg files sg
 // ships, by a ROS 2 CDR deserialiser sg did not write (Foxglove's
 // @foxglove/rosmsg + @foxglove/rosmsg2-serialization, under Node); and poses
-// that Foxglove's serialiser encodes drive sgd.
+// that Foxglove's serialiser encodes drive sgd; (1b) the actions that sg
+// segment --cell publishes reach such a node and decode the same way.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -18,6 +19,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include "rmw_style_endpoint.hpp"
@@ -718,6 +720,164 @@ TEST(Ros2Wire, FoxgloveDecodesSgdSamples) {
     for (const auto& kv : s["values"]) pid_named |= kv["key"] == "pid" && kv["value"] == std::to_string(sgd.pid());
   }
   EXPECT_TRUE(pid_named) << diag->dump();
+  sgd.stop();
+}
+
+// (1b) The actions topic (/sg/<cell>/actions) that `sg segment --cell`
+// writes as it cuts the live graph: an rmw-style node, whose poses drive the
+// stacking scene through sgd, reads the two pick-and-place actions (also as
+// a late joiner: transient-local), and Foxglove's reader decodes them from
+// the shipped Action.msg as the typed samples say.
+struct ActionSample {
+  std::uint64_t run_id = 0, number = 0;
+  std::int64_t start_ns = 0, end_ns = 0, stamp_ns = 0;
+  std::string frame_id, gripper, held;
+  std::vector<std::string> objects;
+  Graph added, deleted, before, after;
+};
+ActionSample action_of(const sg_msgs_msg_dds__Action_& m) {
+  ActionSample a;
+  a.run_id = m.run_id_;
+  a.number = m.number_;
+  a.start_ns = ns_of(m.start_);
+  a.end_ns = ns_of(m.end_);
+  a.stamp_ns = ns_of(m.header_.stamp_);
+  a.frame_id = m.header_.frame_id_;
+  a.gripper = m.gripper_;
+  a.held = m.held_;
+  for (std::uint32_t i = 0; i < m.objects_._length; ++i) a.objects.emplace_back(m.objects_._buffer[i]);
+  a.added = facts_of(m.added_);
+  a.deleted = facts_of(m.deleted_);
+  a.before = facts_of(m.before_);
+  a.after = facts_of(m.after_);
+  return a;
+}
+
+TEST(Ros2Wire, ANodeReadsTheLiveActionsAndFoxgloveDecodesThem) {
+  require_node();
+  if (HasFatalFailure()) return;
+  TempDir dir;
+  std::vector<io::LogFrame> frames = stacking_frames(dir);
+  ASSERT_FALSE(frames.empty());
+  Sgd sgd("actions");
+  Background segment(bin("sg") + " segment --cell " + sgd.cell() + " --dds-config " + shell_quoted(kDds) +
+                     " --format json --timeout 30");
+  RmwStyleEndpoint ep(kDds);
+  CellTopics topics(ep, sgd.cell());
+  const dds_entity_t actions_topic = ep.topic(ros_topic(sgd.cell(), "actions"), sg_msgs_msg_dds__Action__desc);
+  const QosProfile kActionsQos = QosProfile::latched(16);
+  const dds_entity_t poses = ep.writer(topics.poses, kPosesQos);
+  const dds_entity_t actions = ep.reader(actions_topic, kActionsQos), actions_raw = ep.reader(actions_topic, kActionsQos);
+  const dds_entity_t graph = ep.reader(topics.graph, kGraphQos);
+  expect_matched({{"poses writer", poses}}, {{"actions reader", actions}, {"actions raw reader", actions_raw}, {"graph reader", graph}}, sgd);
+  if (HasFatalFailure()) return;
+  // sg segment follows sgd's graph before the first pose.
+  ASSERT_TRUE(eventually([&] { return segment.err().find("following cell") != std::string::npos; }, 20s)) << segment.err();
+
+  std::vector<ActionSample> typed;
+  std::vector<Bytes> raw;
+  auto drain = [&] {
+    take_all<sg_msgs_msg_dds__Action_>(actions, [&](const auto& m) { typed.push_back(action_of(m)); });
+    for (Bytes& b : RmwStyleEndpoint::take_serialized(actions_raw)) raw.push_back(std::move(b));
+  };
+  std::vector<std::int64_t> stamps;
+  for (const auto& f : frames) stamps.push_back(f.t_ns);
+  paced(stamps, [&](std::size_t i) {
+    PoseArrayFill fill(frames[i], i + 1);
+    ASSERT_EQ(dds_write(poses, &fill.msg), DDS_RETCODE_OK);
+  }, drain);
+  ASSERT_TRUE(eventually([&] { drain(); return typed.size() >= 2 && raw.size() >= 2; }, 20s))
+      << typed.size() << " actions\nsg segment said:\n" << segment.err() << "\nsgd said:\n" << sgd.process().err();
+  std::this_thread::sleep_for(1s);  // the scene's last second: no third action comes
+  drain();
+  ASSERT_EQ(typed.size(), 2u);
+
+  // The thesis's test 1: cube_1 onto cube_2, then cone_1 onto cube_1.
+  const ActionSample& first = typed[0];
+  const ActionSample& second = typed[1];
+  EXPECT_NE(first.run_id, 0u);
+  EXPECT_EQ(second.run_id, first.run_id);
+  EXPECT_EQ(first.number, 1u);
+  EXPECT_EQ(second.number, 2u);
+  EXPECT_EQ(first.gripper, "gripper_1");
+  EXPECT_EQ(first.held, "cube_1");
+  EXPECT_EQ(second.held, "cone_1");
+  EXPECT_EQ(first.objects, (std::vector<std::string>{"cube_1", "cube_2"}));
+  EXPECT_EQ(first.added, (Graph{fact("cube_1", "on_top_of", "cube_2"), fact("cube_1", "stacked", "cube_1"),
+                                fact("cube_2", "blocked", "cube_2")}));
+  EXPECT_EQ(first.deleted, (Graph{fact("cube_2", "graspable", "cube_2")}));
+  EXPECT_EQ(first.before, kTest1.front());
+  EXPECT_EQ(second.before, first.after);
+  EXPECT_EQ(second.after, kTest1.back());
+  EXPECT_EQ(second.added.count(fact("cone_1", "on_top_of", "cube_1")), 1u);
+  EXPECT_EQ(first.stamp_ns, first.end_ns);
+  EXPECT_EQ(first.frame_id, "world");
+  // Grasped at 5 s and let go at 12 s, within a cycle or two of sgd's.
+  EXPECT_NEAR(static_cast<double>(first.start_ns) * 1e-9, 5.0, 0.05);
+  EXPECT_NEAR(static_cast<double>(first.end_ns) * 1e-9, 12.0, 0.05);
+  EXPECT_LT(first.end_ns, second.start_ns);
+
+  // What sg segment printed: the same two, as JSON lines.
+  std::vector<nlohmann::json> printed;
+  std::istringstream lines(segment.out());
+  for (std::string line; std::getline(lines, line);) printed.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(printed.size(), 2u) << segment.out();
+  EXPECT_EQ(printed[1]["number"], 2);
+  EXPECT_EQ(printed[1]["held"], "cone_1");
+
+  // Foxglove decodes both from Action.msg, field for field.
+  std::string args = shell_quoted(kIdl);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const std::filesystem::path file = dir / ("action_" + std::to_string(i) + ".cdr");
+    write_file(file, raw[i]);
+    args += " sg_msgs/Action:" + shell_quoted(file);
+  }
+  const ProcessResult decoded = run(node_script("decode " + args));
+  ASSERT_EQ(decoded.exit_code, 0) << decoded.err;
+  std::istringstream out(decoded.out);
+  std::size_t i = 0;
+  for (std::string line; std::getline(out, line); ++i) {
+    ASSERT_LT(i, 2u);
+    const nlohmann::json j = nlohmann::json::parse(line);
+    EXPECT_LE(j["bytes"].get<int>() - j["bytes_read"].get<int>(), 3) << line;
+    const nlohmann::json& m = j["message"];
+    const ActionSample& a = typed[i];
+    EXPECT_EQ(m["number"].get<std::string>(), std::to_string(a.number));
+    EXPECT_EQ(m["run_id"].get<std::string>(), std::to_string(a.run_id));
+    EXPECT_EQ(ns_of_json(m["start"]), a.start_ns);
+    EXPECT_EQ(ns_of_json(m["end"]), a.end_ns);
+    EXPECT_EQ(ns_of_json(m["header"]["stamp"]), a.stamp_ns);
+    EXPECT_EQ(m["gripper"], a.gripper);
+    EXPECT_EQ(m["held"], a.held);
+    EXPECT_EQ(m["objects"].get<std::vector<std::string>>(), a.objects);
+    EXPECT_EQ(facts_of_json(m["added"]), a.added);
+    EXPECT_EQ(facts_of_json(m["deleted"]), a.deleted);
+    EXPECT_EQ(facts_of_json(m["before"]), a.before);
+    EXPECT_EQ(facts_of_json(m["after"]), a.after);
+  }
+  EXPECT_EQ(i, 2u);
+
+  // The writer as a ROS 2 node sees it; and a node that joins now gets both.
+  const std::vector<Peer> writers = peers(actions, false);
+  ASSERT_EQ(writers.size(), 1u);
+  EXPECT_EQ(writers[0].topic, "rt/sg/" + sgd.cell() + "/actions");
+  EXPECT_EQ(writers[0].type, "sg_msgs::msg::dds_::Action_");
+  EXPECT_EQ(writers[0].durability, DDS_DURABILITY_TRANSIENT_LOCAL);
+  EXPECT_EQ(writers[0].representations, std::vector<dds_data_representation_id_t>{DDS_DATA_REPRESENTATION_XCDR1});
+  RmwStyleEndpoint late(kDds);
+  const dds_entity_t late_actions =
+      late.reader(late.topic(ros_topic(sgd.cell(), "actions"), sg_msgs_msg_dds__Action__desc), kActionsQos);
+  std::vector<ActionSample> late_typed;
+  ASSERT_TRUE(eventually([&] {
+    take_all<sg_msgs_msg_dds__Action_>(late_actions, [&](const auto& m) { late_typed.push_back(action_of(m)); });
+    return late_typed.size() >= 2;
+  }, 15s));
+  EXPECT_EQ(late_typed[1].number, 2u);
+
+  segment.signal(SIGINT);
+  EXPECT_EQ(segment.wait_exit(5s), 0) << segment.err();
+  EXPECT_NE(segment.err().find("2 actions published on rt/sg/" + sgd.cell() + "/actions"), std::string::npos)
+      << segment.err();
   sgd.stop();
 }
 

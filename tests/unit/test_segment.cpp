@@ -1,8 +1,11 @@
 // demo::segment() on event streams written by hand (docs/DEMONSTRATION.md
 // "Segmentation"): where actions begin and end, flicker, settling, bursts
-// without a gripper, and the effects restricted to the objects touched.
+// without a gripper, and the effects restricted to the objects touched; and
+// demo::Segmenter, the same cut as events come (sg segment --cell).
 
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "sg/demonstration/segment.hpp"
 
@@ -20,7 +23,7 @@ GraphEvent at(std::int64_t ms, std::vector<NamedTriplet> added, std::vector<Name
   return {ms * kMs, std::move(added), std::move(removed)};
 }
 
-SegmentOptions options() { return {500 * kMs, 100 * kMs, "holding"}; }
+SegmentOptions options() { return {500 * kMs, 100 * kMs, "holding", {}}; }
 
 // A pick and place: the gripper closes and holds cube_1 at 1 s, cube_1
 // lands on cube_2 at 2 s, the gripper lets go at 3 s and opens; the graph
@@ -135,6 +138,145 @@ TEST(SegmentEvents, NoEventsNoActionAndAnOpenActionEndsWithTheDemonstration) {
   ASSERT_EQ(s.actions.size(), 1u);
   EXPECT_EQ(s.actions[0].end_ns, 1000 * kMs);
   EXPECT_TRUE(s.actions[0].after.count(t("gripper_1", "holding", "cube_1")) != 0);
+}
+
+bool same(const Action& a, const Action& b) {
+  return a.start_ns == b.start_ns && a.end_ns == b.end_ns && a.gripper == b.gripper && a.held == b.held &&
+         a.objects == b.objects && a.before == b.before && a.after == b.after && a.added == b.added &&
+         a.deleted == b.deleted;
+}
+
+TEST(SegmentLive, AnActionIsHandedOutOnceSettledAndPastTheFlickerTime) {
+  Segmenter cut(options());
+  for (const GraphEvent& e : join(initial(), pick_and_place(1000))) cut.add(e);
+  // Released at 3 s: while the graph may yet change (settle 500 ms) or a
+  // change be undone (flicker 100 ms), the action is not over.
+  EXPECT_TRUE(cut.advance(3000 * kMs).empty());
+  EXPECT_TRUE(cut.advance(3550 * kMs).empty());
+  EXPECT_TRUE(cut.in_action());
+  const std::vector<Action> over = cut.advance(3600 * kMs);
+  ASSERT_EQ(over.size(), 1u);
+  EXPECT_EQ(over[0].held, "cube_1");
+  EXPECT_EQ(over[0].end_ns, 3000 * kMs);
+  EXPECT_TRUE(cut.advance(10'000 * kMs).empty());  // handed out once
+  EXPECT_TRUE(cut.finish().empty());
+}
+
+TEST(SegmentLive, AHeldObjectKeepsTheActionOpenHoweverLong) {
+  Segmenter cut(options());
+  for (const GraphEvent& e : initial()) cut.add(e);
+  cut.add(pick_and_place(1000)[0]);
+  EXPECT_TRUE(cut.advance(60'000 * kMs).empty());
+  EXPECT_TRUE(cut.in_action());
+  ASSERT_EQ(cut.finish().size(), 1u);  // the stream ended: the action with it
+}
+
+TEST(SegmentLive, FollowingACellStartsFromItsGraph) {
+  Segmenter cut(options());
+  cut.start_from({t("gripper_1", "open"), t("cube_1", "upright"), t("cube_2", "upright"), t("cube_2", "graspable")});
+  // The grasp comes 10 ms after following began: an action, not the first burst.
+  std::vector<GraphEvent> events = pick_and_place(10);
+  for (const GraphEvent& e : events) cut.add(e);
+  const std::vector<Action> over = cut.advance(5000 * kMs);
+  ASSERT_EQ(over.size(), 1u);
+  EXPECT_EQ(over[0].start_ns, 10 * kMs);
+  EXPECT_EQ(over[0].deleted, (std::vector<NamedTriplet>{t("cube_2", "graspable")}));
+  EXPECT_EQ(cut.initial().size(), 4u);
+}
+
+TEST(SegmentLive, AGripperIsKnownByItsTypeBeforeItsFirstHolding) {
+  // Something falls before any grasp: in a gripper cell that is no action.
+  std::vector<GraphEvent> events = initial();
+  events.push_back(at(2000, {t("cube_3", "on_a_side")}, {t("cube_3", "upright")}));
+  SegmentOptions o = options();
+  Segmenter bursts(o);
+  o.grippers = {"gripper_1"};  // of a gripper type
+  Segmenter grasps(o);
+  for (const GraphEvent& e : events) {
+    bursts.add(e);
+    grasps.add(e);
+  }
+  EXPECT_EQ(bursts.finish().size(), 1u);
+  EXPECT_TRUE(grasps.finish().empty());
+}
+
+// Random streams (grasps, releases, stacking, flicker of every length
+// around the flicker time, pauses around the settle time) cut live, with
+// advance() at random times between the events, give what segment() gives
+// the whole stream.
+TEST(SegmentLive, CutsRandomStreamsAsTheWholeStreamIsCut) {
+  std::mt19937 rng(7);
+  std::size_t actions = 0, flicker = 0;
+  const std::vector<std::string> cubes = {"cube_1", "cube_2", "cube_3", "cube_4"};
+  for (int round = 0; round < 300; ++round) {
+    const bool with_gripper = round % 4 != 0;
+    std::vector<GraphEvent> events = initial();
+    std::set<NamedTriplet> g;
+    for (const NamedTriplet& x : events[0].added) g.insert(x);
+    std::int64_t now = 0;
+    const int n = std::uniform_int_distribution<int>(0, 25)(rng);
+    for (int i = 0; i < n; ++i) {
+      now += std::uniform_int_distribution<std::int64_t>(0, 700)(rng) * kMs;
+      GraphEvent e{now, {}, {}};
+      const int what = std::uniform_int_distribution<int>(0, 3)(rng);
+      const NamedTriplet hold = t("gripper_1", "holding", cubes[static_cast<std::size_t>(i) % cubes.size()]);
+      NamedTriplet x = what == 0 && with_gripper ? hold
+                       : t(cubes[std::uniform_int_distribution<std::size_t>(0, 1)(rng)], what == 1 ? "stacked" : "on_top_of",
+                           cubes[std::uniform_int_distribution<std::size_t>(1, 2)(rng)]);
+      if (x.relation == "stacked") x.object = x.subject;
+      if (x.relation == "holding") {
+        // One thing held at a time: let go of what is held first.
+        for (auto it = g.begin(); it != g.end();) {
+          if (it->relation == "holding") {
+            e.removed.push_back(*it);
+            it = g.erase(it);
+          } else {
+            ++it;
+          }
+        }
+        if (std::find(e.removed.begin(), e.removed.end(), x) == e.removed.end()) {
+          e.added.push_back(x);
+          g.insert(x);
+        }
+      } else if (g.erase(x) != 0) {
+        e.removed.push_back(x);
+      } else {
+        e.added.push_back(x);
+        g.insert(x);
+      }
+      if (!e.added.empty() || !e.removed.empty()) events.push_back(std::move(e));
+    }
+    const Segmentation whole = segment(events, options());
+    std::set<std::string> grippers;
+    for (const GraphEvent& e : events) {
+      for (const NamedTriplet& x : e.added) {
+        if (x.relation == "holding") grippers.insert(x.subject);
+      }
+    }
+    SegmentOptions o = options();
+    o.grippers = grippers;
+    Segmenter cut(o);
+    std::vector<Action> live;
+    std::int64_t clock = 0;
+    for (const GraphEvent& e : events) {
+      while (clock < e.t_ns) {
+        for (Action& a : cut.advance(clock)) live.push_back(std::move(a));
+        clock += std::uniform_int_distribution<std::int64_t>(1, 400)(rng) * kMs;
+      }
+      cut.add(e);
+    }
+    for (Action& a : cut.advance(clock)) live.push_back(std::move(a));
+    for (Action& a : cut.finish()) live.push_back(std::move(a));
+    ASSERT_EQ(live.size(), whole.actions.size()) << "round " << round;
+    for (std::size_t i = 0; i < live.size(); ++i) EXPECT_TRUE(same(live[i], whole.actions[i])) << "round " << round << ", action " << i;
+    EXPECT_EQ(cut.initial(), whole.initial) << "round " << round;
+    EXPECT_EQ(cut.flicker_dropped(), whole.flicker_dropped) << "round " << round;
+    actions += live.size();
+    flicker += whole.flicker_dropped;
+  }
+  // The streams had both, plenty.
+  EXPECT_GT(actions, 400u);
+  EXPECT_GT(flicker, 80u);
 }
 
 }  // namespace

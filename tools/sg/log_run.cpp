@@ -72,18 +72,21 @@ std::int64_t LogOptions::period_for(const CellModel& model) const {
   return period_ns ? *period_ns : io::round_to_ns(model.config().period_s);
 }
 
-void add_log_options(CLI::App& app, LogOptions& o, const std::string& poses_help) {
+CLI::Option* add_log_options(CLI::App& app, LogOptions& o, const std::string& poses_help, bool poses_required) {
   app.add_option("--config", o.config,
                  "the cell (types, plugins, thresholds, tables);\n"
                  "default: the thesis cell, config/thesis_cell.toml")
       ->option_text("CELL.toml");
-  app.add_option("--poses", o.poses, poses_help)->option_text("LOG.jsonl REQUIRED")->required();
+  CLI::Option* poses = app.add_option("--poses", o.poses, poses_help)
+                           ->option_text(poses_required ? "LOG.jsonl REQUIRED" : "LOG.jsonl")
+                           ->required(poses_required);
   app.add_option_function<std::string>(
          "--period-ms", [&o](const std::string& v) { o.period_ns = cli::parse_time(v, io::kMillisecondsDigits); },
          "the cycle period in ms, rounded to the nanosecond;\n"
          "default: the cell's [cell].period_ms (rounded the same way)")
       ->check(period_ms())
       ->option_text("P");
+  return poses;
 }
 
 void LogRunTotals::add(const StepResult& r, std::chrono::nanoseconds spent) {

@@ -17,6 +17,7 @@
 
 #include "sg/cell_model.hpp"
 #include "sg/io/cli.hpp"
+#include "sg/io/command_line.hpp"
 #include "sg/io/pose_log.hpp"
 #include "sg/scene_state.hpp"
 #include "sg/step.hpp"
@@ -41,10 +42,12 @@ struct LogOptions {
   [[nodiscard]] std::optional<CellModel> load_cell(const std::string& tool) const;
 };
 
-// --config, --poses (required; `poses_help` says what it is for) and
-// --period-ms (a positive number of milliseconds, read exactly, at least
-// 1 ns), the same in every such tool.
-void add_log_options(CLI::App& app, LogOptions& options, const std::string& poses_help);
+// --config, --poses (required unless `poses_required` is false;
+// `poses_help` says what it is for) and --period-ms (a positive number of
+// milliseconds, read exactly, at least 1 ns), the same in every such tool.
+// Returns the --poses option.
+CLI::Option* add_log_options(CLI::App& app, LogOptions& options, const std::string& poses_help,
+                             bool poses_required = true);
 
 // What a run's summary says.
 struct LogRunTotals {

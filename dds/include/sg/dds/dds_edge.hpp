@@ -39,6 +39,7 @@ inline constexpr const char* kDefaultCell = "thesis_cell";
 // The frame_id of every header sg writes: the cell's world frame.
 inline constexpr const char* kWorldFrame = "world";
 inline constexpr int kEventsDepth = 256;  // keep-last depth of the events topic
+inline constexpr int kActionsDepth = 16;  // keep-last depth of the actions topic (transient-local)
 // Keep-last depth of a reader of the poses topic: every source of the cell
 // writes into this one history (the topic has no key), and sgd drains it
 // whenever a sample arrives, so it only needs to hold what comes while the
@@ -64,6 +65,7 @@ enum class Topic {
   kCheckReply,
   kWatchRequest,
   kWatchReply,
+  kActions,
   kCount
 };
 
