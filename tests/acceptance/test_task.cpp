@@ -2,7 +2,10 @@
 // stacking kept as a task (`sg task learn`) and followed (`sg task follow`)
 // in new executions — other objects in other places pass step by step; an
 // execution that does something else fails at its step with what is missing
-// and present; one that stops early fails at the step it skipped.
+// and present; one that stops early fails at the step it skipped; and live,
+// on a cell that sgd serves while sg-sim plays the new execution.
+
+#include <unistd.h>
 
 #include "thesis_states.hpp"
 
@@ -93,6 +96,65 @@ TEST(Task, BadInputExitsTwo) {
   EXPECT_NE(r.err.find("on_top_of relates two objects"), std::string::npos) << r.err;
   EXPECT_EQ(run(bin("sg") + " task teach").exit_code, 2);
   EXPECT_EQ(run(bin("sg") + " task --help").exit_code, 0);
+}
+
+// Live: sgd serves a cell, sg task follow --cell follows it while sg-sim
+// publishes the moved execution (at 10x its pace); with the cubes mapped,
+// it says each next step's precondition before the step is done.
+TEST(Task, FollowedLiveStepByStepWithEachNextPrecondition) {
+  const Taught t;
+  const std::string cell = "task_live_" + std::to_string(getpid());
+  const std::string dds = shell_quoted(std::filesystem::path(SG_SOURCE_CONFIG_DIR) / "dds" / "loopback.xml");
+  Background sgd(bin("sgd") + " --cell " + cell + " --dds-config " + dds);
+  Background follow(bin("sg") + " task follow " + shell_quoted(t.task) + " --cell " + cell + " --dds-config " + dds +
+                    " --map cube_1=part_7,cube_2=part_8,cone_1=cap_3 --timeout 20");
+  ASSERT_TRUE(eventually([&] { return follow.err().find("following cell " + cell) != std::string::npos; },
+                         std::chrono::seconds(20)))
+      << follow.err() << sgd.err();
+  const ProcessResult sim = run(bin("sg-sim") + " --scenario " + shell_quoted(scenario_path("thesis_test1_elsewhere.toml")) +
+                                " --publish --cell " + cell + " --speed 10 --dds-config " + dds);
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  ASSERT_EQ(follow.wait_exit(std::chrono::seconds(20)), 0) << follow.out() << follow.err();
+  const std::string out = follow.out();
+  EXPECT_NE(out.find("step 1 of 2 (gripper_1 moves cube_1) next: its precondition holds\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("step 1 of 2 (gripper_1 moves cube_1), at t=5."), std::string::npos) << out;
+  EXPECT_NE(out.find("(cube_1 -> part_7, cube_2 -> part_8)\n  precondition: hold\n  effects: hold\n"), std::string::npos)
+      << out;
+  EXPECT_NE(out.find("step 2 of 2 (gripper_1 moves cone_1) next: its precondition holds\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("followed: 2 steps of task.toml done"), std::string::npos) << out;
+  EXPECT_LT(out.find("step 1 of 2 (gripper_1 moves cube_1), at"), out.find("step 2 of 2 (gripper_1 moves cone_1) next"));
+  sgd.signal(SIGTERM);
+  EXPECT_EQ(sgd.wait_exit(std::chrono::seconds(5)), 0) << sgd.err();
+}
+
+// Live, an execution that stops after its first action: at --timeout the
+// step it is at is said not done, exit 1.
+TEST(Task, FollowedLiveAnExecutionThatStopsIsNotDoneAtItsStep) {
+  const Taught t;
+  const std::string cell = "task_stop_" + std::to_string(getpid());
+  const std::string dds = shell_quoted(std::filesystem::path(SG_SOURCE_CONFIG_DIR) / "dds" / "loopback.xml");
+  // The moved scene's first 14 s: part_7 stacked on part_8, nothing more.
+  const std::filesystem::path moved = log_of(scenario_path("thesis_test1_elsewhere.toml"), t.dir / "moved.jsonl");
+  std::ifstream in(moved);
+  std::ofstream cut(t.dir / "cut.jsonl");
+  for (std::string line; std::getline(in, line) && line.find("\"t\": 14.0,") == std::string::npos;) cut << line << '\n';
+  cut.close();
+  Background sgd(bin("sgd") + " --cell " + cell + " --dds-config " + dds);
+  Background follow(bin("sg") + " task follow " + shell_quoted(t.task) + " --cell " + cell + " --dds-config " + dds +
+                    " --timeout 2");
+  ASSERT_TRUE(eventually([&] { return follow.err().find("following cell " + cell) != std::string::npos; },
+                         std::chrono::seconds(20)))
+      << follow.err() << sgd.err();
+  const ProcessResult replay =
+      run(bin("sg") + " replay " + shell_quoted(t.dir / "cut.jsonl") + " --cell " + cell + " --speed 10 --dds-config " + dds);
+  ASSERT_EQ(replay.exit_code, 0) << replay.err;
+  ASSERT_EQ(follow.wait_exit(std::chrono::seconds(20)), 1) << follow.out() << follow.err();
+  const std::string out = follow.out();
+  EXPECT_NE(out.find("step 1 of 2 (gripper_1 moves cube_1), at t="), std::string::npos) << out;
+  EXPECT_NE(out.find("step 2 of 2 (gripper_1 moves cone_1): not done: the execution has 1 action\n"), std::string::npos)
+      << out;
+  sgd.signal(SIGTERM);
+  EXPECT_EQ(sgd.wait_exit(std::chrono::seconds(5)), 0) << sgd.err();
 }
 
 }  // namespace

@@ -2,19 +2,23 @@
 // execution (docs/DEMONSTRATION.md "Following a taught task").
 //   sg task learn DEMO.jsonl --out TASK.toml
 //   sg task follow TASK.toml --poses LOG.jsonl [--map a=b,...]
-// Both cut their logs as sg segment does (demonstration_log.hpp); follow
-// checks each step's precondition on the graph before the execution's
-// matching action and its effects on the graph after it, in the condition
-// language (sg/conditions), with what is missing and present when not.
+//   sg task follow TASK.toml --cell NAME [--map a=b,...]   (live)
+// Both cut their logs as sg segment does (demonstration_log.hpp; live:
+// live_actions.hpp); follow checks each step's precondition on the graph
+// before the execution's matching action and its effects on the graph
+// after it, in the condition language (sg/conditions), with what is missing
+// and present when not.
 
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <variant>
 #include <vector>
 
 #include "demonstration_log.hpp"
+#include "live_actions.hpp"
 #include "log_run.hpp"
 #include "sg/conditions/evaluate.hpp"
 #include "sg/conditions/graph.hpp"
@@ -44,7 +48,14 @@ action, its effects on the graph just after. Prints each step's verdict,
 and what is missing or present when it fails. Exit 0 when every step was
 done with its precondition and effects, 1 at the first that was not (not
 done, not mappable, precondition or effects not holding), 2 on bad
-arguments, a bad config, task or log.)";
+arguments, a bad config, task or log.
+With --cell NAME instead of --poses: follows the live cell (sgd's graph,
+cut as 'sg segment --cell' cuts it) and holds each action against its step
+as it ends; between actions, once the next step's objects are mapped (by
+--map or by the steps done), says whether its precondition holds on the
+graph now, and why not, each time that changes. Ends with the last step
+(exit 0), at the first step not done as taught (1), or at --timeout or a
+signal with the step it is at not done (1).)";
 
 struct LearnOptions {
   LogOptions log;
@@ -53,6 +64,7 @@ struct LearnOptions {
 
 struct FollowOptions {
   LogOptions log;
+  LiveCellOptions live;
   std::filesystem::path task;
   std::string map;
 };
@@ -176,6 +188,114 @@ std::optional<std::map<std::string, std::string>> parse_map(const std::string& t
   return out;
 }
 
+// Step by step, the execution's actions held against the task's steps:
+// offline over a log's actions, live as sg segment --cell cuts them.
+class TaskFollower {
+ public:
+  TaskFollower(const CellModel& model, const demo::Task& task, std::map<std::string, std::string> given,
+               std::string task_name)
+      : model_(model), task_(task), mapping_(std::move(given)), task_name_(std::move(task_name)) {}
+
+  // The execution's next action, as the next step. An exit code when the
+  // following is over: 0 the last step is done, 1 this one was not done
+  // as taught.
+  std::optional<int> on_action(const demo::Action& action, const std::map<std::string, std::string>& types) {
+    ++actions_;
+    const std::size_t k = next_;
+    const demo::Step& step = task_.steps[k];
+    std::vector<std::string> problems;
+    demo::map_step(step, action, task_.types, types, mapping_, problems);
+    if (!problems.empty()) {
+      std::cout << title(k) << ": its objects cannot be mapped onto action " << actions_ << "'s:\n";
+      for (const std::string& p : problems) std::cout << "  " << p << '\n';
+      return cli::kExitFailure;
+    }
+    std::string mapped;
+    for (const std::string& id : step.objects) mapped += (mapped.empty() ? "" : ", ") + id + " -> " + mapping_[id];
+    std::cout << title(k) << ", at t=" << io::format_time_text(action.start_ns) << " .. "
+              << io::format_time_text(action.end_ns) << " (" << mapped << ")\n";
+    for (const bool post : {false, true}) {
+      const std::optional<cond::Answer> a =
+          check(post ? step.post : step.pre, post ? action.after : action.before, types, mapping_);
+      if (!a) return cli::kExitFailure;
+      std::cout << "  " << (post ? "effects" : "precondition") << ": " << (a->holds ? "hold" : cond::explain(*a)) << '\n';
+      if (!a->holds) return cli::kExitFailure;
+    }
+    std::cout.flush();
+    told_.clear();
+    if (++next_ < task_.steps.size()) return std::nullopt;
+    std::cout << "followed: " << task_.steps.size() << (task_.steps.size() == 1 ? " step" : " steps") << " of "
+              << task_name_ << " done, each with its precondition and effects";
+    return cli::kExitOk;
+  }
+
+  // Live, while no action is under way: the next step's precondition on
+  // the graph now, said when its verdict changes, once every object of
+  // the step is mapped (by --map or by the steps done).
+  void on_quiet_graph(const demo::Graph& graph, const std::map<std::string, std::string>& types) {
+    if (next_ >= task_.steps.size()) return;
+    const demo::Step& step = task_.steps[next_];
+    for (const std::string& id : step.objects) {
+      if (mapping_.count(id) == 0) return;
+    }
+    // The gripper, unless mapped, is the execution's of the same name.
+    std::map<std::string, std::string> mapping = mapping_;
+    if (!step.gripper.empty() && mapping.count(step.gripper) == 0) {
+      const auto it = types.find(step.gripper);
+      const auto taught = task_.types.find(step.gripper);
+      if (it == types.end() || taught == task_.types.end() || it->second != taught->second) return;
+      mapping[step.gripper] = step.gripper;
+    }
+    const std::optional<cond::Answer> a = check(step.pre, graph, types, mapping, false);
+    if (!a) return;
+    const std::string verdict = a->holds ? "holds" : "does not hold: " + cond::explain(*a);
+    if (verdict == told_) return;
+    told_ = verdict;
+    std::cout << title(next_) << " next: its precondition " << verdict << '\n';
+    std::cout.flush();
+  }
+
+  // The execution is over (its log ended, or live following stopped) before
+  // the last step was done: 1, the step it is at said.
+  int not_done() const {
+    std::cout << title(next_) << ": not done: the execution has " << actions_ << (actions_ == 1 ? " action" : " actions")
+              << '\n';
+    return cli::kExitFailure;
+  }
+
+  [[nodiscard]] std::size_t actions() const noexcept { return actions_; }
+
+ private:
+  std::string title(std::size_t k) const {
+    const demo::Step& step = task_.steps[k];
+    return "step " + std::to_string(k + 1) + " of " + std::to_string(task_.steps.size()) +
+           (step.held.empty() ? "" : " (" + step.gripper + " moves " + step.held + ")");
+  }
+
+  // `condition` mapped onto the execution's objects, on `graph`; nullopt
+  // (said when `say`) when it cannot be read once mapped.
+  std::optional<cond::Answer> check(const std::string& condition, const demo::Graph& graph,
+                                    const std::map<std::string, std::string>& types,
+                                    const std::map<std::string, std::string>& mapping, bool say = true) const {
+    const std::string text = demo::renamed(condition, mapping);
+    cond::Problem problem;
+    const Expected<cond::Condition> c = cond::parse_condition(text, model_, &problem);
+    if (!c) {
+      if (say) std::cout << "  cannot be read once mapped: " << cond::describe(problem, text, "the condition") << '\n';
+      return std::nullopt;
+    }
+    return cond::evaluate(*c, graph_of(model_, graph, types));
+  }
+
+  const CellModel& model_;
+  const demo::Task& task_;
+  std::map<std::string, std::string> mapping_;
+  std::string task_name_;
+  std::size_t next_ = 0;     // the step the execution is at
+  std::size_t actions_ = 0;  // the execution's actions so far
+  std::string told_;         // the next step's precondition as last said
+};
+
 int follow(const FollowOptions& o) {
   std::optional<CellModel> model = o.log.load_cell("sg task follow");
   if (!model) return cli::kExitBadInput;
@@ -186,51 +306,38 @@ int follow(const FollowOptions& o) {
   }
   const std::optional<demo::Task> task = read_task(o.task, *model);
   if (!task) return cli::kExitBadInput;
+  TaskFollower follower(*model, *task, *given, o.task.filename().string());
+  if (!o.live.cell.empty()) {
+    std::map<std::string, std::string> types;
+    std::optional<int> verdict;
+    LiveCut live;
+    live.types = &types;
+    live.on_action = [&](const demo::Action& a) {
+      verdict = follower.on_action(a, types);
+      if (verdict == cli::kExitOk) std::cout << '\n';
+      return !verdict.has_value();
+    };
+    live.on_quiet_graph = [&](const demo::Graph& g) { follower.on_quiet_graph(g, types); };
+    std::cout << "following " << o.task.filename().string() << " (" << task->steps.size()
+              << (task->steps.size() == 1 ? " step" : " steps") << ") on cell " << o.live.cell << '\n';
+    std::cout.flush();
+    const int exit = follow_live_cut("sg task follow", o.live, *model, live);
+    if (exit != cli::kExitOk) return exit;
+    return verdict ? *verdict : follower.not_done();
+  }
   const std::optional<SegmentedLog> s = segment_log("sg task follow", o.log.poses, *model, o.log.period_for(*model));
   if (!s) return cli::kExitBadInput;
   const std::vector<demo::Action>& actions = s->segmentation.actions;
-  std::map<std::string, std::string> mapping = *given;
-  for (std::size_t k = 0; k < task->steps.size(); ++k) {
-    const demo::Step& step = task->steps[k];
-    const std::string title = "step " + std::to_string(k + 1) + " of " + std::to_string(task->steps.size()) +
-                              (step.held.empty() ? "" : " (" + step.gripper + " moves " + step.held + ")");
-    if (k >= actions.size()) {
-      std::cout << title << ": not done: the execution has " << actions.size()
-                << (actions.size() == 1 ? " action" : " actions") << '\n';
-      return cli::kExitFailure;
-    }
-    const demo::Action& action = actions[k];
-    std::vector<std::string> problems;
-    demo::map_step(step, action, task->types, s->types, mapping, problems);
-    if (!problems.empty()) {
-      std::cout << title << ": its objects cannot be mapped onto action " << k + 1 << "'s:\n";
-      for (const std::string& p : problems) std::cout << "  " << p << '\n';
-      return cli::kExitFailure;
-    }
-    std::string mapped;
-    for (const std::string& id : step.objects) mapped += (mapped.empty() ? "" : ", ") + id + " -> " + mapping[id];
-    std::cout << title << ", at t=" << io::format_time_text(action.start_ns) << " .. "
-              << io::format_time_text(action.end_ns) << " (" << mapped << ")\n";
-    for (const bool post : {false, true}) {
-      const std::string text = demo::renamed(post ? step.post : step.pre, mapping);
-      cond::Problem problem;
-      const Expected<cond::Condition> c = cond::parse_condition(text, *model, &problem);
-      if (!c) {
-        std::cout << "  " << (post ? "effects" : "precondition") << ": cannot be read once mapped: "
-                  << cond::describe(problem, text, "the condition") << '\n';
-        return cli::kExitFailure;
+  for (const demo::Action& a : actions) {
+    if (const std::optional<int> verdict = follower.on_action(a, s->types)) {
+      if (*verdict == cli::kExitOk && actions.size() > follower.actions()) {
+        std::cout << "; " << actions.size() - follower.actions() << " more actions after";
       }
-      const cond::Graph g = graph_of(*model, post ? action.after : action.before, s->types);
-      const cond::Answer a = cond::evaluate(*c, g);
-      std::cout << "  " << (post ? "effects" : "precondition") << ": " << (a.holds ? "hold" : cond::explain(a)) << '\n';
-      if (!a.holds) return cli::kExitFailure;
+      if (*verdict == cli::kExitOk) std::cout << '\n';
+      return *verdict;
     }
   }
-  std::cout << "followed: " << task->steps.size() << (task->steps.size() == 1 ? " step" : " steps") << " of "
-            << o.task.filename().string() << " done, each with its precondition and effects";
-  if (actions.size() > task->steps.size()) std::cout << "; " << actions.size() - task->steps.size() << " more actions after";
-  std::cout << '\n';
-  return cli::kExitOk;
+  return follower.not_done();
 }
 
 }  // namespace
@@ -251,14 +358,21 @@ int task_main(int argc, char** argv) {
     cli::CommandLine line("sg task follow", kFollowDescription);
     CLI::App& app = line.app();
     app.add_option("task", o.task, "the task file (sg task learn)")->required()->option_text("TASK.toml");
-    add_log_options(app, o.log, "the execution's pose log");
+    CLI::Option* poses = add_log_options(app, o.log, "the execution's pose log (or --cell)", false);
+    CLI::Option* cell = add_live_cell_options(app, o.live);
+    cell->excludes(poses);
     app.add_option("--map", o.map, "demonstrated objects onto executed ones: cube_1=part_7,...")->option_text("A=B,...");
     if (const auto exit = line.parse(argc - 1, argv + 1)) return *exit;
+    if (poses->count() == 0 && cell->count() == 0) {
+      std::cerr << "sg task follow: --poses LOG.jsonl or --cell NAME is required (see 'sg task follow --help')\n";
+      return cli::kExitBadInput;
+    }
     return follow(o);
   }
   if (which == "-h" || which == "--help") {
     std::cout << "sg task learn DEMO.jsonl --out TASK.toml   keep a demonstration as a task\n"
                  "sg task follow TASK.toml --poses LOG.jsonl   follow a new execution of it\n"
+                 "sg task follow TASK.toml --cell NAME         ... live, as it is done\n"
                  "Run 'sg task learn --help' or 'sg task follow --help' for their options.\n";
     return cli::kExitOk;
   }
