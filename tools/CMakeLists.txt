@@ -10,6 +10,7 @@ add_executable(sg
   sg/task.cpp
   sg/echo.cpp
   sg/dot.cpp
+  sg/graph_dot.cpp
   sg/record.cpp
   sg/replay.cpp
   sg/status.cpp

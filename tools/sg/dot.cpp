@@ -25,6 +25,7 @@
 #include <variant>
 #include <vector>
 
+#include "graph_dot.hpp"
 #include "sg/io/cli.hpp"
 #include "sg/io/command_line.hpp"
 #include "sg/dds/dds_edge.hpp"
@@ -34,8 +35,6 @@
 #include "sg/dds/options.hpp"
 #include "sg/dds/pose_publisher.hpp"
 #include "sg/number_text.hpp"
-
-extern char** environ;
 
 namespace sg::tools {
 namespace {
@@ -122,147 +121,6 @@ struct Snapshot {
   std::vector<io::NamedTriplet> triplets;
 };
 
-// A DOT double-quoted string.
-std::string dot_string(std::string_view s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
-
-// Text inside a Graphviz HTML-like label.
-std::string html(std::string_view s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-// The graph as DOT: objects in order of first appearance, each a two-part
-// box (id; attributes), relations as labelled arrows. rankdir TB puts the
-// subject of on_top_of and holding above its object, as in the cell.
-std::string to_dot(const std::string& cell, const Snapshot& s) {
-  std::vector<std::string> objects;
-  std::map<std::string, std::vector<std::string>> attributes;
-  auto note = [&](const std::string& id) {
-    if (attributes.emplace(id, std::vector<std::string>{}).second) objects.push_back(id);
-  };
-  // Names from the stream may hold any bytes: escaped to printable UTF-8
-  // first (Graphviz refuses invalid UTF-8), then quoted for DOT and HTML.
-  std::vector<io::NamedTriplet> shown;
-  shown.reserve(s.triplets.size());
-  for (const io::NamedTriplet& t : s.triplets) {
-    shown.push_back({io::printable(t.subject), io::printable(t.relation), io::printable(t.object)});
-  }
-  for (const io::NamedTriplet& t : shown) {
-    note(t.subject);
-    note(t.object);
-    if (t.subject == t.object) attributes[t.subject].push_back(t.relation);
-  }
-  std::ostringstream label;
-  label << cell << ": cycle " << s.cycle << ", t=" << io::format_time_text(s.stamp_ns) << ", " << s.triplets.size()
-        << (s.triplets.size() == 1 ? " triplet" : " triplets");
-
-  std::ostringstream d;
-  d << "digraph scene_graph {\n"
-    << "  graph [label=" << dot_string(label.str()) << ", labelloc=t, rankdir=TB, fontname=\"Helvetica\"];\n"
-    << "  node [shape=plain, fontname=\"Helvetica\"];\n"
-    << "  edge [fontname=\"Helvetica\", fontsize=10];\n";
-  for (const std::string& id : objects) {
-    d << "  " << dot_string(id) << " [label=<<TABLE BORDER=\"0\" CELLBORDER=\"1\" CELLSPACING=\"0\" CELLPADDING=\"4\">"
-      << "<TR><TD BGCOLOR=\"#dde6f0\"><B>" << html(id) << "</B></TD></TR>";
-    const std::vector<std::string>& attrs = attributes[id];
-    if (!attrs.empty()) {
-      d << "<TR><TD ALIGN=\"LEFT\" BALIGN=\"LEFT\">";
-      for (std::size_t i = 0; i < attrs.size(); ++i) d << (i == 0 ? "" : "<BR/>") << html(attrs[i]);
-      d << "</TD></TR>";
-    }
-    d << "</TABLE>>];\n";
-  }
-  for (const io::NamedTriplet& t : shown) {
-    if (t.subject == t.object) continue;
-    d << "  " << dot_string(t.subject) << " -> " << dot_string(t.object) << " [label=" << dot_string(t.relation)
-      << "];\n";
-  }
-  d << "}\n";
-  return d.str();
-}
-
-struct ProgramRun {
-  int spawn_error = 0;  // errno of the spawn (ENOENT: not installed), 0 if it ran
-  int exit_code = -1;
-  std::string err;
-};
-
-// Runs a program (found on PATH) without a shell, stdin and stdout on
-// /dev/null, and collects its stderr.
-ProgramRun run_program(const std::vector<std::string>& args) {
-  ProgramRun r;
-  int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) {
-    r.spawn_error = errno;
-    return r;
-  }
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_adddup2(&fa, fds[1], 2);
-  std::vector<char*> argv;
-  argv.reserve(args.size() + 1);
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  close(fds[1]);
-  if (rc != 0) {
-    close(fds[0]);
-    r.spawn_error = rc;
-    return r;
-  }
-  char buf[4096];
-  while (true) {
-    const ssize_t n = read(fds[0], buf, sizeof buf);
-    if (n > 0) {
-      r.err.append(buf, static_cast<std::size_t>(n));
-    } else if (n == 0 || errno != EINTR) {
-      break;
-    }
-  }
-  close(fds[0]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-  return r;
-}
-
 // A fresh hidden file beside `target` (same directory, so rename() is
 // atomic), with the permissions a new file would get under the umask.
 std::optional<std::filesystem::path> temp_beside(const std::filesystem::path& target, const char* tag,
@@ -286,6 +144,14 @@ bool write_text(const std::filesystem::path& file, const std::string& text) {
   if (f == nullptr) return false;
   const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
   return std::fclose(f) == 0 && ok;
+}
+
+// The picture's label: the cell, cycle, time and size.
+std::string title(const std::string& cell, const Snapshot& s) {
+  std::ostringstream label;
+  label << cell << ": cycle " << s.cycle << ", t=" << io::format_time_text(s.stamp_ns) << ", " << s.triplets.size()
+        << (s.triplets.size() == 1 ? " triplet" : " triplets");
+  return label.str();
 }
 
 // Writes the picture of `dot_text` to opt.out. Returns "" or the reason.
@@ -384,7 +250,7 @@ Outcome render_snapshots(const Options& o, dds::GraphSubscriber& subscriber) {
     }
     if (!apply_records(subscriber.poll(wait), graph)) continue;
     last_snapshot = Clock::now();
-    const std::string why = render(o, to_dot(o.cell, *graph));
+    const std::string why = render(o, to_dot(title(o.cell, *graph), graph->triplets));
     if (!why.empty()) {
       if (stop_requested()) break;  // Ctrl-C reached Graphviz too
       std::cerr << "sg dot: " << why << '\n';
