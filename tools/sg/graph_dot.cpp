@@ -96,8 +96,7 @@ std::string to_dot(const std::string& title, const std::vector<io::NamedTriplet>
     << "  node [shape=plain, fontname=\"Helvetica\"];\n"
     << "  edge [fontname=\"Helvetica\", fontsize=10];\n";
   const auto node = [&](const std::string& id, const char* indent) {
-    d << indent << dot_string(id) << " [id=" << dot_string("object:" + id)
-      << ", label=<<TABLE BORDER=\"0\" CELLBORDER=\"1\" CELLSPACING=\"0\" CELLPADDING=\"4\">"
+    d << indent << dot_string(id) << " [label=<<TABLE BORDER=\"0\" CELLBORDER=\"1\" CELLSPACING=\"0\" CELLPADDING=\"4\">"
       << "<TR><TD BGCOLOR=\"" << (changed(id) ? kChanged : kHeader) << "\"><B>" << html(id) << "</B></TD></TR>";
     const std::vector<std::string>& attrs = attributes[id];
     if (!attrs.empty()) {
@@ -105,7 +104,7 @@ std::string to_dot(const std::string& title, const std::vector<io::NamedTriplet>
       for (std::size_t i = 0; i < attrs.size(); ++i) d << (i == 0 ? "" : "<BR/>") << html(attrs[i]);
       d << "</TD></TR>";
     }
-    d << "</TABLE>>];\n";
+    d << "</TABLE>>, id=" << dot_string("object:" + id) << "];\n";
   };
   std::size_t n = 0;
   for (const auto& [r, members] : stacks) {
