@@ -14,10 +14,25 @@ add_executable(sg
   sg/record.cpp
   sg/replay.cpp
   sg/status.cpp
+  sg/status_json.cpp
   sg/watch.cpp
   sg/plugin_check_exec.cpp
+  sg/web.cpp
+  sg/web_cell.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
 )
-target_link_libraries(sg PRIVATE sg_client_static sg_dds sg_io sg::conditions sg::demonstration sg::toml_reader sg::core sg_warnings nlohmann_json::nlohmann_json)
+target_link_libraries(sg PRIVATE sg_client_static sg_dds sg_io sg::conditions sg::demonstration sg::toml_reader sg::core sg_warnings nlohmann_json::nlohmann_json PkgConfig::httplib Threads::Threads)
+
+# sg web's page, served from the executable (cmake/embed_files.cmake).
+set(sg_web_assets ${CMAKE_CURRENT_SOURCE_DIR}/sg/web/index.html ${CMAKE_CURRENT_SOURCE_DIR}/sg/web/app.js
+                  ${CMAKE_CURRENT_SOURCE_DIR}/sg/web/style.css)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp -DNAMESPACE=sg::tools
+          "-DFILES=${sg_web_assets}" -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${sg_web_assets} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "Embedding sg web's page"
+  VERBATIM)
 
 # sgd: the service. The cycle thread (cycle_loop), the I/O thread (io_loop)
 # and its pose intake.

@@ -21,6 +21,7 @@ int record_main(int argc, char** argv);
 int replay_main(int argc, char** argv);
 int status_main(int argc, char** argv);
 int watch_main(int argc, char** argv);
+int web_main(int argc, char** argv);
 int plugin_check_main(int argc, char** argv);
 }
 
@@ -50,6 +51,8 @@ constexpr Command kCommands[] = {
     {"status", "print sgd's status of a cell: cycles, overruns, step() time, errors, stale objects",
      sg::tools::status_main},
     {"watch", "wait until a condition holds in a live cell (sgd's check and watch services)", sg::tools::watch_main},
+    {"web", "serve a live view of cells in the browser: graph, events, conditions, status, JSON",
+     sg::tools::web_main},
     {"plugin-check",
      "check a plugin against the plugin contract: ABI, parameters, and in a child process zero "
      "allocations, determinism, time per call, errors, crashes of evaluate",
