@@ -14,6 +14,7 @@ add_executable(sg_unit_tests
   test_dwell.cpp
   test_pose_filter.cpp
   test_pose_log.cpp
+  test_mcap.cpp
   test_time_text.cpp
   test_text.cpp
   test_conditions.cpp
