@@ -23,3 +23,17 @@ add_dependencies(sg_msgs_generated sg_msgs_idl)
 add_library(sg_msgs STATIC)
 target_link_libraries(sg_msgs PRIVATE sg_msgs_generated PUBLIC CycloneDDS::ddsc)
 target_include_directories(sg_msgs PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+
+# The full ROS 2 message definitions of sg_msgs's messages (ros2msg, as
+# rosbag2 stores them), for the schemas of MCAP recordings: a header of
+# constants, <sg_msgs_definitions.hpp>.
+set(sg_msgs_definitions ${CMAKE_CURRENT_BINARY_DIR}/sg_msgs_definitions.hpp)
+add_custom_command(
+  OUTPUT ${sg_msgs_definitions}
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/msg_definitions.py --out ${sg_msgs_definitions}
+          ${sg_msg_packages}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/msg_definitions.py ${sg_msg_files}
+  COMMENT "Writing the ROS 2 message definitions of sg_msgs from its .msg files"
+  VERBATIM)
+add_custom_target(sg_msgs_definitions DEPENDS ${sg_msgs_definitions})
+add_dependencies(sg_msgs sg_msgs_definitions)

@@ -11,3 +11,4 @@ endif()
 add_subdirectory(security)    # DDS Security: make-dds-security, permitted and refused participants (docs/SECURITY.md)
 add_subdirectory(ros2)        # ROS 2 wire compatibility: an rmw_cyclonedds-style endpoint and Foxglove's CDR (Node) against sgd
 add_subdirectory(web)         # sg web in headless Chromium (puppeteer-core): the page, its timeline, conditions, sgd gone and back
+add_subdirectory(mcap)        # MCAP recordings: sg record --format mcap, read by sg and by @mcap/core (Node), and the other way

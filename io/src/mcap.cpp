@@ -263,7 +263,9 @@ Expected<Ok> Writer::write_chunk() {
     o.raw(records);
   });
   index.chunk_length = b.size();
-  for (const auto& [channel, entries] : chunk_message_index_) {
+  for (const auto& entry : chunk_message_index_) {
+    const std::uint16_t channel = entry.first;
+    const auto& entries = entry.second;
     index.message_index_offsets[channel] = position_ + b.size();
     o.record(Opcode::kMessageIndex, [&] {
       o.u16(channel);
@@ -386,13 +388,13 @@ struct Bad {
 // ("FILE: offset N: Channel record").
 struct In {
   std::span<const std::uint8_t> b;
-  std::string_view where;
+  std::string where;
   std::size_t at = 0;
 
   [[nodiscard]] std::size_t left() const { return b.size() - at; }
   void need(std::size_t n, const char* field) const {
     if (left() < n) {
-      throw Bad{std::string(where) + ": " + field + " needs " + std::to_string(n) + " bytes, the record has " +
+      throw Bad{where + ": " + field + " needs " + std::to_string(n) + " bytes, the record has " +
                 std::to_string(left()) + " left"};
     }
   }
@@ -409,7 +411,7 @@ struct In {
   std::uint64_t u64(const char* f) { return le(8, f); }
   std::span<const std::uint8_t> bytes(std::uint64_t n, const char* field) {
     if (n > left()) {
-      throw Bad{std::string(where) + ": " + field + " of " + std::to_string(n) + " bytes runs past the record's end (" +
+      throw Bad{where + ": " + field + " of " + std::to_string(n) + " bytes runs past the record's end (" +
                 std::to_string(left()) + " bytes left)"};
     }
     const auto s = b.subspan(at, static_cast<std::size_t>(n));

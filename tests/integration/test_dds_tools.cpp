@@ -477,7 +477,7 @@ TEST(DdsTools, BadArgumentsExitTwoNamingTheProblem) {
       {sg("record --out " + x + " --dds-config /no/such.xml"), "/no/such.xml: no such file"},
       {sg("record --out /no/such/dir/x.jsonl" + loopback), "cannot open /no/such/dir/x.jsonl"},
       {sg("record --out " + x + " --timeout"), "--timeout needs a value"},
-      {sg("replay"), "LOG.jsonl is required"},
+      {sg("replay"), "LOG is required"},
       {sg("replay " + shell_quoted(dir / "missing.jsonl") + loopback), "missing.jsonl"},
       {sg("replay " + log + " --speed 0"), "--speed"},
       {sg("replay " + log + " --speed fast"), "--speed"},
@@ -549,8 +549,8 @@ TEST(DdsTools, EverySubcommandHasHelpAndSuggestsTheNearestOption) {
   const std::vector<Case> cases = {
       {"echo", {"--cell", "--format", "--at", "--timeout", "--dds-config"}, "--fromat json", "--format"},
       {"dot", {"--out", "--once", "--cell", "--timeout", "--dds-config"}, "--out x.svg --cel c", "--cell"},
-      {"record", {"--out", "--cell", "--timeout", "--dds-config"}, "--out x.jsonl --dds-confg x", "--dds-config"},
-      {"replay", {"LOG.jsonl", "--speed", "--cell", "--dds-config"}, "log.jsonl --spede 2", "--speed"},
+      {"record", {"--out", "--format", "--chunk-size", "--chunk-seconds", "--cell", "--timeout", "--dds-config"}, "--out x.jsonl --dds-confg x", "--dds-config"},
+      {"replay", {"LOG", "--speed", "--cell", "--dds-config"}, "log.jsonl --spede 2", "--speed"},
       {"status", {"--cell", "--format", "--once", "--timeout", "--dds-config"}, "--tmeout 1", "--timeout"},
   };
   for (const Case& c : cases) {

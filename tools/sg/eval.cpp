@@ -25,8 +25,8 @@
 namespace sg::tools {
 namespace {
 
-constexpr const char* kDescription = R"(Runs the scene-graph engine over a pose log (JSON Lines, docs/SEMANTICS.md),
-offline and deterministic: cycles at t0 + k*P (t0 = the first frame's time),
+constexpr const char* kDescription = R"(Runs the scene-graph engine over a pose log (JSON Lines, docs/SEMANTICS.md;
+or the poses of an MCAP recording, docs/MCAP.md), offline and deterministic: cycles at t0 + k*P (t0 = the first frame's time),
 each taking the newest pose of every object with t <= the cycle's time, and
 the removals ("removed": [ids]) among those frames; the last cycle is the
 first at or after the last frame, so every frame is taken. Times are kept

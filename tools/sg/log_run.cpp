@@ -4,6 +4,7 @@
 #include <iostream>
 #include <limits>
 
+#include "sg/dds/recording.hpp"
 #include "sg/io/cell_input.hpp"
 #include "sg/io/command_line.hpp"
 #include "sg/io/cycle_input.hpp"
@@ -77,8 +78,10 @@ CLI::Option* add_log_options(CLI::App& app, LogOptions& o, const std::string& po
                  "the cell (types, plugins, thresholds, tables);\n"
                  "default: the thesis cell, config/thesis_cell.toml")
       ->option_text("CELL.toml");
-  CLI::Option* poses = app.add_option("--poses", o.poses, poses_help)
-                           ->option_text(poses_required ? "LOG.jsonl REQUIRED" : "LOG.jsonl")
+  CLI::Option* poses = app.add_option("--poses", o.poses,
+                                      poses_help + ":\na pose log (JSON Lines) or an MCAP recording of\n"
+                                                   "'sg record --format mcap' (its poses; docs/MCAP.md)")
+                           ->option_text(poses_required ? "LOG.jsonl|REC.mcap REQUIRED" : "LOG.jsonl|REC.mcap")
                            ->required(poses_required);
   app.add_option_function<std::string>(
          "--period-ms", [&o](const std::string& v) { o.period_ns = cli::parse_time(v, io::kMillisecondsDigits); },
@@ -107,11 +110,13 @@ LogRun::LogRun(std::string tool, std::filesystem::path poses, std::vector<io::Lo
 std::optional<LogRun> LogRun::load(std::string tool, const std::filesystem::path& poses, const CellModel& model,
                                    std::int64_t period_ns) {
   std::vector<io::LogIssue> issues;
-  Expected<std::vector<io::LogFrame>> frames = io::read_pose_log(poses, issues);
+  std::vector<std::string> warnings;
+  Expected<std::vector<io::LogFrame>> frames = dds::read_recording(poses, issues, warnings);
   if (!frames) {
     std::cerr << tool << ": " << frames.error().message << '\n';
     return std::nullopt;
   }
+  for (const std::string& w : warnings) std::cerr << tool << ": warning: " << w << '\n';
   // What the cell refuses is found here, so that it is said with its line.
   io::CellInputCheck cell_input(model);
   for (io::LogFrame& f : *frames) {

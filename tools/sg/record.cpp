@@ -1,8 +1,13 @@
 // sg record: writes the live pose stream of a cell (rt/sg/<cell>/poses, every
 // source of the cell) as a pose log (docs/SEMANTICS.md "Pose log"), one line
 // per sample, flushed as it comes, so that the log is whole up to the last
-// frame however the recorder ends.
+// frame however the recorder ends; or, with --format mcap, the cell's poses,
+// graphs, events, conditions, status and actions as an MCAP file of their
+// serialized samples (docs/MCAP.md), chunk by chunk.
 
+#include <dds/ddsi/ddsi_serdata.h>
+
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -21,6 +26,8 @@
 #include "sg/io/pose_log.hpp"
 #include "sg/dds/options.hpp"
 #include "sg/dds/pose_publisher.hpp"
+#include "sg/dds/recording.hpp"
+#include "sg/io/mcap.hpp"
 #include "sg/io/text.hpp"
 #include "sg/io/time_text.hpp"
 #include "sg/number_text.hpp"
@@ -40,15 +47,32 @@ frame a reliable source sent; gaps in a source's sequence numbers and stamps
 that go back within a source (sources told apart by the samples' source
 name) are warned of and counted in the summary. Exit 0 when the recording
 ended normally, 1 on a DDS or write failure, 2 on bad arguments or an output
-that cannot be opened.)";
+that cannot be opened.
+With --format mcap (the default for an --out that ends in .mcap) it writes an
+MCAP file instead (docs/MCAP.md), as rosbag2 would record the cell: the
+samples of rt/sg/<cell>/poses, scene_graph, scene_graph_events, conditions,
+status and actions as they came off the wire (CDR with its encapsulation
+header), on channels named as ROS 2 names the topics (/sg/<cell>/poses),
+each with its type's full .msg text as a ros2msg schema; log time = when the
+sample was taken, publish time = its header's stamp. The messages go in
+zstd-compressed chunks, each written whole once it holds --chunk-size bytes
+or its first message is --chunk-seconds old, so a recorder killed at any
+moment loses at most that last chunk; on SIGINT, SIGTERM or --timeout it
+writes the summary and indexes that players seek by. Play the poses back
+with 'sg replay', evaluate them with 'sg eval --poses'; open the file in
+Foxglove, Lichtblick or 'ros2 bag'.)";
 
 struct Options {
   std::string out;
+  std::string format;  // "jsonl" or "mcap" (from --out's extension when not given)
+  std::size_t chunk_size = std::size_t{1} << 20;
+  double chunk_seconds = 1.0;
   std::string cell = dds::kDefaultCell;
   std::optional<double> timeout_s;
   std::optional<std::filesystem::path> dds_config;
 
   [[nodiscard]] bool to_stdout() const { return out == "-"; }
+  [[nodiscard]] bool mcap() const { return format == "mcap"; }
 };
 
 // Options from argv; an exit code instead when the tool must stop here.
@@ -56,9 +80,25 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
   Options o;
   cli::CommandLine line("sg record", kDescription);
   CLI::App& app = line.app();
-  app.add_option("--out", o.out, "the log to write (truncated); '-' for standard output")
-      ->option_text("LOG.jsonl REQUIRED")
+  app.add_option("--out", o.out, "the log to write (truncated); '-' for standard output\n(jsonl only)")
+      ->option_text("LOG.jsonl|REC.mcap REQUIRED")
       ->required();
+  app.add_option("--format", o.format,
+                 "jsonl: the pose log (poses only); mcap: an MCAP file of\n"
+                 "every topic of the cell (docs/MCAP.md); default: mcap\n"
+                 "when --out ends in .mcap, else jsonl")
+      ->check(CLI::IsMember({"jsonl", "mcap"}))
+      ->option_text("jsonl|mcap");
+  app.add_option("--chunk-size", o.chunk_size,
+                 "mcap: write a chunk once its messages reach N bytes\n"
+                 "(uncompressed); default: 1048576 (1 MiB)")
+      ->option_text("N")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 30));
+  app.add_option("--chunk-seconds", o.chunk_seconds,
+                 "mcap: write a chunk once its first message is S seconds\n"
+                 "old, what a recorder killed loses at most; default: 1")
+      ->option_text("S")
+      ->check(cli::positive_number());
   add_cell_option(app, o.cell)->description("the cell to record (its topic rt/sg/<cell>/poses);\ndefault: thesis_cell");
   app.add_option("--timeout", o.timeout_s,
                  "end after S seconds without a frame of the cell (before\n"
@@ -69,6 +109,8 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
   add_dds_config_option(app, o.dds_config);
   if (const auto exit = line.parse(argc, argv)) return *exit;
   if (o.out.empty()) return line.usage_error("--out needs a file name");
+  if (o.format.empty()) o.format = std::filesystem::path(o.out).extension() == ".mcap" ? "mcap" : "jsonl";
+  if (o.mcap() && o.to_stdout()) return line.usage_error("--format mcap writes a file, not standard output");
   return o;
 }
 
@@ -110,49 +152,19 @@ std::string sources_text(const std::map<std::string, SourceTally, std::less<>>& 
   return out;
 }
 
-// Writes the frames of the cell from a keep-all reader to the log and
-// tallies them for the summary.
-class Recorder {
+// Tallies the frames of the cell for the summary, and warns of stamps that
+// go back.
+class FrameTally {
  public:
-  Recorder(dds_entity_t reader, std::ostream& out) : reader_(reader), out_(out) {}
-
-  // Takes what is there; returns the number of frames written.
-  std::uint64_t drain() {
-    constexpr int kBatch = 64;
-    void* samples[kBatch] = {nullptr};
-    dds_sample_info_t infos[kBatch];
-    std::uint64_t written = 0;
-    while (!write_failed_) {
-      const dds_return_t n = dds_take(reader_, samples, infos, kBatch, kBatch);
-      if (n <= 0) break;
-      for (dds_return_t k = 0; k < n && !write_failed_; ++k) {
-        if (!infos[k].valid_data) continue;  // a writer went away: no frame
-        if (record(*static_cast<const sg_msgs_msg_dds__PoseArray_*>(samples[k]))) ++written;
-      }
-      dds_return_loan(reader_, samples, n);
-    }
-    return written;
+  void note(std::string_view source, std::uint64_t sequence, const io::LogFrame& frame) {
+    note_source(source, sequence, frame.t_ns);
+    note_time(source, frame.t_ns);
+    for (const io::LogObject& obj : frame.objects) tally_.objects.insert(obj.id);
+    ++tally_.frames;
   }
-
-  [[nodiscard]] bool write_failed() const { return write_failed_; }
   [[nodiscard]] const Tally& tally() const { return tally_; }
 
  private:
-  // Writes one sample; whether it was written.
-  bool record(const sg_msgs_msg_dds__PoseArray_& msg) {
-    const io::LogFrame frame = dds::to_frame(msg);
-    note_source(dds::text_of(msg.source_), msg.sequence_number_, frame.t_ns);
-    note_time(dds::text_of(msg.source_), frame.t_ns);
-    for (const io::LogObject& obj : frame.objects) tally_.objects.insert(obj.id);
-    out_ << io::format_frame_line(frame) << '\n' << std::flush;
-    if (!out_) {
-      write_failed_ = true;
-      return false;
-    }
-    ++tally_.frames;
-    return true;
-  }
-
   // The source's sequence numbers (a gap: frames it sent that this
   // recorder did not get) and its stamps (going back: a warning, the first
   // time for each source).
@@ -209,19 +221,146 @@ class Recorder {
     last_source_ = source;
   }
 
-  dds_entity_t reader_;
-  std::ostream& out_;
   Tally tally_;
   std::string last_source_;  // of the latest stamp written
   bool warned_order_ = false;
+};
+
+// Writes the frames of the cell from a keep-all reader to the log and
+// tallies them for the summary.
+class Recorder {
+ public:
+  Recorder(dds_entity_t reader, std::ostream& out) : reader_(reader), out_(out) {}
+
+  // Takes what is there; returns the number of frames written.
+  std::uint64_t drain() {
+    constexpr int kBatch = 64;
+    void* samples[kBatch] = {nullptr};
+    dds_sample_info_t infos[kBatch];
+    std::uint64_t written = 0;
+    while (!write_failed_) {
+      const dds_return_t n = dds_take(reader_, samples, infos, kBatch, kBatch);
+      if (n <= 0) break;
+      for (dds_return_t k = 0; k < n && !write_failed_; ++k) {
+        if (!infos[k].valid_data) continue;  // a writer went away: no frame
+        if (record(*static_cast<const sg_msgs_msg_dds__PoseArray_*>(samples[k]))) ++written;
+      }
+      dds_return_loan(reader_, samples, n);
+    }
+    return written;
+  }
+  Expected<Ok> tick() { return Ok{}; }
+  Expected<Ok> finish() { return Ok{}; }
+
+  [[nodiscard]] bool write_failed() const { return write_failed_; }
+  [[nodiscard]] const Tally& tally() const { return tally_.tally(); }
+
+ private:
+  // Writes one sample; whether it was written.
+  bool record(const sg_msgs_msg_dds__PoseArray_& msg) {
+    const io::LogFrame frame = dds::to_frame(msg);
+    out_ << io::format_frame_line(frame) << '\n' << std::flush;
+    if (!out_) {
+      write_failed_ = true;
+      return false;
+    }
+    tally_.note(dds::text_of(msg.source_), msg.sequence_number_, frame);
+    return true;
+  }
+
+  dds_entity_t reader_;
+  std::ostream& out_;
+  FrameTally tally_;
   bool write_failed_ = false;
+};
+
+// Writes every sample of the cell's recorded topics, serialized as it came,
+// to an MCAP file, and tallies the frames of the poses for the summary.
+class McapRecorder {
+ public:
+  struct Channel {
+    dds::Topic topic;
+    dds_entity_t reader;
+    std::uint16_t id;
+    std::uint32_t sequence = 0;  // the channel's messages, 1, 2, 3, ...
+  };
+  McapRecorder(std::unique_ptr<io::mcap::Writer> writer, std::vector<Channel> channels)
+      : writer_(std::move(writer)), channels_(std::move(channels)) {}
+
+  // Takes what is there on every topic; returns the number of pose frames
+  // written.
+  std::uint64_t drain() {
+    std::uint64_t frames = 0;
+    for (Channel& c : channels_) {
+      constexpr std::uint32_t kBatch = 16;
+      std::array<ddsi_serdata*, kBatch> data{};
+      std::array<dds_sample_info_t, kBatch> infos{};
+      while (error_.empty()) {
+        const dds_return_t n = dds_takecdr(c.reader, data.data(), kBatch, infos.data(), DDS_ANY_STATE);
+        if (n <= 0) break;
+        const auto log_time = static_cast<std::uint64_t>(std::max<std::int64_t>(dds::wall_clock_ns(), 0));
+        for (dds_return_t k = 0; k < n; ++k) {
+          if (infos[k].valid_data && error_.empty()) {
+            // As rmw_cyclonedds takes a serialized message: the sample's
+            // bytes with their encapsulation header.
+            bytes_.resize(ddsi_serdata_size(data[k]));
+            ddsi_serdata_to_ser(data[k], 0, bytes_.size(), bytes_.data());
+            if (write(c, log_time) && c.topic == dds::Topic::kPoses) ++frames;
+          }
+          ddsi_serdata_unref(data[k]);
+        }
+      }
+    }
+    return frames;
+  }
+  // Writes the open chunk once it is old.
+  Expected<Ok> tick() {
+    if (!error_.empty()) return Error{error_};
+    Expected<Ok> ok = writer_->flush_if_older();
+    if (!ok) error_ = ok.error().message;
+    return ok;
+  }
+  // The last chunk, the summary and the indexes.
+  Expected<Ok> finish() {
+    if (!error_.empty()) return Error{error_};
+    return writer_->close();
+  }
+
+  [[nodiscard]] bool write_failed() const { return !error_.empty(); }
+  [[nodiscard]] const std::string& error() const { return error_; }
+  [[nodiscard]] const Tally& tally() const { return tally_.tally(); }
+  [[nodiscard]] const io::mcap::Writer& writer() const { return *writer_; }
+  [[nodiscard]] const std::vector<Channel>& channels() const { return channels_; }
+
+ private:
+  // Writes bytes_ as a message of `c`; whether it was written.
+  bool write(Channel& c, std::uint64_t log_time) {
+    const std::optional<std::int64_t> stamp = dds::header_stamp_ns(bytes_);
+    const std::uint64_t publish_time = stamp && *stamp >= 0 ? static_cast<std::uint64_t>(*stamp) : log_time;
+    if (c.topic == dds::Topic::kPoses) {
+      std::string source;
+      std::uint64_t sequence = 0;
+      const Expected<io::LogFrame> frame = dds::pose_frame_from_cdr(bytes_, &source, &sequence);
+      if (frame) tally_.note(source, sequence, *frame);  // Cyclone took it: it reads
+    }
+    const Expected<Ok> ok = writer_->write(c.id, ++c.sequence, log_time, publish_time, bytes_);
+    if (!ok) error_ = ok.error().message;
+    return ok.has_value();
+  }
+
+  std::unique_ptr<io::mcap::Writer> writer_;
+  std::vector<Channel> channels_;
+  std::vector<std::uint8_t> bytes_;
+  FrameTally tally_;
+  std::string error_;
 };
 
 using Clock = std::chrono::steady_clock;
 
 // Records until stopped, a write fails, or --timeout after the last frame;
 // then what arrived before the stop too.
-void record_until_done(const Options& o, const dds::Waiter& waiter, Recorder& recorder) {
+template <typename R>
+void record_until_done(const Options& o, const dds::Waiter& waiter, R& recorder) {
   auto last_frame = Clock::now();
   const auto timeout = o.timeout_s
                            ? std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(*o.timeout_s))
@@ -236,6 +375,7 @@ void record_until_done(const Options& o, const dds::Waiter& waiter, Recorder& re
     }
     waiter.wait(wait);
     if (recorder.drain() > 0) last_frame = Clock::now();
+    (void)recorder.tick();  // a failure is the recorder's write_failed()
   }
   if (!recorder.write_failed()) recorder.drain();
 }
@@ -307,10 +447,48 @@ void print_summary(const Options& o, const Tally& tally, double wall_s, const dd
   }
 }
 
+// What the MCAP file holds, on stderr: messages by channel, chunks, bytes.
+void print_mcap_summary(const Options& o, const McapRecorder& recorder) {
+  const io::mcap::WriterTotals& t = recorder.writer().totals();
+  std::string by_topic;
+  for (const McapRecorder::Channel& c : recorder.channels()) {
+    const std::string name = dds::ros_topic_name(c.topic, o.cell);
+    by_topic += (by_topic.empty() ? "" : ", ") + name.substr(name.rfind('/') + 1) + " " + std::to_string(c.sequence);
+  }
+  std::cerr << "sg record: " << o.out << ": " << t.messages << " messages (" << by_topic << ") in " << t.chunks
+            << " zstd chunks, " << t.message_bytes << " bytes of CDR, " << t.uncompressed_bytes
+            << " bytes of records compressed to " << t.compressed_bytes << ", file " << t.file_bytes << " bytes\n";
+}
+
+// Opens the MCAP file and its channels, one reader per recorded topic.
+Expected<McapRecorder> open_mcap(const Options& o, const dds::Participant& participant) {
+  io::mcap::WriterOptions options;
+  options.library = "sg record";
+  options.chunk_size = o.chunk_size;
+  options.chunk_age = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(o.chunk_seconds));
+  Expected<std::unique_ptr<io::mcap::Writer>> writer = io::mcap::Writer::create(o.out, options);
+  if (!writer) return writer.error();
+  std::vector<McapRecorder::Channel> channels;
+  for (const dds::RecordedTopic& t : dds::recorded_topics()) {
+    Expected<std::uint16_t> schema =
+        (*writer)->add_schema(t.ros_type, "ros2msg", std::string(dds::message_definition(t.ros_type)));
+    if (!schema) return schema.error();
+    Expected<std::uint16_t> channel = (*writer)->add_channel(
+        *schema, dds::ros_topic_name(t.topic, o.cell), "cdr", {{"offered_qos_profiles", dds::offered_qos_profiles(t)}});
+    if (!channel) return channel.error();
+    // Keep-all, as for the pose log: no sample is overwritten before it is
+    // taken; the other policies are the topic's, so every peer matches.
+    Expected<dds_entity_t> reader = participant.reader(t.topic, dds::Participant::kKeepAll);
+    if (!reader) return reader.error();
+    channels.push_back({t.topic, *reader, *channel});
+  }
+  return McapRecorder(std::move(*writer), std::move(channels));
+}
+
 // Opens the output, subscribes, records and sums up.
 int run(const Options& o) {
   std::ofstream file;
-  if (!o.to_stdout()) {
+  if (!o.to_stdout() && !o.mcap()) {
     file.open(o.out, std::ios::binary | std::ios::trunc);
     if (!file) {
       std::cerr << "sg record: cannot open " << o.out << " for writing (" << std::generic_category().message(errno)
@@ -326,6 +504,32 @@ int run(const Options& o) {
     std::cerr << "sg record: " << participant.error().message << '\n';
     return bad_config ? cli::kExitBadInput : cli::kExitFailure;
   }
+  const std::string where = o.to_stdout() ? std::string("standard output") : o.out;
+  const auto started = Clock::now();
+  if (o.mcap()) {
+    Expected<McapRecorder> recorder = open_mcap(o, *participant);
+    if (!recorder) {
+      std::cerr << "sg record: " << recorder.error().message << '\n';
+      return recorder.error().message.find("cannot open") != std::string::npos ? cli::kExitBadInput
+                                                                               : cli::kExitFailure;
+    }
+    const std::vector<McapRecorder::Channel>& channels = recorder->channels();
+    const dds::Waiter waiter(*participant, {channels[0].reader, channels[1].reader, channels[2].reader,
+                                            channels[3].reader, channels[4].reader, channels[5].reader});
+    std::cerr << "sg record: recording cell " << o.cell << " (" << channels.size() << " topics, "
+              << dds::topic_name(dds::Topic::kPoses, o.cell) << " and the others) to " << where << " as MCAP\n";
+    record_until_done(o, waiter, *recorder);
+    const Expected<Ok> closed = recorder->finish();
+    if (!closed) {
+      std::cerr << "sg record: " << closed.error().message << " (after " << recorder->tally().frames
+                << " frames)\n";
+      return cli::kExitFailure;
+    }
+    print_summary(o, recorder->tally(), std::chrono::duration<double>(Clock::now() - started).count(), *participant,
+                  channels[0].reader);
+    print_mcap_summary(o, *recorder);
+    return cli::kExitOk;
+  }
   // Keep-all: the topic's keep-last history would let a burst overwrite
   // frames before they are taken.
   Expected<dds_entity_t> reader = participant->reader(dds::Topic::kPoses, dds::Participant::kKeepAll);
@@ -334,10 +538,8 @@ int run(const Options& o) {
     return cli::kExitFailure;
   }
   const dds::Waiter waiter(*participant, {*reader});
-  const std::string where = o.to_stdout() ? std::string("standard output") : o.out;
   std::cerr << "sg record: recording cell " << o.cell << " from " << dds::topic_name(dds::Topic::kPoses, o.cell)
             << " to " << where << '\n';
-  const auto started = Clock::now();
   Recorder recorder(*reader, out);
   record_until_done(o, waiter, recorder);
   out.flush();

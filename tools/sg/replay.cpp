@@ -14,13 +14,15 @@
 #include "sg/io/pose_log.hpp"
 #include "sg/dds/options.hpp"
 #include "sg/dds/pose_publisher.hpp"
+#include "sg/dds/recording.hpp"
 #include "sg/io/time_text.hpp"
 #include "sg/number_text.hpp"
 
 namespace sg::tools {
 namespace {
 
-constexpr const char* kDescription = R"(Publishes a pose log (JSON Lines, docs/SEMANTICS.md "Pose log") on the
+constexpr const char* kDescription = R"(Publishes a pose log (JSON Lines, docs/SEMANTICS.md "Pose log"; or the poses
+of an MCAP recording of 'sg record --format mcap', docs/MCAP.md) on the
 cell's rt/sg/<cell>/poses at its own pace: the frame at time t goes out
 (t - t0) / X seconds after the first, on a steady clock with absolute
 deadlines, one sample per frame as source sg_replay, with an increasing
@@ -30,7 +32,8 @@ frame, once the subscribers acknowledged it.
 Before the first frame it waits up to 10 s for a subscriber (sgd, sg record)
 so that a subscriber started just before does not miss the start; without
 one it warns and plays anyway. Bad frames and objects in the log are
-reported on stderr with their line and skipped, as in sg eval; so is a frame
+reported on stderr with their line (in an MCAP file: the message's number
+on the poses channel) and skipped, as in sg eval; so is a frame
 whose t the stamp cannot hold (builtin_interfaces/Time: int32 seconds, Unix
 time 1901-12-13 to 2038-01-19). Exit 0 on success (also when stopped by
 SIGINT or SIGTERM), 1 when DDS fails, 2 on bad arguments or a log that
@@ -47,7 +50,9 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
   o.publisher.tool = "sg replay";
   cli::CommandLine line("sg replay", kDescription);
   CLI::App& app = line.app();
-  app.add_option("LOG.jsonl", o.log, "the pose log (as written by sg-sim or sg record)")->required();
+  app.add_option("LOG", o.log,
+                 "the pose log (as written by sg-sim or sg record), or an\n"
+                 "MCAP recording (its poses channel, in the order recorded)")->required();
   app.add_option("--speed", o.publisher.speed, "play X times faster (X > 0); default: 1, real time")
       ->option_text("X")
       ->check(cli::positive_number());
@@ -64,11 +69,13 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
 // log cannot be read (reported).
 std::optional<std::vector<io::LogFrame>> load_frames(const std::filesystem::path& log, std::size_t& issue_count) {
   std::vector<io::LogIssue> issues;
-  Expected<std::vector<io::LogFrame>> frames = io::read_pose_log(log, issues);
+  std::vector<std::string> warnings;
+  Expected<std::vector<io::LogFrame>> frames = dds::read_recording(log, issues, warnings);
   if (!frames) {
     std::cerr << "sg replay: " << frames.error().message << '\n';
     return std::nullopt;
   }
+  for (const std::string& w : warnings) std::cerr << "sg replay: warning: " << w << '\n';
   std::erase_if(*frames, [&](const io::LogFrame& f) {
     std::string why = dds::stamp_range_problem(f.t_ns);
     if (why.empty()) return false;
