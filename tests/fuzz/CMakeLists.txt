@@ -1,6 +1,7 @@
 # libFuzzer targets (SG_FUZZ=ON, clang; the 'fuzz' preset): the pose-log
 # reader, the cell-config loader, sgd's input path from CDR bytes to step(),
-# and sg-bridge-tcp's de-framer and frame parser. Each runs as a test for SG_FUZZ_SECONDS from its seed corpus
+# sg-bridge-tcp's de-framer and frame parser, and the MCAP reader with the
+# poses it decodes. Each runs as a test for SG_FUZZ_SECONDS from its seed corpus
 # (corpus/<target>, kept in the repository; what the run finds is kept in
 # the build tree), and every input in regressions/<target> — each one a crash
 # found once — runs as a test of its own.
@@ -37,8 +38,9 @@ sg_add_fuzz_target(pose_log)
 sg_add_fuzz_target(cell_config)
 sg_add_fuzz_target(pose_sample)
 sg_add_fuzz_target(bridge_frame)
+sg_add_fuzz_target(mcap)
 
-add_custom_target(sg_fuzzers DEPENDS fuzz_pose_log fuzz_cell_config fuzz_pose_sample fuzz_bridge_frame)
+add_custom_target(sg_fuzzers DEPENDS fuzz_pose_log fuzz_cell_config fuzz_pose_sample fuzz_bridge_frame fuzz_mcap)
 
 # The seed corpus of fuzz_pose_sample, written once by hand (see make_seeds.cpp).
 add_executable(sg_fuzz_make_seeds make_seeds.cpp)
