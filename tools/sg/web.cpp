@@ -9,12 +9,14 @@
 #include <csignal>
 #include <httplib.h>
 
+#include <cerrno>
 #include <chrono>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <variant>
 #include <vector>
@@ -145,7 +147,12 @@ std::uint64_t number_param(const httplib::Request& req, const char* name, std::u
 }
 
 int run(const Options& o) {
-  std::signal(SIGPIPE, SIG_IGN);  // a browser that goes away mid-write, or Graphviz
+  // A browser that goes away mid-write, or Graphviz that exits early, must
+  // not end the server: the write fails instead.
+  if (std::signal(SIGPIPE, SIG_IGN) == SIG_ERR) {
+    std::cerr << "sg web: cannot ignore SIGPIPE: " << std::generic_category().message(errno) << '\n';
+    return cli::kExitFailure;
+  }
   const ProgramRun probe = run_program({"dot", "-V"});
   if (probe.spawn_error != 0 || probe.exit_code != 0) {
     std::cerr << "sg web: warning: Graphviz's 'dot' program cannot be run; the page shows no picture (Debian: "

@@ -81,6 +81,20 @@ std::string atom_text(const NamedTriplet& t);
 // up from nothing) is the initial state, not an action.
 Segmentation segment(std::span<const GraphEvent> events, const SegmentOptions& options);
 
+namespace detail {
+// A Segmenter's event waiting for the flicker time to pass.
+struct PendingEvent {
+  GraphEvent event;
+  std::set<std::pair<bool, NamedTriplet>> dropped;  // (added?, triplet) undone within the flicker time
+};
+// What an open action has gathered so far.
+struct OpenAction {
+  Action action;
+  std::set<std::string> objects;
+  std::int64_t last_change_ns = 0;
+};
+}  // namespace detail
+
 // The same cut as segment(), one event at a time: what a live cell's
 // follower uses. An action is over for certain once the graph has been
 // settled (no change) for the settle time after its release, and the
@@ -119,15 +133,8 @@ class Segmenter {
   [[nodiscard]] std::size_t events_taken() const noexcept { return taken_; }
 
  private:
-  struct Pending {
-    GraphEvent event;
-    std::set<std::pair<bool, NamedTriplet>> dropped;  // (added?, triplet) undone within the flicker time
-  };
-  struct Open {
-    Action action;
-    std::set<std::string> objects;
-    std::int64_t last_change_ns = 0;
-  };
+  using Pending = detail::PendingEvent;
+  using Open = detail::OpenAction;
   void take_oldest();
   void take(const GraphEvent& e, std::vector<Action>& out);
   Action close();
