@@ -32,3 +32,13 @@ if(TARGET sg_python)
   set_tests_properties(client_python PROPERTIES TIMEOUT 120 LABELS "dds" ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SG_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY};SG_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+
+# Generated demonstrations (tests/demonstration/eval, docs/DEMONSTRATION.md
+# "Evaluated on generated demonstrations"): 3 random pick-and-place scenes of
+# 5-8 objects, kinematic, at noise 0 and 1 mm / 0.5 deg; fails (exit 3) when
+# boundary F1 or effect recall at noise 0 is below 1. tomllib: Python 3.11.
+find_package(Python3 3.11 REQUIRED COMPONENTS Interpreter)
+add_test(NAME demonstration_eval_quick
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/demonstration/eval/evaluate.py --quick
+          --bin-dir ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(demonstration_eval_quick PROPERTIES TIMEOUT 120)
