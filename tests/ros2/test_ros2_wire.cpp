@@ -812,9 +812,14 @@ TEST(Ros2Wire, ANodeReadsTheLiveActionsAndFoxgloveDecodesThem) {
   EXPECT_EQ(second.added.count(fact("cone_1", "on_top_of", "cube_1")), 1u);
   EXPECT_EQ(first.stamp_ns, first.end_ns);
   EXPECT_EQ(first.frame_id, "world");
-  // Grasped at 5 s and let go at 12 s, within a cycle or two of sgd's.
-  EXPECT_NEAR(static_cast<double>(first.start_ns) * 1e-9, 5.0, 0.05);
-  EXPECT_NEAR(static_cast<double>(first.end_ns) * 1e-9, 12.0, 0.05);
+  // Grasped at 5 s and let go at 12 s: an action's times are those of
+  // sgd's cycles that took the frames, never earlier, and at most two of its
+  // cycles later (a 10 ms cycle spans kSpeed x 10 ms of the scene's time).
+  const double cycles_2 = 2 * 0.010 * kSpeed;
+  EXPECT_GE(static_cast<double>(first.start_ns) * 1e-9, 5.0 - 1e-9);
+  EXPECT_LE(static_cast<double>(first.start_ns) * 1e-9, 5.0 + cycles_2);
+  EXPECT_GE(static_cast<double>(first.end_ns) * 1e-9, 12.0 - 1e-9);
+  EXPECT_LE(static_cast<double>(first.end_ns) * 1e-9, 12.0 + cycles_2);
   EXPECT_LT(first.end_ns, second.start_ns);
 
   // What sg segment printed: the same two, as JSON lines.
