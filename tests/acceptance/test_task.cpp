@@ -141,7 +141,7 @@ TEST(Task, FollowedLiveAnExecutionThatStopsIsNotDoneAtItsStep) {
   cut.close();
   Background sgd(bin("sgd") + " --cell " + cell + " --dds-config " + dds);
   Background follow(bin("sg") + " task follow " + shell_quoted(t.task) + " --cell " + cell + " --dds-config " + dds +
-                    " --timeout 2");
+                    " --timeout 4");  // past sg replay's start, which waits for discovery
   ASSERT_TRUE(eventually([&] { return follow.err().find("following cell " + cell) != std::string::npos; },
                          std::chrono::seconds(20)))
       << follow.err() << sgd.err();
