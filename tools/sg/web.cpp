@@ -244,9 +244,8 @@ int run(const Options& o) {
     auto sent = std::make_shared<Sent>();
     res.set_header("Cache-Control", "no-store");
     res.set_chunked_content_provider("text/event-stream", [&c, &stopping, sent](std::size_t, httplib::DataSink& sink) {
-      if (stopping) return false;
       if (!sent->first) c.wait_for_change(sent->version, std::chrono::milliseconds(1000));
-      if (stopping) return false;
+      if (stopping) return false;  // the server stops (within the 1 s wait)
       nlohmann::json update;
       const std::uint64_t at = c.update_json(sent->first ? 0 : sent->version, sent->events_after, update);
       std::string message;
