@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <mutex>
+#include <random>
 #include <set>
 #include <thread>
 
@@ -375,6 +376,13 @@ builtin_interfaces_msg_dds__Time_ clamped_stamp(std::int64_t t_ns) noexcept {
   builtin_interfaces_msg_dds__Time_ out{};
   to_stamp(std::clamp(t_ns, kStampMinNs, kStampMaxNs), out);
   return out;
+}
+
+std::uint64_t new_run_id() {
+  std::random_device device;
+  const std::uint64_t r = (static_cast<std::uint64_t>(device()) << 32) ^ device() ^
+                          static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+  return r == 0 ? 1 : r;
 }
 
 std::int64_t wall_clock_ns() noexcept {

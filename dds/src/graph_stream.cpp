@@ -62,7 +62,17 @@ void GraphFollower::show_snapshot(Run& run, std::uint64_t run_id, Record::Why wh
   r.event_number = s.event_number;
   r.stamp_ns = s.stamp_ns;
   r.triplets = s.triplets;
-  graph_ = {s.triplets.begin(), s.triplets.end()};
+  std::set<io::NamedTriplet> graph(s.triplets.begin(), s.triplets.end());
+  if (started_) {
+    // What the whole graph changes against the one the records left.
+    for (const io::NamedTriplet& t : s.triplets) {
+      if (graph_.count(t) == 0) r.added.push_back(t);
+    }
+    for (const io::NamedTriplet& t : graph_) {
+      if (graph.count(t) == 0) r.removed.push_back(t);
+    }
+  }
+  graph_ = std::move(graph);
   following_ = run_id;
   started_ = true;
   shown_up_to_ = s.event_number;

@@ -76,6 +76,31 @@ TEST(GraphStream, ALostEventIsHealedFromTheSnapshot) {
   EXPECT_EQ(later[0].kind, Record::Kind::kGraph);
   EXPECT_EQ(later[0].why, Record::Why::kGap);
   EXPECT_EQ(shown(f), sgd.graph);
+  // The healing graph says what it changed against the graph shown before
+  // it (the empty one): both facts, the lost one's too; the first graph
+  // changes nothing.
+  EXPECT_EQ(Set(later[0].added.begin(), later[0].added.end()), (Set{fact(1, 2), fact(2, 3)}));
+  EXPECT_TRUE(later[0].removed.empty());
+}
+
+TEST(GraphStream, AHealingGraphSaysWhatItAddsAndRemoves) {
+  Sgd sgd(7);
+  GraphFollower f;
+  const auto t0 = Clock::now();
+  f.take(*sgd.change({fact(1, 2), fact(3, 4)}, {}), 1, t0);
+  f.take(sgd.snapshot(), 1, t0);
+  const auto first = f.poll(t0, kAlways);
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_TRUE(first[0].added.empty() && first[0].removed.empty()) << "the first graph is no change";
+  (void)sgd.change({fact(5, 6)}, {fact(1, 2)});  // lost
+  f.take(*sgd.change({fact(7, 8)}, {}), 1, t0);
+  f.take(sgd.snapshot(), 1, t0);
+  EXPECT_TRUE(f.poll(t0, kAlways).empty()) << "event 2 may still come";
+  const auto healed = f.poll(t0 + GraphFollower::kCoveredGapWait, kAlways);
+  ASSERT_EQ(healed.size(), 1u);
+  ASSERT_EQ(healed[0].kind, Record::Kind::kGraph);
+  EXPECT_EQ(Set(healed[0].added.begin(), healed[0].added.end()), (Set{fact(5, 6), fact(7, 8)}));
+  EXPECT_EQ(Set(healed[0].removed.begin(), healed[0].removed.end()), (Set{fact(1, 2)}));
 }
 
 TEST(GraphStream, ASnapshotAheadOfItsEventIsNoGap) {

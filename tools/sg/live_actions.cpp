@@ -56,7 +56,6 @@ int follow_live_cut(const std::string& tool, const LiveCellOptions& o, const Cel
   std::map<std::string, std::string> own_types;
   std::map<std::string, std::string>& types = live.types != nullptr ? *live.types : own_types;
   demo::Segmenter cut(segment_options(model));
-  std::set<io::NamedTriplet> graph;  // the stream's graph, as the records leave it
   bool started = false;
   std::int64_t stamp_ns = INT64_MIN;  // the newest stamp of the stream
   auto stamp_at = std::chrono::steady_clock::now();
@@ -91,36 +90,24 @@ int follow_live_cut(const std::string& tool, const LiveCellOptions& o, const Cel
         stamp_at = now;
       }
       if (r.kind == dds::GraphFollower::Record::Kind::kChanges) {
-        for (const io::NamedTriplet& t : r.removed) graph.erase(t);
-        graph.insert(r.added.begin(), r.added.end());
         cut.add({r.stamp_ns, r.added, r.removed});
         continue;
       }
-      const std::set<io::NamedTriplet> now_graph(r.triplets.begin(), r.triplets.end());
       if (!started) {
         started = true;
         std::cerr << tool << ": following cell " << o.cell << " from event " << r.event_number << " ("
-                  << now_graph.size() << " triplets)\n";
+                  << r.triplets.size() << " triplets)\n";
         // A graph with events behind it is the state the cell is in; sgd's
         // first (event 0) is the empty graph, which the first burst fills.
-        if (r.event_number > 0) cut.start_from(now_graph);
-        graph = now_graph;
+        if (r.event_number > 0) cut.start_from({r.triplets.begin(), r.triplets.end()});
         continue;
       }
       // After a gap, or a new run of sgd: the snapshot's difference from
       // the graph followed is one change.
-      demo::GraphEvent change{r.stamp_ns, {}, {}};
-      for (const io::NamedTriplet& t : now_graph) {
-        if (graph.count(t) == 0) change.added.push_back(t);
-      }
-      for (const io::NamedTriplet& t : graph) {
-        if (now_graph.count(t) == 0) change.removed.push_back(t);
-      }
       std::cerr << tool << ": the graph was healed from its snapshot at event " << r.event_number << " ("
                 << (r.why == dds::GraphFollower::Record::Why::kNewRun ? "a new run of sgd" : "events were lost")
                 << "): its difference counts as one change\n";
-      if (!change.added.empty() || !change.removed.empty()) cut.add(std::move(change));
-      graph = now_graph;
+      if (!r.added.empty() || !r.removed.empty()) cut.add({r.stamp_ns, r.added, r.removed});
     }
     if (started) {
       const std::int64_t stream_now =

@@ -10,7 +10,6 @@
 #include <chrono>
 #include <cstring>
 #include <iostream>
-#include <random>
 #include <string>
 #include <variant>
 #include <vector>
@@ -197,10 +196,7 @@ int run_live(const Options& o, const CellModel& model) {
     std::cerr << "sg segment: " << writer.error().message << '\n';
     return cli::kExitFailure;
   }
-  std::random_device device;
-  const std::uint64_t r = (static_cast<std::uint64_t>(device()) << 32) ^ device() ^
-                          static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
-  const std::uint64_t run_id = r == 0 ? 1 : r;
+  const std::uint64_t run_id = dds::new_run_id();
   std::uint64_t number = 0;
   ActionMessage message;
   LiveCut live;

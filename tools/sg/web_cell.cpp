@@ -119,30 +119,18 @@ void WebCell::follow() {
       for (const dds::GraphFollower::Record& r : records) {
         if (r.kind == dds::GraphFollower::Record::Kind::kGraph) {
           // The whole graph (the first, after a gap, or of a new run of
-          // sgd): what it changed against the graph shown is the change.
-          const std::set<io::NamedTriplet> before(graph_.begin(), graph_.end());
-          const std::set<io::NamedTriplet> after(r.triplets.begin(), r.triplets.end());
-          last_added_.clear();
-          last_removed_.clear();
-          if (graph_seen_) {
-            for (const io::NamedTriplet& t : r.triplets) {
-              if (before.count(t) == 0) last_added_.push_back(t);
-            }
-            for (const io::NamedTriplet& t : graph_) {
-              if (after.count(t) == 0) last_removed_.push_back(t);
-            }
-          }
+          // sgd); its change is what it changes against the graph shown.
           graph_ = r.triplets;
           graph_seen_ = true;
         } else {
           for (const io::NamedTriplet& t : r.removed) graph_.erase(std::remove(graph_.begin(), graph_.end(), t), graph_.end());
           graph_.insert(graph_.end(), r.added.begin(), r.added.end());
-          last_added_ = r.added;
-          last_removed_ = r.removed;
           events_.push_back({++events_total_, r.run_id, r.event_number, r.cycle, r.stamp_ns, r.added, r.removed});
           while (events_.size() > options_.timeline) events_.pop_front();
           sections |= kEvents;
         }
+        last_added_ = r.added;
+        last_removed_ = r.removed;
         run_id_ = r.run_id;
         cycle_ = r.cycle;
         event_number_ = r.event_number;

@@ -6,7 +6,6 @@
 #include <array>
 #include <cstring>
 #include <iostream>
-#include <random>
 #include <thread>
 
 #include "sg/dds/pose_publisher.hpp"
@@ -51,10 +50,7 @@ bool worth_saying(std::uint64_t n) { return n <= 20 || n % 1000 == 0; }
 
 Identity new_identity() {
   Identity id;
-  std::random_device device;
-  const std::uint64_t r = (static_cast<std::uint64_t>(device()) << 32) ^ device() ^
-                          static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
-  id.run_id = r == 0 ? 1 : r;
+  id.run_id = dds::new_run_id();
   std::array<char, 256> host{};
   if (gethostname(host.data(), host.size() - 1) == 0) id.host = host.data();
   id.pid = static_cast<std::int32_t>(getpid());

@@ -215,6 +215,9 @@ builtin_interfaces_msg_dds__Time_ clamped_stamp(std::int64_t t_ns) noexcept;
 std::int64_t from_stamp(const builtin_interfaces_msg_dds__Time_& stamp) noexcept;
 // The system clock now, in nanoseconds since the Unix epoch.
 std::int64_t wall_clock_ns() noexcept;
+// A run id, new at every start of a writer of numbered samples (sgd's
+// graph stream, sg segment's actions): random, never 0.
+std::uint64_t new_run_id();
 
 // A PoseArray_ whose storage this object owns (no allocation per write
 // once sized).

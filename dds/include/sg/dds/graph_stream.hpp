@@ -96,7 +96,9 @@ class GraphFollower {
     std::uint64_t run_id = 0, cycle = 0, event_number = 0;
     std::int64_t stamp_ns = 0;
     std::vector<io::NamedTriplet> triplets;  // kGraph: the whole graph
-    std::vector<io::NamedTriplet> added, removed;  // kChanges
+    // kChanges: the event's changes; kGraph: what the whole graph changes
+    // against the graph the records before it left (none for the first).
+    std::vector<io::NamedTriplet> added, removed;
   };
 
   // How long a gap may wait for the events that fill it before the snapshot
