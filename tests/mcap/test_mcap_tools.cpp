@@ -163,8 +163,19 @@ TEST(McapTools, RecordedLiveReadByMcapCoreAndBySg) {
   EXPECT_GT(j["seek"]["messages"].get<int>(), 0);
   const std::string ns = "/sg/" + cell + "/";
   EXPECT_EQ(j["messages"].value(ns + "poses", 0), 2901);
-  EXPECT_GT(j["messages"].value(ns + "scene_graph", 0), 5) << "a graph after every change";
-  EXPECT_GT(j["messages"].value(ns + "scene_graph_events", 0), 5);
+  EXPECT_GE(j["messages"].value(ns + "scene_graph", 0), 2) << "the empty graph, and one after changes";
+  // However sgd's cycles gathered the scene's changes (fewer events under
+  // load), the events are numbered without a gap and, replayed, give the
+  // last snapshot: the graph of the scene's end.
+  const nlohmann::json& events = j["events"];
+  ASSERT_GE(events["numbers"].size(), 2u) << "at least a pick and a place";
+  for (std::size_t i = 0; i < events["numbers"].size(); ++i) {
+    ASSERT_EQ(events["numbers"][i].get<std::uint64_t>(), i + 1) << "event numbers run 1, 2, 3, ...";
+  }
+  ASSERT_TRUE(events["last_snapshot"].is_object());
+  EXPECT_EQ(events["last_snapshot"]["event_number"].get<std::uint64_t>(), events["numbers"].size());
+  EXPECT_EQ(events["graph"], events["last_snapshot"]["triplets"]);
+  EXPECT_TRUE(contains(events["graph"].dump(), "cone_1 on_top_of cube_1")) << events["graph"].dump();
   EXPECT_GT(j["messages"].value(ns + "status", 0), 0);
   EXPECT_EQ(j["messages"].value(ns + "actions", 0), 2) << "the stacking's two actions: " << segment.err();
   ASSERT_EQ(j["channels"].size(), 6u);

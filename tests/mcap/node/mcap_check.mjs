@@ -158,6 +158,13 @@ async function read(idlDir, file) {
     };
     let indexed = 0;
     const poses = [];
+    // The events, replayed onto the empty graph, must give sgd's last
+    // snapshot; their numbers must run 1, 2, 3, ... however sgd's cycles
+    // gathered the changes.
+    const eventNumbers = [];
+    const fromEvents = new Set();
+    let lastSnapshot = null;
+    const key = (t) => `${t.subject} ${t.relation} ${t.object}`;
     let first = null, last = null;
     for await (const message of reader.readMessages()) {
       const { topic, type, value } = decode(message);
@@ -168,6 +175,14 @@ async function read(idlDir, file) {
       // publish time = the header's stamp
       const stamp = BigInt(value.header.stamp.sec) * 1000000000n + BigInt(value.header.stamp.nanosec);
       if (stamp >= 0n) assert.equal(message.publishTime, stamp, `${topic}: publish time is not the stamp`);
+      if (type === "sg_msgs/msg/SceneGraphEvent") {
+        eventNumbers.push(Number(value.event_number));
+        for (const t of value.removed) fromEvents.delete(key(t));
+        for (const t of value.added) fromEvents.add(key(t));
+      }
+      if (type === "sg_msgs/msg/SceneGraph") {
+        lastSnapshot = { event_number: Number(value.event_number), triplets: value.triplets.map(key).sort() };
+      }
       if (type === "sg_msgs/msg/PoseArray") {
         poses.push({
           t: stamp.toString(), source: value.source, sequence_number: value.sequence_number.toString(),
@@ -184,6 +199,7 @@ async function read(idlDir, file) {
     out.indexed_messages = indexed;
     out.padded_messages = padded;
     out.poses = poses;
+    out.events = { numbers: eventNumbers, graph: [...fromEvents].sort(), last_snapshot: lastSnapshot };
     // A seek: the middle third of the span, by the indexes, against the
     // messages of that span read from the start.
     if (first !== null) {
