@@ -45,4 +45,18 @@ function(sg_add_plugin name)
   if(SG_PLUGIN_OUTPUT_DIR)
     set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SG_PLUGIN_OUTPUT_DIR})
   endif()
+  # A plugin runs on the cycle path: with no build type CMake compiles it
+  # without optimisation (-O0), several times slower than sg's own plugins,
+  # and nothing would say so. Then it is built as RelWithDebInfo, this
+  # target only; a build type the user sets (Debug included) is kept.
+  get_property(multi_config GLOBAL PROPERTY GENERATOR_IS_MULTI_CONFIG)
+  if(NOT multi_config AND NOT CMAKE_BUILD_TYPE)
+    separate_arguments(optimised NATIVE_COMMAND "${CMAKE_CXX_FLAGS_RELWITHDEBINFO}")
+    target_compile_options(${name} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${optimised}>)
+    separate_arguments(optimised_c NATIVE_COMMAND "${CMAKE_C_FLAGS_RELWITHDEBINFO}")
+    target_compile_options(${name} PRIVATE $<$<COMPILE_LANGUAGE:C>:${optimised_c}>)
+    message(STATUS "sg_add_plugin(${name}): no CMAKE_BUILD_TYPE set, so built optimised as RelWithDebInfo "
+                   "(${CMAKE_CXX_FLAGS_RELWITHDEBINFO}), as sg's own plugins are, in C++20 (sg::plugin_api "
+                   "requires it); -DCMAKE_BUILD_TYPE=Debug for a debug build")
+  endif()
 endfunction()

@@ -21,8 +21,9 @@ target_compile_definitions(sg_acceptance_tests PRIVATE
   SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
   SG_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   SG_PLUGIN_DIR_FOR_TESTS="${SG_PLUGIN_OUTPUT_DIR}"
+  SG_TEST_PLUGIN_DIR="${SG_TEST_PLUGIN_DIR}"
   SG_EXAMPLE_STACK="$<TARGET_FILE:sg_example_stack>")
-add_dependencies(sg_acceptance_tests sg sg-sim sgd sg_plugins sg_example_stack)
+add_dependencies(sg_acceptance_tests sg sg-sim sgd sg_plugins sg_test_plugins sg_example_stack)
 gtest_discover_tests(sg_acceptance_tests PROPERTIES TIMEOUT 120)
 
 # import sg (docs/CLIENT.md "Python"): the module and examples/client/stack.py

@@ -543,5 +543,41 @@ TEST(Overload, AFullTripletPoolIsCountedAndWhatFitsIsTrue) {
   EXPECT_EQ(sgd.wait_exit(1500ms), 0) << sgd.err();
 }
 
+// A plugin whose evaluate fails is named in sgd's status and on its stderr:
+// the plugin, the relation, the object, the status; counted as plugin_errors.
+TEST(Faults, APluginErrorIsNamedInTheStatus) {
+  const std::string cell = cell_for("plugin_error");
+  TempDir dir;
+  const std::filesystem::path config = dir / "cell.toml";
+  std::ofstream(config) << "[types.ball]\nshape = \"sphere\"\nradius_m = 0.03\n\n"
+                        << "[types.cube]\nshape = \"cube\"\nedge_m = 0.05\n\n[plugins]\nsearch_path = [\""
+                        << SG_TEST_PLUGIN_DIR << "\"]\n\n[[plugin]]\nname = \"fake_evaluate_error\"\n\n"
+                        << "[tables.attributes]\nball = [\"round\"]\ncube = [\"round\"]\n";
+  StatusWatch status(cell);
+  Background sgd(sgd_command(cell, config.string()));
+  PoseWriter source(cell);
+  ASSERT_TRUE(source.wait_for_sgd()) << sgd.err();
+  for (int k = 0; k < 30; ++k) {
+    std::vector<io::LogObject> objects = {cube("cube_1", 0, 0.025)};
+    if (k >= 10) objects.push_back({"ball_7", "ball", {0.2, 0, 0.03 + 0.01 * k}, {0, 0, 0, 1}, -1});
+    source.send(io::LogFrame{k * std::int64_t{10'000'000}, objects, 0});
+    std::this_thread::sleep_for(10ms);
+  }
+  const std::string says =
+      "plugin 'fake_evaluate_error' (relation 'round') on ball_7: evaluate returned -3 (SG_ERR_STATE)";
+  ASSERT_TRUE(eventually(
+      [&] {
+        status.poll();
+        return status.last.plugin_errors_ > 0 && std::string(status.last.first_plugin_error_) == says;
+      },
+      5s))
+      << status.last.plugin_errors_ << " plugin errors, first: '" << status.last.first_plugin_error_ << "'\n"
+      << sgd.err();
+  EXPECT_NE(sgd.err().find("sgd: plugin error: " + says), std::string::npos) << sgd.err();
+  EXPECT_TRUE(sgd.running());
+  sgd.signal(SIGTERM);
+  EXPECT_EQ(sgd.wait_exit(1500ms), 0) << sgd.err();
+}
+
 }  // namespace
 }  // namespace sg::test

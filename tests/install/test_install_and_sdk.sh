@@ -147,6 +147,14 @@ logged "$t/inside-configure.log" "$cmake" -S "$example" -B "$t/inside-build" \
 grep -qF "from $P/lib/cmake/sg" "$t/inside-configure.log" ||
   fail "the example did not find sg in $P: $(cat "$t/inside-configure.log")"
 logged "$t/inside-build.log" "$cmake" --build "$t/inside-build" -j2
+# Without a build type, sg_add_plugin still builds the plugin optimised (and says so).
+logged "$t/inside-default.log" "$cmake" -S "$example" -B "$t/inside-default" -DCMAKE_PREFIX_PATH="$P" \
+  -DINSIDE_BUILD_TESTS=OFF -DCMAKE_EXPORT_COMPILE_COMMANDS=ON \
+  -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_FIND_USE_SYSTEM_PACKAGE_REGISTRY=OFF
+grep -qF "sg_add_plugin(inside): no CMAKE_BUILD_TYPE set, so built optimised as RelWithDebInfo" "$t/inside-default.log" ||
+  fail "sg_add_plugin said nothing of the default build type: $(cat "$t/inside-default.log")"
+grep -F "inside.cpp" "$t/inside-default/compile_commands.json" | grep -q -- "-O2" ||
+  fail "inside.cpp is not compiled with -O2 when no build type is set: $(cat "$t/inside-default/compile_commands.json")"
 [ -f "$t/inside-build/cell/plugins/inside.so" ] || fail "the example did not build cell/plugins/inside.so"
 nm -D --defined-only "$t/inside-build/cell/plugins/inside.so" | grep -q " T sg_plugin_entry$" ||
   fail "inside.so does not export sg_plugin_entry"

@@ -7,8 +7,9 @@ target_include_directories(sg_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(sg_integration_tests PRIVATE sg_io sg_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(sg_integration_tests PRIVATE
   SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
-  SG_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-add_dependencies(sg_integration_tests sg sg_plugins)
+  SG_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  SG_TEST_PLUGIN_DIR="${SG_TEST_PLUGIN_DIR}")
+add_dependencies(sg_integration_tests sg sg_plugins sg_test_plugins)
 gtest_discover_tests(sg_integration_tests)
 
 # The DDS tools (sg-sim --publish, sg record, sg replay, sg dot) in separate

@@ -132,7 +132,8 @@ INSTANTIATE_TEST_SUITE_P(
                               "answered 0 (does not hold) where evaluate answered 1 (holds)"},
                       BadCase{"fake_explain_unterminated.so", "explain", "the text has no NUL in its 128 bytes"},
                       BadCase{"fake_explain_overflow.so", "explain",
-                              "measure_count 5 is more than SG_EXPLAIN_MAX_MEASURES (4)"}),
+                              "measure_count 5 is more than SG_EXPLAIN_MAX_MEASURES (4)"},
+                      BadCase{"fake_wrong_reach.so", "reach", "holds at a surface distance of"}),
     bad_case_name);
 
 TEST(PluginCheck, ACrashIsReportedWithItsInput) {

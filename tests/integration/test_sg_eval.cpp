@@ -274,6 +274,50 @@ TEST(SgEval, ABandTooNarrowForTheDeclaredNoiseIsWarnedAndTheRunGoesOn) {
   EXPECT_EQ(eval(dir / "log.jsonl").err.find("warning"), std::string::npos);
 }
 
+// A plugin whose evaluate fails is named with its relation, the object and
+// the time of the first failure, as sg plugin-check names it; a plugin whose
+// relation no table admits is warned of at load.
+TEST(SgEval, APluginErrorIsNamedAndAnUnadmittedRelationWarned) {
+  TempDir dir;
+  const std::string cell = std::string("[types.ball]\nshape = \"sphere\"\nradius_m = 0.03\n\n") +
+                           "[types.cube]\nshape = \"cube\"\nedge_m = 0.05\n\n[plugins]\nsearch_path = [\"" +
+                           SG_TEST_PLUGIN_DIR + "\"]\n\n[[plugin]]\nname = \"fake_evaluate_error\"\n\n";
+  std::ofstream(dir / "cell.toml") << cell << "[tables.attributes]\nball = [\"round\"]\ncube = [\"round\"]\n";
+  std::ofstream(dir / "bare.toml") << cell;
+  std::vector<LogFrame> frames;
+  for (int k = 0; k <= 20; ++k) {
+    LogFrame f{k * 10 * kMs, {cube("cube_1", 0, 0, 0.025)}, 0};
+    if (k >= 5) f.objects.push_back({"ball_7", "ball", {0.2, 0, 0.03 + 0.01 * k}, {0, 0, 0, 1}, -1});
+    frames.push_back(f);
+  }
+  write_log(dir / "log.jsonl", frames);
+  const ProcessResult r =
+      run(bin("sg") + " eval --config " + shell_quoted(dir / "cell.toml") + " --poses " + shell_quoted(dir / "log.jsonl"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(cube_1, round, cube_1)"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find(" plugin errors"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sg eval: the first plugin error, at t = 0.05 s: plugin 'fake_evaluate_error' (relation "
+                       "'round') on ball_7: evaluate returned -3 (SG_ERR_STATE)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+
+  const ProcessResult bare =
+      run(bin("sg") + " eval --config " + shell_quoted(dir / "bare.toml") + " --poses " + shell_quoted(dir / "log.jsonl"));
+  EXPECT_EQ(bare.exit_code, 0) << bare.err;
+  EXPECT_EQ(bare.out, "") << "nothing admitted, nothing evaluated";
+  EXPECT_NE(bare.err.find("sg eval: warning: " + (dir / "bare.toml").string() +
+                          ":13: plugin 'fake_evaluate_error' decides 'round', which no row of the admissible tables "
+                          "names"),
+            std::string::npos)
+      << bare.err;
+  std::ofstream(dir / "strict.toml") << "[cell]\nstrict = true\n\n" << cell;
+  const ProcessResult strict =
+      run(bin("sg") + " eval --config " + shell_quoted(dir / "strict.toml") + " --poses " + shell_quoted(dir / "log.jsonl"));
+  EXPECT_EQ(strict.exit_code, 2) << strict.err;
+  EXPECT_NE(strict.err.find("cell.strict = true: 1 warning is an error"), std::string::npos) << strict.err;
+}
+
 TEST(SgEval, TheDefaultConfigIsTheThesisCell) {
   TempDir dir;
   write_log(dir / "log.jsonl", stacking());

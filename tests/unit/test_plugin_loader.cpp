@@ -93,6 +93,39 @@ TEST(PluginLoader, AGoodFakePluginWorksInACell) {
   EXPECT_EQ(m->relation(r.added[0].relation).name, "always");
 }
 
+// A plugin whose relations no admissible-table row names loads, creates and
+// produces nothing: said at load with the plugin's line and the row to add;
+// an error under [cell] strict = true.
+TEST(PluginLoader, ARelationNoTableAdmitsIsWarnedAtLoad) {
+  const std::string bare = cell_with_plugin("name = \"fake_good\"\n");
+  Expected<CellModel> m = build_model(bare);
+  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_EQ(m->warnings().size(), 1u);
+  const std::string& w = m->warnings().front();
+  for (const char* says : {"test_cell.toml:", "plugin 'fake_good' decides 'always'", "no row of the admissible tables",
+                           "never evaluated", "cube = [\"always\"] under [tables.attributes]"}) {
+    EXPECT_NE(w.find(says), std::string::npos) << says << " in: " << w;
+  }
+  // A predicate's row is a triplet; the example names the cell's own type.
+  Expected<CellModel> p = build_model(cell_with_plugin("name = \"fake_wrong_reach\"\n"));
+  ASSERT_TRUE(p) << p.error().message;
+  ASSERT_EQ(p->warnings().size(), 1u);
+  EXPECT_NE(p->warnings().front().find("[\"cube\", \"near_wrongly\", \"cube\"] to [tables] predicates"),
+            std::string::npos)
+      << p->warnings().front();
+  // Admitted: no warning.
+  Expected<CellModel> admitted = build_model(bare + "\n[tables.attributes]\ncube = [\"always\"]\n");
+  ASSERT_TRUE(admitted) << admitted.error().message;
+  EXPECT_TRUE(admitted->warnings().empty()) << admitted->warnings().front();
+  // Strict: the same cell does not load, and says why.
+  Expected<CellModel> strict = build_model("[cell]\nstrict = true\n\n" + bare);
+  ASSERT_FALSE(strict);
+  EXPECT_NE(strict.error().message.find("cell.strict = true: 1 warning is an error"), std::string::npos)
+      << strict.error().message;
+  EXPECT_NE(strict.error().message.find("plugin 'fake_good' decides 'always'"), std::string::npos)
+      << strict.error().message;
+}
+
 TEST(PluginLoader, AnAbi1PluginIsRefusedWithHowToRebuildIt) {
   const PluginFailure f = failure_of(kFakes / "fake_abi1.so", "fake_abi1");
   EXPECT_EQ(f.reason, PluginLoadError::kAbiMismatch);

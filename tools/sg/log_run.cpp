@@ -159,6 +159,12 @@ void LogRun::run(SceneState& state, const Before& before, const After& after) {
     const auto start = std::chrono::steady_clock::now();
     const StepResult r = step(state, input.frame(t));
     totals_.add(r, std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start));
+    if (r.stats.plugin_errors > 0 && totals_.first_plugin_error.empty()) {
+      const PluginErrorAt& e = r.stats.first_plugin_error;
+      totals_.first_plugin_error =
+          plugin_error_text(state.model(), e, state.object(e.subject).view.id, state.object(e.object).view.id);
+      totals_.first_plugin_error_t_ns = t;
+    }
     if (after) after(t, k, r);
   }
 }
@@ -175,6 +181,11 @@ void LogRun::print_summary() const {
   if (s.rejected_total() > 0 || s.pool_full > 0 || s.plugin_errors > 0) {
     std::cerr << tool_ << ": the engine refused " << s.rejected_total() << " samples; " << s.pool_full
               << " triplets did not fit capacity.triplets; " << s.plugin_errors << " plugin errors\n";
+  }
+  if (!totals_.first_plugin_error.empty()) {
+    std::cerr << tool_ << ": the first plugin error, at t = "
+              << number_text(static_cast<double>(totals_.first_plugin_error_t_ns) / 1e9) << " s: "
+              << totals_.first_plugin_error << " (sg plugin-check tests the plugin alone)\n";
   }
 }
 

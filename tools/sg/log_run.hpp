@@ -55,6 +55,9 @@ struct LogRunTotals {
   std::size_t input_issues = 0;
   std::chrono::nanoseconds busy{0}, worst{0};
   StepStats stats;
+  // The run's first plugin error, in words, with its cycle's time ("" none).
+  std::string first_plugin_error;
+  std::int64_t first_plugin_error_t_ns = 0;
 
   void add(const StepResult& r, std::chrono::nanoseconds spent);
 };

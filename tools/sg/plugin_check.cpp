@@ -59,8 +59,9 @@ child process, evaluate over generated objects of every shape and poses
 (scattered, stacked and touching, tilted, on a side, upside down, coincident,
 grazing, far apart, extreme): zero allocations per call, the same answer for
 the same input, no error status, no crash; explain, if the plugin has one,
-answering as evaluate does, well-formed, without allocation; time per call is
-reported.
+answering as evaluate does, well-formed, without allocation; for a predicate,
+every pair it holds for within the reach it declared (the engine pairs no
+objects farther apart); time per call is reported.
 text: the descriptor, then one 'PASS name: detail' or 'FAIL name: detail'
 line per check and 'PASS|FAIL PATH.so'; json: one object (abi_version,
 parameters, checks[] with name, pass, detail and the figures, input for a
@@ -132,6 +133,13 @@ struct Shared {
   char explain_problem[160];         // the first one, in words
   std::uint64_t explain_nondeterministic;
   CallInput first_explain_alloc, first_explain_mismatch, first_explain_malformed, first_explain_nondet;
+  // reach, for predicates: pairs that hold, and those of them farther apart
+  // (surface distance) than the reach the relation declared.
+  std::uint64_t reach_holding_pairs;
+  std::uint64_t reach_violations;
+  double reach_first_distance, reach_first_declared;
+  double reach_max_distance;  // the farthest pair that held
+  CallInput first_reach_violation;
 };
 
 void copy_view(const sg_object_view& v, ViewCopy& out) noexcept {
@@ -169,14 +177,26 @@ double height_of(const sg::ObjectType& t) {
   }
 }
 
+// Half its extent along world x when upright (a tool point has none).
+double half_width_of(const sg::ObjectType& t) {
+  switch (t.shape) {
+    case SG_SHAPE_BOX: return t.dims[0] / 2;
+    case SG_SHAPE_CYLINDER:
+    case SG_SHAPE_CONE:
+    case SG_SHAPE_SPHERE: return t.dims[0];
+    default: return 0;
+  }
+}
+
 struct GenObject {
   std::string id;
   std::string type;
   double height;
+  double half_width;
 };
 
 const char* const kSceneKinds[] = {"scattered", "stacked", "tilted", "on_a_side", "upside_down",
-                                   "coincident", "grazing", "far_apart", "extreme"};
+                                   "coincident", "grazing", "far_apart", "extreme", "spaced"};
 constexpr std::size_t kSceneKindCount = sizeof kSceneKinds / sizeof kSceneKinds[0];
 
 // Poses of every object for scene kind `kind`.
@@ -194,6 +214,7 @@ void generate_scene(std::size_t kind, std::mt19937_64& rng, const std::vector<Ge
   auto yaw = [&] { return axis_angle(0, 0, 1, pi * u(rng)); };
   out.clear();
   double stack_z = 0;  // top of the current stack
+  double spaced_x = 0;  // centre of the last object of a spaced row
   std::array<double, 2> stack_xy{0, 0};
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const GenObject& o = objects[i];
@@ -234,10 +255,17 @@ void generate_scene(std::size_t kind, std::mt19937_64& rng, const std::vector<Ge
         s.position = {1e3 * u(rng), 1e3 * u(rng), 1e2 * (u(rng) + 1)};
         s.orientation = random_rotation();
         break;
-      default:  // extreme: far from the origin, below the table, tiny offsets
+      case 8:  // extreme: far from the origin, below the table, tiny offsets
         s.position = {1e5 + 1e-12 * static_cast<double>(i), -1e5, i % 2 ? -1e3 : 1e-12};
         s.orientation = random_rotation();
         break;
+      default: {  // spaced: upright on the table in a row, gaps from 0.1 mm to 1 m (log-uniform)
+        std::uniform_real_distribution<double> exponent(-4.0, 0.0);
+        if (i > 0) spaced_x += objects[i - 1].half_width + std::pow(10.0, exponent(rng)) + o.half_width;
+        s.position = {spaced_x, 0, o.height / 2};
+        s.orientation = {0, 0, 0, 1};
+        break;
+      }
     }
     out.push_back(s);
   }
@@ -284,6 +312,10 @@ class Driver {
         pairs_(target.kind == SG_KIND_PREDICATE),
         calls_wanted_(calls_wanted),
         r_(r) {
+    const sg_plugin& d = plugin_.descriptor();
+    for (std::uint32_t rel = 0; rel < d.relation_count; ++rel) {
+      reach_.push_back(d.reach != nullptr ? d.reach(plugin_.instance(), rel) : 0.0);  // as the engine reads it
+    }
     times_us_.reserve(calls_wanted + 4096);
     first_answers_.reserve(std::size_t{4096} * 4);
   }
@@ -390,6 +422,7 @@ class Driver {
     ++r_.calls;
     if (times_us_.size() < times_us_.capacity()) times_us_.push_back(static_cast<double>(t1 - t0) / 1e3);
     record(v1, v2, allocs);
+    if (object != nullptr && v1 == SG_HOLDS) check_reach(rel, subject, *object);
     if (d.explain != nullptr) call_explain(rel, mode, subject, object, v1);
   }
 
@@ -421,6 +454,26 @@ class Driver {
     if (!formed) return;
     if ((e1 != e2 || !same(explained_[0], explained_[1])) && r_.explain_nondeterministic++ == 0) {
       r_.first_explain_nondet = r_.current;
+    }
+  }
+
+  // The reach contract (sg/plugin.h, reach): a predicate holds only for
+  // pairs whose surfaces are at most its declared reach apart, or the
+  // engine's broadphase, which pairs only objects within the largest reach,
+  // never asks it. Measured by the host's own surface distance, with a
+  // tolerance for its numerics (1 um, or 1e-6 of the distance).
+  void check_reach(sg_relation_index rel, const sg_object_view& subject, const sg_object_view& object) {
+    double distance = 0;
+    const sg_host& host = state_.host();
+    if (host.surface_distance(host.ctx, subject.index, object.index, &distance) != SG_OK) return;
+    ++r_.reach_holding_pairs;
+    r_.reach_max_distance = std::max(r_.reach_max_distance, distance);
+    const double declared = rel < reach_.size() ? reach_[rel] : 0.0;
+    if (distance <= declared + std::max(1e-6, 1e-6 * distance)) return;
+    if (r_.reach_violations++ == 0) {
+      r_.first_reach_violation = r_.current;
+      r_.reach_first_distance = distance;
+      r_.reach_first_declared = declared;
     }
   }
 
@@ -542,6 +595,7 @@ class Driver {
   const std::uint64_t calls_wanted_;
   Shared& r_;
   std::vector<sg::ObjectIndex> index_;
+  std::vector<double> reach_;  // declared, by relation index
   std::vector<double> times_us_;
   std::vector<std::int32_t> first_answers_;
   sg_explanation explained_[2] = {};
@@ -875,7 +929,7 @@ std::vector<GenObject> objects_of(const sg::CellModel& model) {
   std::vector<GenObject> objects;
   for (const sg::ObjectType& t : model.types()) {
     for (int k = 1; k <= 2 && objects.size() + 1 < model.config().max_objects; ++k) {
-      objects.push_back({t.name + "_" + std::to_string(k), t.name, height_of(t)});
+      objects.push_back({t.name + "_" + std::to_string(k), t.name, height_of(t), half_width_of(t)});
     }
   }
   return objects;
@@ -1049,6 +1103,36 @@ void check_explain(const Shared& r, const sg_plugin& d, Report& report) {
   report.add(c);
 }
 
+// Predicates: every pair that held lay within the declared reach.
+void check_reach(const Shared& r, const sg_plugin& d, Report& report) {
+  using sg::number_text;
+  if (d.kind != SG_KIND_PREDICATE) return;  // attributes and derived attributes have no pairs
+  Check c{"reach", r.reach_violations == 0,
+          std::to_string(r.reach_holding_pairs) + " pairs held, the farthest at a surface distance of " +
+              number_text(r.reach_max_distance) + " m: all within the declared reach",
+          {{"holding_pairs", r.reach_holding_pairs},
+           {"violations", r.reach_violations},
+           {"max_holding_distance_m", r.reach_max_distance}}};
+  if (r.reach_holding_pairs == 0) c.detail = "no pair held in the generated scenes: nothing to compare the reach with";
+  if (r.reach_violations > 0) {
+    const CallInput& in = r.first_reach_violation;
+    const char* rel = in.relation >= 0 && static_cast<std::uint32_t>(in.relation) < d.relation_count
+                          ? d.relations[in.relation].name
+                          : "?";
+    c.detail = std::to_string(r.reach_violations) + " of " + std::to_string(r.reach_holding_pairs) +
+               " holding pairs lie beyond the reach; first: '" + rel + "' holds at a surface distance of " +
+               number_text(r.reach_first_distance) + " m, but reach() declared " +
+               number_text(r.reach_first_declared) + " m, on " + input_text(in, d) +
+               ". The engine pairs only objects within the reach: this triplet would appear late and vanish "
+               "early. reach() must return at least the largest distance at which the relation holds under "
+               "its destroy threshold";
+    c.extra["input"] = input_json(in, d);
+    c.extra["distance_m"] = r.reach_first_distance;
+    c.extra["declared_reach_m"] = r.reach_first_declared;
+  }
+  report.add(c);
+}
+
 void report_time(const Shared& r, Report& report) {
   using sg::number_text;
   report.add({"time", true,
@@ -1075,6 +1159,7 @@ int evaluate_checks(const Options& o, const sg::CellModel& model, const Target& 
   check_determinism(r, d, report);
   check_errors(r, d, report);
   check_explain(r, d, report);
+  check_reach(r, d, report);
   report_time(r, report);
   return report.finish();
 }
@@ -1088,6 +1173,14 @@ int run(const Options& o) {
   const auto config = cell_config(o, lib, report);
   if (const int* exit = std::get_if<int>(&config)) return *exit;
   const sg::Expected<sg::CellModel> model = build_model(o, std::get<sg::CellConfig>(config));
+  if (model && o.config) {  // the generated cell has no tables on purpose: its warnings would be noise
+    json warnings = json::array();
+    for (const std::string& w : model->warnings()) {
+      std::cerr << "sg plugin-check: warning: " << w << "\n";
+      warnings.push_back(w);
+    }
+    report.out()["warnings"] = std::move(warnings);
+  }
   const std::optional<Target> target = create(o, lib, model, report);
   if (!target) return report.finish();
   return evaluate_checks(o, *model, *target, lib.descriptor(), report);

@@ -88,6 +88,10 @@ void write_status(std::ostream& out, io::Format format, const std::string& cell,
   }
   if (s.stale_objects_._length == 0) line << '-';
   line << " realtime=\"" << io::printable(bounded(s.realtime_)) << '"';
+  if (s.plugin_errors_ > 0) {
+    line << " plugin_errors=" << s.plugin_errors_ << " first_plugin_error=\"" << io::printable(bounded(s.first_plugin_error_))
+         << '"';
+  }
   out << line.str() << '\n';
 }
 

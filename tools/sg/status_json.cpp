@@ -35,6 +35,8 @@ nlohmann::json status_json(const std::string& cell, const sg_msgs_msg_dds__Statu
                       {"pool_used", s.pool_used_},
                       {"pool_capacity", s.pool_capacity_},
                       {"pool_full", s.pool_full_},
+                      {"plugin_errors", s.plugin_errors_},
+                      {"first_plugin_error", bounded(s.first_plugin_error_)},
                       {"incompatible_qos", s.incompatible_qos_},
                       {"realtime", bounded(s.realtime_)}};
   nlohmann::json by_reason = nlohmann::json::array();

@@ -117,6 +117,21 @@ void CycleLoop::measure(std::uint64_t cycle) noexcept {
   }
 }
 
+void CycleLoop::note_plugin_errors(const StepStats& stats) noexcept {
+  counters_.plugin_errors.fetch_add(stats.plugin_errors, std::memory_order_relaxed);
+  if (counters_.first_plugin_error_set.load(std::memory_order_relaxed)) return;
+  CycleCounters::FirstPluginError& f = counters_.first_plugin_error;
+  f.at = stats.first_plugin_error;
+  auto copy = [](const char* id, std::array<char, 64>& out) noexcept {
+    std::size_t n = 0;
+    for (; id != nullptr && id[n] != '\0' && n + 1 < out.size(); ++n) out[n] = id[n];
+    out[n] = '\0';
+  };
+  copy(state_.object(f.at.subject).view.id, f.subject);
+  copy(state_.object(f.at.object).view.id, f.object);
+  counters_.first_plugin_error_set.store(true, std::memory_order_release);
+}
+
 void CycleLoop::run() noexcept {
   timespec next{};
   clock_gettime(CLOCK_MONOTONIC, &next);
@@ -139,6 +154,7 @@ void CycleLoop::run() noexcept {
       counters_.input_errors.fetch_add(refused, std::memory_order_relaxed);
     }
     if (r.stats.pool_full > 0) counters_.pool_full.fetch_add(r.stats.pool_full, std::memory_order_relaxed);
+    if (r.stats.plugin_errors > 0) note_plugin_errors(r.stats);
     counters_.objects.store(state_.object_count(), std::memory_order_relaxed);
     counters_.pool_used.store(state_.triplets().size(), std::memory_order_relaxed);
     emit(r, last_stamp_ns_);

@@ -68,6 +68,16 @@ struct CycleCounters {
   std::atomic<std::uint64_t> changes_dropped{0};// cycles whose changes did not fit the queue
   std::atomic<std::uint32_t> objects{0};
   std::atomic<std::uint32_t> pool_used{0};
+  std::atomic<std::uint64_t> plugin_errors{0};  // evaluate calls that returned a negative status
+  // The run's first plugin error: written once by the cycle thread (ids
+  // copied, cut at 63 bytes), then first_plugin_error_set is released; the
+  // I/O thread reads it after an acquire that sees true.
+  struct FirstPluginError {
+    PluginErrorAt at;
+    std::array<char, 64> subject{};
+    std::array<char, 64> object{};
+  } first_plugin_error;
+  std::atomic<bool> first_plugin_error_set{false};
 };
 
 class CycleLoop {
@@ -96,6 +106,7 @@ class CycleLoop {
   void emit(const StepResult& r, std::int64_t stamp_ns) noexcept;
   bool push(ChangeRecord::Kind kind, std::uint64_t cycle, std::int64_t stamp_ns, const Triplet& t) noexcept;
   void measure(std::uint64_t cycle) noexcept;
+  void note_plugin_errors(const StepStats& stats) noexcept;
 
   SceneState& state_;
   long period_ns_;

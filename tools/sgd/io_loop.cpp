@@ -412,6 +412,14 @@ void IoLoop::publish_status() {
   msg.pool_used_ = c.pool_used.load();
   msg.pool_capacity_ = s_.model.config().max_triplets;
   msg.pool_full_ = c.pool_full.load();
+  msg.plugin_errors_ = c.plugin_errors.load(std::memory_order_relaxed);
+  if (first_plugin_error_.empty() && c.first_plugin_error_set.load(std::memory_order_acquire)) {
+    const CycleCounters::FirstPluginError& f = c.first_plugin_error;
+    first_plugin_error_ = plugin_error_text(s_.model, f.at, f.subject.data(), f.object.data());
+    std::cerr << "sgd: plugin error: " << first_plugin_error_
+              << " (the first; status counts the rest as plugin_errors; sg plugin-check tests the plugin alone)\n";
+  }
+  dds::copy_string(msg.first_plugin_error_, first_plugin_error_);
   msg.incompatible_qos_ = incompatible_qos_;
   std::vector<sg_msgs_msg_dds__SourceStatus_> sources;
   for (const auto& [name, src] : intake_.sources()) {
@@ -450,7 +458,8 @@ void IoLoop::publish_status() {
   // since the last one.
   const bool lost_changes = msg.pool_full_ > last_pool_full_ || msg.changes_dropped_ > last_changes_dropped_;
   const bool warn = msg.overruns_ > last_overruns_ || msg.input_errors_ > last_input_errors_ || !stale.empty() ||
-                    incompatible_qos_ > 0;
+                    incompatible_qos_ > 0 || msg.plugin_errors_ > last_plugin_errors_;
+  last_plugin_errors_ = msg.plugin_errors_;
   std::string summary = lost_changes ? "triplets or changes lost (capacity.triplets too small?)"
                         : warn       ? "running, with problems: see the values"
                                      : "running";
@@ -470,6 +479,7 @@ void IoLoop::publish_status() {
       {"stale_objects", std::to_string(stale.size())},
       {"objects_retired", std::to_string(msg.objects_retired_)},
       {"pool_used", std::to_string(msg.pool_used_) + "/" + std::to_string(msg.pool_capacity_)},
+      {"plugin_errors", std::to_string(msg.plugin_errors_)},
       {"sources", std::to_string(sources.size())},
       {"run_id", hex(s_.identity.run_id)},
       {"pid", std::to_string(s_.identity.pid)},

@@ -157,6 +157,8 @@ class IoLoop {
   std::uint64_t cyclone_lost_ = 0, cyclone_rejected_ = 0;
   // The status values at the last diagnostics, to tell what grew since.
   std::uint64_t last_overruns_ = 0, last_input_errors_ = 0, last_pool_full_ = 0, last_changes_dropped_ = 0;
+  std::uint64_t last_plugin_errors_ = 0;
+  std::string first_plugin_error_;  // in words, once the cycle thread has told it
 };
 
 }  // namespace sg::service

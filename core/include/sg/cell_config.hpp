@@ -139,6 +139,7 @@ struct CellConfig {
   double stale_after_s = 1.0;          // service: an object is stale past this without a pose
   double retire_after_s = 0.0;         // service: an object leaves past this without a pose (0: never)
   std::filesystem::path actions_file;  // [cell] actions: the cell's actions and watches (docs/CONDITIONS.md); "" none
+  bool strict = false;                 // [cell] strict: the model's warnings at load are errors
   double change_distance_m = 0.001;    // change detection (thesis: rho-bar)
   double change_angle_rad = 0.0087266; // change detection (thesis: theta-bar), 0.5 deg
   std::uint32_t max_objects = 256;

@@ -174,6 +174,7 @@ class CellModel {
   void take_reaches();
   void warn_of_narrow_bands();
   void resolve_tables();
+  void warn_of_unadmitted_relations();
 
   CellConfig config_;
   std::vector<ObjectType> types_;

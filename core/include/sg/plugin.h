@@ -319,10 +319,19 @@ typedef struct sg_plugin {
   int32_t (*evaluate)(const void* instance, sg_relation_index relation_index, sg_mode mode,
                       const sg_object_view* subject, const sg_object_view* object, const sg_host* host);
 
-  /* Optional (NULL: 0 for every relation). NOT real-time. The largest surface
-   * distance at which the relation can still hold under its destroy
-   * threshold: the host's broadphase only pairs objects closer than the
-   * largest reach. Asked for predicates only. */
+  /* Optional (NULL: 0 for every relation). NOT real-time. Asked for
+   * predicates only, once after create.
+   * THE CONTRACT: evaluate may answer SG_HOLDS, in either mode, only for a
+   * pair whose surfaces are at most reach(relation) apart (metres, as
+   * sg_host.surface_distance measures). The host's broadphase pairs only
+   * objects closer than the largest reach of the cell's admitted
+   * predicates, so a pair that holds farther apart is asked only by chance:
+   * its triplet appears late and vanishes early, with no error. Return the
+   * largest distance at which the relation can still hold under its destroy
+   * threshold: 0 only for relations of touching objects; a relation that
+   * holds at any distance must bound it (a parameter), or it costs the
+   * broadphase every pair. sg plugin-check tests this over generated
+   * scenes and names the first pair that holds beyond its reach. */
   double (*reach)(const void* instance, sg_relation_index relation_index);
 
   /* Optional (NULL: nothing to free). NOT real-time. */

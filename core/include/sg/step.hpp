@@ -6,6 +6,8 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <string>
+#include <string_view>
 
 #include "sg/cell_model.hpp"
 #include "sg/ids.hpp"
@@ -23,6 +25,23 @@ struct Triplet {
 
 // The stable order in which tools print triplets: SceneState::stable_less.
 
+// Where a plugin first failed in a cycle: the relation, the objects (object
+// == subject for an attribute) and the negative status evaluate returned.
+// Indexes, not names: the cycle path copies no string.
+struct PluginErrorAt {
+  RelationId relation;
+  ObjectIndex subject;
+  ObjectIndex object;
+  std::int32_t status = 0;
+};
+
+// "plugin 'inside' (relation 'inside') on (part_3, tray_1): evaluate returned
+// -3 (SG_ERR_STATE)": an error named as sg plugin-check names it. Not
+// real-time (it builds a string); the ids are passed in because the objects
+// may have left by the time a tool words it.
+std::string plugin_error_text(const CellModel& model, const PluginErrorAt& at, std::string_view subject_id,
+                              std::string_view object_id);
+
 // Counters of one cycle. Nothing on the cycle path logs: it counts.
 struct StepStats {
   std::uint32_t samples = 0;            // samples in the frame
@@ -30,6 +49,7 @@ struct StepStats {
   std::uint32_t candidate_pairs = 0;    // pairs the broadphase found close enough
   std::uint32_t evaluations = 0;        // plugin evaluate calls
   std::uint32_t plugin_errors = 0;      // evaluate returned a negative status
+  PluginErrorAt first_plugin_error;     // the first of them (when plugin_errors > 0)
   std::uint32_t pool_full = 0;          // triplets that did not fit the pool
   std::uint32_t change_overflow = 0;    // changes that did not fit the change list
   std::uint32_t objects_removed = 0;    // objects that left with the frame

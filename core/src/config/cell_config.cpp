@@ -78,7 +78,8 @@ std::filesystem::path relative_path(TomlReader& r, const toml::node& n, const st
 }
 
 void read_cell(TomlReader& r, const toml::table& t, CellConfig& c) {
-  r.check_keys(t, "cell", {"name", "period_ms", "stale_after_ms", "retire_after_ms", "actions"});
+  r.check_keys(t, "cell", {"name", "period_ms", "stale_after_ms", "retire_after_ms", "actions", "strict"});
+  if (const auto* n = t.get("strict")) c.strict = r.boolean(*n, "cell.strict").value_or(false);
   if (const auto* n = t.get("name")) c.name = name(r, *n, "cell.name");
   if (const auto* n = t.get("actions")) {
     // Read by the tools that check conditions (sg check, sgd): the language

@@ -130,6 +130,13 @@ Expected<CellModel> CellModel::build(const CellConfig& config,
     m.take_reaches();
     m.warn_of_narrow_bands();
     m.resolve_tables();
+    m.warn_of_unadmitted_relations();
+    if (config.strict && !m.warnings_.empty()) {
+      std::string all;
+      for (const std::string& w : m.warnings_) all += "\n  " + w;
+      return Error{config.source.string() + ": cell.strict = true: " + std::to_string(m.warnings_.size()) +
+                   (m.warnings_.size() == 1 ? " warning is an error:" : " warnings are errors:") + all};
+    }
   } catch (const BuildError& e) {
     return Error{e.message};
   }
@@ -356,6 +363,37 @@ void CellModel::resolve_tables() {
   for (auto& v : attributes_of_) std::sort(v.begin(), v.end());
   for (auto& v : derived_of_) std::sort(v.begin(), v.end());
   for (auto& v : predicates_of_) std::sort(v.begin(), v.end());
+}
+
+// A relation that no row of the admissible tables names is never
+// evaluated: its plugin loads and creates, and produces nothing. Said at
+// load, with the row to add, in the cell's own type names.
+void CellModel::warn_of_unadmitted_relations() {
+  std::vector<bool> admitted(relations_.size(), false);
+  for (const auto* lists : {&attributes_of_, &derived_of_, &predicates_of_}) {
+    for (const std::vector<RelationId>& list : *lists) {
+      for (const RelationId r : list) admitted[r.value()] = true;
+    }
+  }
+  // A type to write the example row with: the first that is not a gripper.
+  std::string example = types_.empty() ? std::string("TYPE") : types_.front().name;
+  for (const ObjectType& t : types_) {
+    if (!t.is_gripper) {
+      example = t.name;
+      break;
+    }
+  }
+  for (std::size_t i = 0; i < relations_.size(); ++i) {
+    if (admitted[i]) continue;
+    const Relation& r = relations_[i];
+    const PluginConfig& p = config_.plugins[r.plugin];
+    const std::string row = r.kind == SG_KIND_PREDICATE
+                                ? "[\"" + example + "\", \"" + r.name + "\", \"" + example + "\"] to [tables] predicates"
+                                : example + " = [\"" + r.name + "\"] under [tables.attributes]";
+    warnings_.push_back(p.pos.str() + ": plugin '" + p.name + "' decides '" + r.name +
+                        "', which no row of the admissible tables names: it is never evaluated and no triplet of it "
+                        "appears; add a row such as " + row + " (with the types it applies to)");
+  }
 }
 
 std::filesystem::path default_plugin_dir_for(const std::filesystem::path& exe) {

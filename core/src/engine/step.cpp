@@ -116,7 +116,9 @@ struct StepEngine {
     const int32_t v = plugin.descriptor().evaluate(plugin.instance(), rel.plugin_relation, mode,
                                                    &s.objects[a.value()].view,
                                                    b != nullptr ? &s.objects[b->value()].view : nullptr, &s.host);
-    if (v < 0) ++result.stats.plugin_errors;
+    if (v < 0 && result.stats.plugin_errors++ == 0) {
+      result.stats.first_plugin_error = PluginErrorAt{r, a, b != nullptr ? *b : a, v};
+    }
     return v;
   }
 
@@ -547,6 +549,20 @@ struct StepEngine {
 };
 
 }  // namespace
+
+std::string plugin_error_text(const CellModel& model, const PluginErrorAt& at, std::string_view subject_id,
+                              std::string_view object_id) {
+  const Relation& rel = model.relation(at.relation);
+  const char* plugin = model.plugins()[rel.plugin].descriptor().name;
+  const char* status = at.status == SG_ERR_PARAM   ? " (SG_ERR_PARAM)"
+                       : at.status == SG_ERR_NOMEM ? " (SG_ERR_NOMEM)"
+                       : at.status == SG_ERR_STATE ? " (SG_ERR_STATE)"
+                                                   : "";
+  std::string on = rel.kind == SG_KIND_PREDICATE ? "(" + std::string(subject_id) + ", " + std::string(object_id) + ")"
+                                                 : std::string(subject_id);
+  return "plugin '" + std::string(plugin) + "' (relation '" + rel.name + "') on " + on + ": evaluate returned " +
+         std::to_string(at.status) + status;
+}
 
 StepResult step(SceneState& state, const PoseFrame& frame) noexcept {
   engine::SceneData& data = state.data();

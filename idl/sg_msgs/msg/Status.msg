@@ -34,6 +34,11 @@ uint32 pool_used
 uint32 pool_capacity
 # Triplets that did not fit the pool.
 uint64 pool_full
+# Plugin evaluate calls that returned an error, and the first of the run in
+# words ("plugin 'inside' (relation 'inside') on (part_3, tray_1): evaluate
+# returned -3 (SG_ERR_STATE)"); empty when none.
+uint64 plugin_errors
+string<=255 first_plugin_error
 # Endpoints of the cell's topics that asked for QoS sgd does not offer, or offered what it does not ask.
 uint64 incompatible_qos
 SourceStatus[<=256] sources
