@@ -3,7 +3,6 @@ add_executable(sg_unit_tests
   test_learn.cpp
   test_task.cpp
   test_triplet_pool.cpp
-  test_pose_mailbox.cpp
   test_realtime.cpp
   test_geometry.cpp
   test_support_property.cpp
@@ -36,6 +35,14 @@ target_compile_definitions(sg_unit_tests PRIVATE
   SG_TEST_PLUGIN_DIR="${SG_TEST_PLUGIN_DIR}")
 add_dependencies(sg_unit_tests sg_plugins sg_test_plugins)
 gtest_discover_tests(sg_unit_tests)
+
+# The lock-free hand-overs between sgd's threads (the pose mailbox, the
+# change ring), in an executable of their own: the ThreadSanitizer build
+# (CMakePresets.json "tsan") builds this, not the whole unit suite.
+add_executable(sg_rt_unit_tests test_pose_mailbox.cpp)
+target_include_directories(sg_rt_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/core/src)
+target_link_libraries(sg_rt_unit_tests PRIVATE sg::core sg_warnings GTest::gtest_main Threads::Threads)
+gtest_discover_tests(sg_rt_unit_tests)
 
 # The allocation-free proof runs in its own executable: the probe replaces the
 # allocator of the executable it is linked into (so not under a sanitizer).

@@ -77,8 +77,19 @@ TEST(WebPage, ShowsTheStackingSceneLiveInAHeadlessBrowser) {
   Background page("node " + shell_quoted(kNodeDir / "page_test.mjs") + " " + shell_quoted(url) + " " + shell_quoted(dir.path()));
   ASSERT_TRUE(eventually([&] { return page.out().find("ready") != std::string::npos; }, 30s)) << page.err();
 
+  // The page draws each state once sg web has laid it out (a Graphviz run
+  // per graph); a state shorter than that is drawn over by the next, as an
+  // operator would not see it either. Under a sanitizer sg web lays out
+  // several times slower: the scene is played at half the speed, so that
+  // its shortest states (1.1 s of scene time: 275 ms at 4x, which an ASan
+  // build on a loaded machine has missed) outlast a layout.
+#ifdef SG_SANITIZED
+  const char* const speed = "2";
+#else
+  const char* const speed = "4";
+#endif
   const ProcessResult sim = run(bin("sg-sim") + " --scenario " + shell_quoted(scenario_path("thesis_test1_stacking.toml")) +
-                                " --publish --cell " + cell + " --speed 4 --dds-config " + shell_quoted(kDds));
+                                " --publish --cell " + cell + " --speed " + speed + " --dds-config " + shell_quoted(kDds));
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
   ASSERT_TRUE(eventually([&] {
     const nlohmann::json g = get_json(port, "/cell/" + cell + "/api/graph");
