@@ -11,7 +11,9 @@
 #   5. the installed systemd unit: ExecStart is P/bin/sgd with options sgd knows, its
 #      privileges are the ones real time needs (systemd-analyze verify when present);
 #   6. the unit's command line, run as systemd would run it (config, env file, DDS
-#      config), serves the example cell live: sg replay -> sgd -> sg echo / sg record.
+#      config), serves the example cell live: sg replay -> sgd -> sg echo / sg record;
+#   7. docs/PLUGINS.md's walkthrough: its shell commands run as written
+#      (walk_plugins_doc.py), their shown output compared.
 # Any missing step fails the test.
 #
 # usage: test_install_and_sdk.sh BUILD_DIR SOURCE_DIR [CMAKE [CTEST]]
@@ -319,5 +321,10 @@ live_changes=$(grep -oE "[+-] \(cube_1, inside, tray_1\)" "$t/echo.txt" | tr '\n
 "$P/bin/sg" eval --config "$t/etc/sg/tray_cell.toml" --poses "$t/recorded.jsonl" >"$t/recorded.txt" \
   2>"$t/recorded.err" || fail "sg eval of the recording failed: $(cat "$t/recorded.err")"
 diff "$t/tray.txt" "$t/recorded.txt" >&2 || fail "sg eval of the recording differs from that of the log (above)"
+
+# --- 7. docs/PLUGINS.md's walkthrough, its commands as written ---------------
+step "docs/PLUGINS.md walkthrough, as written"
+logged "$t/walk.log" python3 "$src/tests/install/walk_plugins_doc.py" "$src/docs/PLUGINS.md" "$src" "$P" "$t/walk"
+tail -n 1 "$t/walk.log"
 
 echo "install and plugin SDK: all steps passed"
