@@ -4,6 +4,7 @@ add_executable(sg_unit_tests
   test_task.cpp
   test_triplet_pool.cpp
   test_realtime.cpp
+  test_sdk_geometry.cpp
   test_geometry.cpp
   test_support_property.cpp
   test_support_scenes.cpp

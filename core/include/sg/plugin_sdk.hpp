@@ -168,6 +168,142 @@ inline bool all_finite(const double* v, std::size_t n) noexcept {
   return true;
 }
 
+// ---------------------------------------------------------------- geometry
+//
+// What every predicate on an object's shape computes from its view, once
+// here (REAL-TIME: arithmetic only, no allocation). World coordinates,
+// metres; a direction need not be normalised unless said.
+
+struct Vec3 {
+  double x = 0, y = 0, z = 0;
+};
+constexpr Vec3 operator+(const Vec3& a, const Vec3& b) noexcept { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+constexpr Vec3 operator-(const Vec3& a, const Vec3& b) noexcept { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+constexpr Vec3 operator-(const Vec3& a) noexcept { return {-a.x, -a.y, -a.z}; }
+constexpr Vec3 operator*(double k, const Vec3& a) noexcept { return {k * a.x, k * a.y, k * a.z}; }
+constexpr double dot(const Vec3& a, const Vec3& b) noexcept { return a.x * b.x + a.y * b.y + a.z * b.z; }
+
+// The view's position (its bounding-box centre, or a tool point).
+constexpr Vec3 centre(const sg_object_view& v) noexcept { return {v.position[0], v.position[1], v.position[2]}; }
+
+// Body axis k (0: x, 1: y, 2: z) in world coordinates: column k of the
+// rotation. A cylinder's and a cone's axis is axis 2 (the cone's apex on +).
+constexpr Vec3 axis(const sg_object_view& v, int k) noexcept {
+  return {v.rotation[0 * 3 + k], v.rotation[1 * 3 + k], v.rotation[2 * 3 + k]};
+}
+
+// The support function of the view's shape about its centre: the largest
+// dot(p - centre, u) over the shape's points p, for a UNIT world vector u —
+// how far the shape reaches along u (for a cone not symmetric: the apex is a
+// point, the base a disc). 0 for a tool point.
+inline double support(const sg_object_view& v, const Vec3& u) noexcept {
+  switch (v.shape) {
+    case SG_SHAPE_BOX:
+      return 0.5 * (std::fabs(dot(u, axis(v, 0))) * v.dims[0] + std::fabs(dot(u, axis(v, 1))) * v.dims[1] +
+                    std::fabs(dot(u, axis(v, 2))) * v.dims[2]);
+    case SG_SHAPE_SPHERE: return v.dims[0];
+    case SG_SHAPE_CYLINDER: {
+      const double c = dot(u, axis(v, 2));
+      return v.dims[0] * std::sqrt(std::fmax(0.0, 1.0 - c * c)) + 0.5 * v.dims[1] * std::fabs(c);
+    }
+    case SG_SHAPE_CONE: {  // base disc at -h/2 along the axis, apex at +h/2
+      const double c = dot(u, axis(v, 2));
+      const double apex = 0.5 * v.dims[1] * c;
+      const double base = -0.5 * v.dims[1] * c + v.dims[0] * std::sqrt(std::fmax(0.0, 1.0 - c * c));
+      return std::fmax(apex, base);
+    }
+    default: return 0.0;
+  }
+}
+
+// A point of the shape farthest along the UNIT world vector u (where the
+// support function is attained; on a face or an edge facing u exactly, one
+// of its points: a corner, a rim point or the face's centre, consistently).
+inline Vec3 support_point(const sg_object_view& v, const Vec3& u) noexcept {
+  const Vec3 c = centre(v);
+  switch (v.shape) {
+    case SG_SHAPE_BOX: {
+      Vec3 p = c;
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 e = axis(v, k);
+        const double d = dot(u, e);
+        p = p + ((d > 0 ? 0.5 : d < 0 ? -0.5 : 0.0) * v.dims[k]) * e;
+      }
+      return p;
+    }
+    case SG_SHAPE_SPHERE: return c + v.dims[0] * u;
+    case SG_SHAPE_CYLINDER:
+    case SG_SHAPE_CONE: {
+      const Vec3 a = axis(v, 2);
+      const double along = dot(u, a);
+      const Vec3 radial = u - along * a;  // u's part across the axis
+      const double r = std::sqrt(dot(radial, radial));
+      const Vec3 rim = r > 1e-12 ? (v.dims[0] / r) * radial : Vec3{};
+      const double h = 0.5 * v.dims[1];
+      if (v.shape == SG_SHAPE_CYLINDER) return c + (along >= 0 ? h : -h) * a + rim;
+      const Vec3 apex = c + h * a;
+      const Vec3 base = c + rim - h * a;
+      return dot(apex - c, u) >= dot(base - c, u) ? apex : base;
+    }
+    default: return c;
+  }
+}
+
+// The world axis-aligned bounding box of the exact shape (not of its
+// bounding box): lo and hi corners.
+struct Bounds {
+  Vec3 lo, hi;
+};
+inline Bounds world_bounds(const sg_object_view& v) noexcept {
+  const Vec3 c = centre(v);
+  const double ex = support(v, {1, 0, 0}), nx = support(v, {-1, 0, 0});
+  const double ey = support(v, {0, 1, 0}), ny = support(v, {0, -1, 0});
+  const double ez = support(v, {0, 0, 1}), nz = support(v, {0, 0, -1});
+  return {{c.x - nx, c.y - ny, c.z - nz}, {c.x + ex, c.y + ey, c.z + ez}};
+}
+
+// A box's face: its outward unit normal, its centre and its four corners in
+// order around the face (counter-clockwise seen from outside).
+struct Face {
+  Vec3 normal;
+  Vec3 centre;
+  Vec3 corners[4];
+};
+// Of a BOX view, the face whose outward normal is closest to the direction d
+// (d need not be unit): d = (0, 0, -1) gives the face it rests on, (0, 0, 1)
+// its top. For any other shape, a degenerate face at the centre with normal
+// 0 (a flat face of a cylinder or cone is a disc: its centre is
+// centre ± h/2 along axis 2, its radius dims[0]).
+inline Face box_face(const sg_object_view& v, const Vec3& d) noexcept {
+  Face f{};
+  f.centre = centre(v);
+  if (v.shape != SG_SHAPE_BOX) {
+    for (Vec3& p : f.corners) p = f.centre;
+    return f;
+  }
+  int best = 0;
+  double best_dot = 0, sign = 1;
+  for (int k = 0; k < 3; ++k) {
+    const double t = dot(d, axis(v, k));
+    if (k == 0 || std::fabs(t) > best_dot) {
+      best = k;
+      best_dot = std::fabs(t);
+      sign = t >= 0 ? 1.0 : -1.0;
+    }
+  }
+  const Vec3 n = sign * axis(v, best);
+  const int i = (best + 1) % 3, j = (best + 2) % 3;  // (i, j, best) is right-handed
+  const Vec3 a = (0.5 * v.dims[i]) * axis(v, i);
+  const Vec3 b = (sign * 0.5 * v.dims[j]) * axis(v, j);  // flipped with the normal: stays counter-clockwise
+  f.normal = n;
+  f.centre = f.centre + (0.5 * v.dims[best]) * n;
+  f.corners[0] = f.centre + a + b;
+  f.corners[1] = f.centre - a + b;
+  f.corners[2] = f.centre - a - b;
+  f.corners[3] = f.centre + a - b;
+  return f;
+}
+
 // ---------------------------------------------------------------- create
 
 // Thrown by a plugin's constructor to refuse its parameters: create returns

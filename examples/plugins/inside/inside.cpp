@@ -37,44 +37,13 @@ namespace {
 
 constexpr double kRadiansPerDegree = std::numbers::pi / 180.0;
 
-// --- geometry (REAL-TIME: arithmetic only) ----------------------------------
-
-struct Vec {
-  double x, y, z;
-};
-
-double dot(const Vec& a, const Vec& b) noexcept { return a.x * b.x + a.y * b.y + a.z * b.z; }
-
-// Body axis k of a view, in world coordinates (column k of the rotation).
-Vec axis(const sg_object_view& v, int k) noexcept {
-  return {v.rotation[0 * 3 + k], v.rotation[1 * 3 + k], v.rotation[2 * 3 + k]};
-}
-
-// The support function of x's shape about its centre: the largest
-// (p - centre) . u over the points p of the shape, for a unit world vector u.
-// It is the half-extent of x along u (for a cone, not symmetric: the apex is
-// one point, the base a disc).
-double support(const sg_object_view& x, const Vec& u) noexcept {
-  switch (x.shape) {
-    case SG_SHAPE_BOX:
-      return 0.5 * (std::fabs(dot(u, axis(x, 0))) * x.dims[0] + std::fabs(dot(u, axis(x, 1))) * x.dims[1] +
-                    std::fabs(dot(u, axis(x, 2))) * x.dims[2]);
-    case SG_SHAPE_SPHERE:
-      return x.dims[0];
-    case SG_SHAPE_CYLINDER: {
-      const double c = dot(u, axis(x, 2));
-      return x.dims[0] * std::sqrt(std::max(0.0, 1.0 - c * c)) + 0.5 * x.dims[1] * std::fabs(c);
-    }
-    case SG_SHAPE_CONE: {  // base disc at -h/2 along the axis, apex at +h/2
-      const double c = dot(u, axis(x, 2));
-      const double apex = 0.5 * x.dims[1] * c;
-      const double base = -0.5 * x.dims[1] * c + x.dims[0] * std::sqrt(std::max(0.0, 1.0 - c * c));
-      return std::max(apex, base);
-    }
-    default:
-      return 0.0;
-  }
-}
+// The geometry comes from the SDK (<sg/plugin_sdk.hpp> "geometry"): body
+// axes, and the support function of each shape, which is how far a part
+// reaches along a direction whatever its pose.
+using sg::sdk::axis;
+using sg::sdk::dot;
+using sg::sdk::support;
+using Vec = sg::sdk::Vec3;
 
 class Inside {
  public:
@@ -120,7 +89,7 @@ class Inside {
 
     // Height: x's lowest point (along the container's z) between the inner
     // floor and the rim.
-    const double bottom = dot(offset, ez) - support(part, Vec{-ez.x, -ez.y, -ez.z});
+    const double bottom = dot(offset, ez) - support(part, -ez);
     const double inner_floor = -0.5 * box.dims[2] + floor_m_;
     const double rim = 0.5 * box.dims[2];
     if (!std::isfinite(bottom)) return SG_ERR_STATE;
@@ -144,7 +113,7 @@ class Inside {
       const Vec& e = axes[k];
       const double centre = dot(offset, e);
       const double high = centre + support(part, e);
-      const double low = centre - support(part, Vec{-e.x, -e.y, -e.z});
+      const double low = centre - support(part, -e);
       if (high > inner_half + margin || low < -inner_half - margin) return false;
     }
     return true;
