@@ -8,7 +8,6 @@ add_executable(sg_acceptance_tests
   test_task.cpp
   test_own_scenes.cpp
   test_noise.cpp
-  test_conditions_service.cpp
   test_mujoco.cpp
   test_faults.cpp
   test_client.cpp
@@ -25,12 +24,14 @@ target_compile_definitions(sg_acceptance_tests PRIVATE
 add_dependencies(sg_acceptance_tests sg sg-sim sgd sg_plugins sg_test_plugins sg_example_stack)
 gtest_discover_tests(sg_acceptance_tests PROPERTIES TIMEOUT 120)
 
-# The service end to end (sg-sim --publish -> sgd -> sg echo), in an
-# executable of its own: the ThreadSanitizer build (CMakePresets.json "tsan")
-# runs these against sgd, and builds this, not the whole acceptance suite.
-add_executable(sg_service_tests test_service.cpp)
+# The service end to end (sg-sim --publish -> sgd -> sg echo) and its
+# condition service, in an executable of their own: the ThreadSanitizer
+# build (CMakePresets.json "tsan") runs these against sgd, and builds this,
+# not the whole acceptance suite.
+add_executable(sg_service_tests test_service.cpp test_conditions_service.cpp)
 target_include_directories(sg_service_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration ${PROJECT_SOURCE_DIR}/tests/support)
-target_link_libraries(sg_service_tests PRIVATE sg_dds sg_warnings GTest::gtest_main nlohmann_json::nlohmann_json Eigen3::Eigen)
+target_link_libraries(sg_service_tests PRIVATE sgd_service sg_dds sg_warnings GTest::gtest_main nlohmann_json::nlohmann_json
+                      Eigen3::Eigen)
 target_compile_definitions(sg_service_tests PRIVATE
   SG_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
   SG_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
