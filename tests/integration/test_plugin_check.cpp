@@ -136,6 +136,27 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"fake_wrong_reach.so", "reach", "holds at a surface distance of"}),
     bad_case_name);
 
+// A file of several plugins: each is checked by --plugin NAME; without it the
+// file's stem names none of them, which the load check says.
+TEST(PluginCheck, EachPluginOfAFileOfSeveralIsCheckedByName) {
+  for (const char* name : {"raised", "level_with"}) {
+    const Checked c = check(kFakes / "fake_pair.so", std::string("--plugin ") + name);
+    EXPECT_EQ(c.exit_code, 0) << name << ": " << c.report.dump(2) << c.err;
+    EXPECT_EQ(c.report["name"], name);
+  }
+  const Checked level = check(kFakes / "fake_pair.so", "--plugin level_with");
+  const auto reach = find_check(level.report, "reach");
+  ASSERT_FALSE(reach.is_null()) << level.report.dump(2);
+  EXPECT_GT(reach["holding_pairs"].get<int>(), 0) << "level pairs on the table, within 0.1 m";
+  const Checked bare = check(kFakes / "fake_pair.so");
+  EXPECT_EQ(bare.exit_code, 1);
+  const auto load = find_check(bare.report, "load");
+  ASSERT_FALSE(load.is_null()) << bare.report.dump(2);
+  EXPECT_NE(load["detail"].get<std::string>().find("holds the plugins 'raised', 'level_with', none named 'fake_pair'"),
+            std::string::npos)
+      << load["detail"];
+}
+
 TEST(PluginCheck, ACrashIsReportedWithItsInput) {
   const Checked c = check(kFakes / "fake_crashes.so");
   const auto k = find_check(c.report, "crash");
@@ -203,7 +224,7 @@ TEST(PluginCheck, ABadCommandLineNamesTheToolAndTheOption) {
       {" --format xml", "--format"},
       {" --params 'level = 1'", "--params: a TOML inline table is expected"},
       {" --params '{ level = 1 }' --config x.toml", "--params"},
-      {" --plugin fake_good", "--plugin"},
+      {" --plugin", "--plugin"},
       {" --bogus", "unknown option '--bogus'"},
       {" second.so", "unexpected argument 'second.so'"},
   };

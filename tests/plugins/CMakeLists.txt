@@ -23,6 +23,7 @@ set(SG_FAKE_PLUGINS
   fake_explain_unterminated  # explain leaves its text without a NUL
   fake_explain_overflow      # explain counts more measures than fit
   fake_wrong_reach           # a predicate that holds beyond the reach it declares
+  fake_pair                  # two plugins in one .so (sg_plugin_entries): raised, level_with
 )
 
 foreach(fake IN LISTS SG_FAKE_PLUGINS)

@@ -3,6 +3,8 @@
 // cell naming a bad plugin fails to build with the config line at fault.
 
 #include <gtest/gtest.h>
+
+#include <set>
 #include <unistd.h>
 
 #include <filesystem>
@@ -124,6 +126,83 @@ TEST(PluginLoader, ARelationNoTableAdmitsIsWarnedAtLoad) {
       << strict.error().message;
   EXPECT_NE(strict.error().message.find("plugin 'fake_good' decides 'always'"), std::string::npos)
       << strict.error().message;
+}
+
+// Two plugins in one shared object (sg_plugin_entries): each loaded by its
+// name with the file as its library, each working in the cell.
+TEST(PluginLoader, SeveralPluginsInOneFileLoadByNameWithTheirLibrary) {
+  const std::string cell = "[types.cube]\nshape = \"cube\"\nedge_m = 0.05\n\n[plugins]\nsearch_path = [\"" +
+                           kFakes.string() + "\"]\n\n" +
+                           "[[plugin]]\nname = \"raised\"\nlibrary = \"fake_pair\"\nheight_mm = 50\n\n" +
+                           "[[plugin]]\nname = \"level_with\"\nlibrary = \"fake_pair\"\n\n" +
+                           "[tables.attributes]\ncube = [\"raised\"]\n\n[tables]\n" +
+                           "predicates = [[\"cube\", \"level_with\", \"cube\"]]\n";
+  Expected<CellModel> m = build_model(cell);
+  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_EQ(m->plugins().size(), 2u);
+  EXPECT_EQ(m->plugins()[0].file(), m->plugins()[1].file()) << "one file";
+  EXPECT_EQ(m->plugins()[0].file().filename(), "fake_pair.so");
+  EXPECT_EQ(m->max_reach(), 0.1) << "level_with's reach_m";
+  SceneState state(*m);
+  const PoseSample cubes[] = {{"cube_1", "cube", {0, 0, 0.025}, {0, 0, 0, 1}, -1},
+                              {"cube_2", "cube", {0.08, 0, 0.025}, {0, 0, 0, 1}, -1},
+                              {"cube_3", "cube", {0.5, 0, 0.125}, {0, 0, 0, 1}, -1}};
+  const StepResult r = step(state, PoseFrame{0, std::span(cubes)});
+  std::set<std::string> facts;
+  for (const Triplet& t : r.added) {
+    facts.insert(std::string(state.object(t.subject).view.id) + " " + m->relation(t.relation).name + " " +
+                 state.object(t.object).view.id);
+  }
+  EXPECT_EQ(facts, (std::set<std::string>{"cube_1 level_with cube_2", "cube_2 level_with cube_1",
+                                          "cube_3 raised cube_3"}));
+
+  // A name the file does not hold, and the file loaded by its own name.
+  Expected<CellModel> wrong =
+      build_model(cell_with_plugin("name = \"level\"\nlibrary = \"fake_pair\"\n"));
+  ASSERT_FALSE(wrong);
+  EXPECT_NE(wrong.error().message.find("holds the plugins 'raised', 'level_with', none named 'level'"),
+            std::string::npos)
+      << wrong.error().message;
+  const auto bare = load_plugin_library(kFakes / "fake_pair.so", "fake_pair");
+  ASSERT_TRUE(std::holds_alternative<PluginFailure>(bare));
+  EXPECT_EQ(std::get<PluginFailure>(bare).reason, PluginLoadError::kBadDescriptor);
+  EXPECT_NE(std::get<PluginFailure>(bare).message.find("library = \"fake_pair\""), std::string::npos)
+      << std::get<PluginFailure>(bare).message;
+}
+
+// Integer and boolean parameters: written as such in the config, checked
+// by the host with the config's line, given to the plugin as numbers.
+TEST(PluginLoader, IntegerAndBooleanParametersAreCheckedAtTheirLine) {
+  auto raised = [](const std::string& params) {
+    return cell_with_plugin("name = \"raised\"\nlibrary = \"fake_pair\"\n" + params) +
+           "\n[tables.attributes]\ncube = [\"raised\"]\n";
+  };
+  struct Case {
+    std::string params;
+    std::string says;
+  } bad[] = {
+      {"height_mm = 2.5\n", "plugin 'raised'.height_mm: a whole number is expected"},
+      {"height_mm = { create = 1, destroy = 2 }\n", "a plain whole number is expected"},
+      {"height_mm = 20000\n", "outside [0, 10000]"},
+      {"height_mm = true\n", "plugin 'raised'.height_mm: a number is expected"},
+      {"enabled = 1\n", "plugin 'raised'.enabled: true or false is expected"},
+      {"enabled = \"yes\"\n", "plugin 'raised'.enabled"},
+  };
+  for (const Case& c : bad) {
+    Expected<CellModel> m = build_model(raised(c.params));
+    ASSERT_FALSE(m) << c.params;
+    EXPECT_NE(m.error().message.find(c.says), std::string::npos) << c.params << " -> " << m.error().message;
+    EXPECT_NE(m.error().message.find("test_cell.toml:"), std::string::npos) << m.error().message;
+  }
+  const PoseSample up{"cube_1", "cube", {0, 0, 0.125}, {0, 0, 0, 1}, -1};  // lowest point at 0.1 m
+  for (const auto& [params, holds] : std::vector<std::pair<std::string, bool>>{
+           {"", true}, {"height_mm = 80\n", true}, {"height_mm = 120\n", false}, {"enabled = false\n", false}}) {
+    Expected<CellModel> m = build_model(raised(params));
+    ASSERT_TRUE(m) << params << m.error().message;
+    SceneState state(*m);
+    const StepResult r = step(state, PoseFrame{0, std::span(&up, 1)});
+    EXPECT_EQ(r.added.size(), holds ? 1u : 0u) << params;
+  }
 }
 
 TEST(PluginLoader, AnAbi1PluginIsRefusedWithHowToRebuildIt) {

@@ -623,6 +623,8 @@ const char* param_kind_name(sg_param_kind k) {
     case SG_PARAM_UPPER: return "upper";
     case SG_PARAM_LOWER: return "lower";
     case SG_PARAM_NUMBER: return "number";
+    case SG_PARAM_INTEGER: return "integer";
+    case SG_PARAM_BOOLEAN: return "boolean";
     default: return "unknown";
   }
 }
@@ -715,9 +717,11 @@ class Report {
 // The cell plugin-check builds when no --config is given: one type of every
 // shape and the plugin under test, with no tables, so that step() only keeps
 // poses and geometry and every evaluate call is the check's own.
-std::string generated_cell(const fs::path& dir, const std::string& name, const std::string& params_inner) {
+std::string generated_cell(const fs::path& dir, const std::string& name, const std::string& library,
+                           const std::string& params_inner) {
   std::ostringstream s;
-  s << "plugin = [{ name = \"" << name << "\"" << (params_inner.empty() ? "" : ", ") << params_inner << " }]\n\n"
+  s << "plugin = [{ name = \"" << name << "\"" << (library == name ? "" : ", library = \"" + library + "\"")
+    << (params_inner.empty() ? "" : ", ") << params_inner << " }]\n\n"
     << "[cell]\nname = \"plugin_check\"\n\n[capacity]\nobjects = 64\ntriplets = 4096\n\n"
     << "[types.box]\nshape = \"box\"\nsize_m = [0.08, 0.05, 0.03]\n\n"
     << "[types.cube]\nshape = \"cube\"\nedge_m = 0.05\n\n"
@@ -762,14 +766,15 @@ std::variant<Options, int> parse_options(int argc, char** argv) {
                                        "the plugin's parameters as a TOML inline table, e.g. "
                                        "'{ distance_m = { create = 0.01, destroy = 0.02 } }'")
                             ->option_text("TABLE");
-  CLI::Option* config = app.add_option("--config", o.config,
-                                       "check the plugin inside this cell (its types, its other plugins, "
-                                       "its tables); excludes --params (a cell has its parameters)")
-                            ->option_text("CELL.toml")
-                            ->excludes(params);
-  app.add_option("--plugin", o.plugin_name, "... as the cell's [[plugin]] NAME (default: the plugin's name)")
-      ->option_text("NAME")
-      ->needs(config);
+  app.add_option("--config", o.config,
+                 "check the plugin inside this cell (its types, its other plugins, "
+                 "its tables); excludes --params (a cell has its parameters)")
+      ->option_text("CELL.toml")
+      ->excludes(params);
+  app.add_option("--plugin", o.plugin_name,
+                 "which plugin of a file that holds several (sg_plugin_entries), and with --config the cell's "
+                 "[[plugin]] NAME (default: the file's stem)")
+      ->option_text("NAME");
   app.add_option("--calls", o.calls,
                  "evaluate calls to measure (default 20000; every kind of scene is visited at least once "
                  "whatever N)")
@@ -840,7 +845,7 @@ void describe_text(const sg::LoadedPlugin& lib) {
 std::variant<sg::LoadedPlugin, sg::PluginFailure> load(const Options& o, Report& report) {
   std::error_code ec;
   const fs::path file = fs::absolute(o.plugin, ec);
-  auto loaded = sg::load_plugin_library(file, file.stem().string());
+  auto loaded = sg::load_plugin_library(file, o.plugin_name.empty() ? file.stem().string() : o.plugin_name);
   if (const auto* f = std::get_if<sg::PluginFailure>(&loaded)) {
     report.add({"load", false, std::string(sg::to_string(f->reason)) + ": " + f->message,
                 {{"reason", sg::to_string(f->reason)}}});
@@ -868,7 +873,8 @@ std::variant<sg::CellConfig, int> cell_config(const Options& o, const sg::Loaded
     return std::move(*config);
   }
   sg::Expected<sg::CellConfig> config = sg::parse_cell_config(
-      generated_cell(lib.file().parent_path(), lib.descriptor().name, o.params_inner), "plugin-check cell (--params)");
+      generated_cell(lib.file().parent_path(), lib.descriptor().name, lib.file().stem().string(), o.params_inner),
+      "plugin-check cell (--params)");
   if (!config) {
     report.add({"create", false,
                 std::string(sg::to_string(sg::PluginLoadError::kBadParameters)) + ": " + config.error().message});

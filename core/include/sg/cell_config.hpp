@@ -55,11 +55,13 @@ struct ParamConfig {
   double create = 0;
   double destroy = 0;
   bool has_pair = false;
+  bool is_boolean = false;  // written true or false (create = destroy = 1 or 0)
   SourcePos pos;
 };
 
 struct PluginConfig {
-  std::string name;                 // "on_top_of"; also the file stem
+  std::string name;                 // "on_top_of": the descriptor's name
+  std::string library;              // the file stem ("" = name): several plugins may share one .so
   std::filesystem::path path;       // explicit file, empty = search plugin dirs
   std::vector<ParamConfig> params;
   SourcePos pos;
@@ -158,6 +160,9 @@ struct CellConfig {
 
   [[nodiscard]] const TypeConfig* find_type(std::string_view name) const;
 };
+
+// The file stem a [[plugin]] entry loads: its library, or its name.
+inline const std::string& library_of(const PluginConfig& p) noexcept { return p.library.empty() ? p.name : p.library; }
 
 // Parses a cell config file. Errors name the file, the line, the field and
 // what was expected.

@@ -6,7 +6,8 @@
  *
  *     SG_PLUGIN_EXPORT const sg_plugin* sg_plugin_entry(void);
  *
- * returning a pointer to a static, immutable descriptor. The loader reads
+ * returning a pointer to a static, immutable descriptor (or, for several
+ * plugins in one object, sg_plugin_entries: see the end of this file). The loader reads
  * `abi_version` (at offset 0 in every version of this ABI) and refuses any
  * other version, a plugin of ABI 1 with how to rebuild it; then `struct_size`
  * (at offset 4, at least SG_PLUGIN_MIN_STRUCT_SIZE); then every other field
@@ -107,8 +108,15 @@ typedef SG_ENUM(sg_shape, uint32_t){
  *          (a distance, an angle): create <= destroy is required.
  *   LOWER: a threshold the measured value must reach to hold (an overlap
  *          fraction): create >= destroy is required.
- *   NUMBER: one plain number (create == destroy).                             */
-typedef SG_ENUM(sg_param_kind, uint32_t){SG_PARAM_UPPER = 1, SG_PARAM_LOWER = 2, SG_PARAM_NUMBER = 3} sg_param_kind;
+ *   NUMBER: one plain number (create == destroy).
+ *   INTEGER: one whole number in [min, max] (create == destroy; the config
+ *          writes it without a fraction, the plugin gets it as a double).
+ *   BOOLEAN: true or false in the config, 1.0 or 0.0 to the plugin
+ *          (create == destroy; min 0, max 1).
+ * A host older than a kind refuses a plugin that declares it ("unknown
+ * kind"), so a plugin never runs on a parameter its host did not check.     */
+typedef SG_ENUM(sg_param_kind, uint32_t){SG_PARAM_UPPER = 1, SG_PARAM_LOWER = 2, SG_PARAM_NUMBER = 3,
+                                         SG_PARAM_INTEGER = 4, SG_PARAM_BOOLEAN = 5} sg_param_kind;
 
 /* Roles for derived queries (sg_host.count_relations). */
 typedef SG_ENUM(sg_role, uint32_t){SG_ROLE_SUBJECT = 0, SG_ROLE_OBJECT = 1} sg_role;
@@ -364,6 +372,28 @@ SG_STATIC_ASSERT(offsetof(sg_plugin, abi_version) == 0 && offsetof(sg_plugin, st
 typedef const sg_plugin* (*sg_plugin_entry_fn)(void);
 
 #define SG_PLUGIN_ENTRY_SYMBOL "sg_plugin_entry"
+
+/* Several plugins in one shared object (a predicate and an attribute that
+ * share their geometry, say): instead of sg_plugin_entry the object exports
+ *
+ *     SG_PLUGIN_EXPORT const sg_plugin* const* sg_plugin_entries(uint32_t* count);
+ *
+ * which stores the number of descriptors (1..SG_PLUGIN_MAX_ENTRIES) in *count
+ * and returns a static array of that many pointers to static, immutable
+ * descriptors, each checked as sg_plugin_entry's is, their names distinct. A
+ * cell loads each by its own name, with the file's stem as `library`:
+ *
+ *     [[plugin]]
+ *     name = "near_edge"
+ *     library = "table_geometry"   # loads table_geometry.so
+ *
+ * An object exporting both symbols is refused (which one would be meant?).
+ * A symbol added beside ABI 2, not a change of it: objects with
+ * sg_plugin_entry load as before. */
+typedef const sg_plugin* const* (*sg_plugin_entries_fn)(uint32_t* count);
+
+#define SG_PLUGIN_ENTRIES_SYMBOL "sg_plugin_entries"
+#define SG_PLUGIN_MAX_ENTRIES 64u
 
 #ifdef __cplusplus
 }

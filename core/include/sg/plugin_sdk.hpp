@@ -78,6 +78,16 @@ constexpr sg_param_spec number(const char* name, double value, double min, doubl
   return sg_param_spec{name, SG_PARAM_NUMBER, value, value, min, max, help};
 }
 
+// One whole number in [min, max].
+constexpr sg_param_spec integer(const char* name, double value, double min, double max, const char* help) noexcept {
+  return sg_param_spec{name, SG_PARAM_INTEGER, value, value, min, max, help};
+}
+
+// A switch: true or false in the config.
+constexpr sg_param_spec boolean(const char* name, bool value, const char* help) noexcept {
+  return sg_param_spec{name, SG_PARAM_BOOLEAN, value ? 1.0 : 0.0, value ? 1.0 : 0.0, 0.0, 1.0, help};
+}
+
 // NOT real-time. Writes one NUL-terminated sentence into err (when there is
 // room); a host that passes no buffer gets the status alone.
 #if defined(__GNUC__)
@@ -129,9 +139,17 @@ inline int32_t check_values(const char* plugin, const sg_param_spec* specs, uint
                   spec.name, value.create, value.destroy, spec.min, spec.max);
       return SG_ERR_PARAM;
     }
+    const bool single = spec.kind == SG_PARAM_NUMBER || spec.kind == SG_PARAM_INTEGER || spec.kind == SG_PARAM_BOOLEAN;
     const bool ordered = (spec.kind == SG_PARAM_UPPER && value.create <= value.destroy) ||
                          (spec.kind == SG_PARAM_LOWER && value.create >= value.destroy) ||
-                         (spec.kind == SG_PARAM_NUMBER && value.create == value.destroy);
+                         (single && value.create == value.destroy);
+    const bool whole = spec.kind != SG_PARAM_INTEGER || std::floor(value.create) == value.create;
+    const bool switch_value = spec.kind != SG_PARAM_BOOLEAN || value.create == 0.0 || value.create == 1.0;
+    if (!whole || !switch_value) {
+      write_error(err, err_size, "%s: %s must be %s, not %g", plugin, spec.name,
+                  whole ? "true (1) or false (0)" : "a whole number", value.create);
+      return SG_ERR_PARAM;
+    }
     if (!ordered) {
       write_error(err, err_size,
                   "%s: %s create value %g is looser than its destroy value %g (the create "
@@ -331,6 +349,10 @@ class Create {
     return to_threshold(value(name), scale);
   }
   [[nodiscard]] double number(std::string_view name) const { return value(name).create; }
+  [[nodiscard]] std::int64_t integer(std::string_view name) const {
+    return static_cast<std::int64_t>(value(name).create);
+  }
+  [[nodiscard]] bool boolean(std::string_view name) const { return value(name).create != 0.0; }
   [[nodiscard]] const sg_param_value* values() const noexcept { return values_; }
 
   [[nodiscard]] bool offers_relation_id() const noexcept { return host_ != nullptr && host_->relation_id != nullptr; }
@@ -704,12 +726,31 @@ inline constexpr sg_plugin descriptor = {
     detail::explain_function<P>(),
 };
 
+// The descriptors of several plugin classes, for SG_SDK_PLUGINS.
+template <class... P>
+struct Descriptors {
+  static_assert(sizeof...(P) >= 1 && sizeof...(P) <= SG_PLUGIN_MAX_ENTRIES, "1 to SG_PLUGIN_MAX_ENTRIES plugins");
+  static constexpr const sg_plugin* list[] = {&descriptor<P>...};
+  static constexpr std::uint32_t count = sizeof...(P);
+};
+
 }  // namespace sg::sdk
 
 // Defines the plugin's one exported symbol for plugin class P.
 #define SG_SDK_PLUGIN(P)                                                            \
   extern "C" SG_PLUGIN_EXPORT const sg_plugin* sg_plugin_entry(void) noexcept {     \
     return &::sg::sdk::descriptor<P>;                                               \
+  }
+
+// Several plugin classes in one shared object: defines its one exported
+// symbol, sg_plugin_entries, for them (sg/plugin.h). A cell loads each by
+// its kName with `library = "<file stem>"`. Use either this or
+// SG_SDK_PLUGIN in a shared object, once.
+#define SG_SDK_PLUGINS(...)                                                                         \
+  extern "C" SG_PLUGIN_EXPORT const sg_plugin* const* sg_plugin_entries(uint32_t* count) noexcept { \
+    using All = ::sg::sdk::Descriptors<__VA_ARGS__>;                                                \
+    if (count != nullptr) *count = All::count;                                                      \
+    return All::list;                                                                               \
   }
 
 #endif  // SG_PLUGIN_SDK_HPP

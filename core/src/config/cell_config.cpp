@@ -270,6 +270,11 @@ ParamConfig read_param(TomlReader& r, const std::string& key, const toml::node& 
   param.key = key;
   param.pos = pos_of(r, value);
   const auto* pair = value.as_table();
+  if (const auto* b = value.as_boolean()) {  // for a parameter of kind boolean; the model checks which
+    param.create = param.destroy = b->get() ? 1.0 : 0.0;
+    param.is_boolean = true;
+    return param;
+  }
   if (pair == nullptr) {
     param.create = param.destroy = r.number(value, field).value();
     return param;
@@ -299,7 +304,9 @@ PluginConfig read_plugin(TomlReader& r, const toml::node& node, std::size_t inde
     const std::string k(key.str());
     const std::string field = "plugin '" + p.name + "'." + k;
     if (k == "name") continue;
-    if (k == "path") {
+    if (k == "library") {
+      p.library = name(r, value, field);
+    } else if (k == "path") {
       p.path = relative_path(r, value, field);
     } else {
       p.params.push_back(read_param(r, k, value, field));

@@ -65,8 +65,8 @@ sg_relation_id registry_relation_id(sg_create_context* ctx, const char* name) {
 // from the directories, or an explicit `path =` that names such a file.
 std::variant<std::filesystem::path, PluginFailure> locate_plugin(const PluginConfig& p,
                                                                  const std::vector<std::filesystem::path>& dirs) {
-  if (!p.path.empty()) return check_plugin_path(p.path, p.name, dirs);
-  return find_plugin_file(p.name, dirs);
+  if (!p.path.empty()) return check_plugin_path(p.path, library_of(p), dirs);
+  return find_plugin_file(library_of(p), dirs);
 }
 
 std::vector<sg_param_value> resolve_params(const PluginConfig& p, const sg_plugin& d) {
@@ -85,9 +85,18 @@ std::vector<sg_param_value> resolve_params(const PluginConfig& p, const sg_plugi
     const auto i = static_cast<std::size_t>(it - names.begin());
     const sg_param_spec& spec = d.params[i];
     const std::string field = "plugin '" + p.name + "'." + c.key;
-    if (spec.kind == SG_PARAM_NUMBER && c.has_pair) {
-      fail(c.pos, field + ": a plain number is expected (" + (spec.help ? spec.help : "") +
-                      "), not a create/destroy pair");
+    const std::string help = spec.help ? std::string(" (") + spec.help + ")" : std::string();
+    if (spec.kind == SG_PARAM_BOOLEAN) {
+      if (!c.is_boolean) fail(c.pos, field + ": true or false is expected" + help + ", not a number");
+    } else if (c.is_boolean) {
+      fail(c.pos, field + ": a number is expected" + help + ", not " + (c.create != 0 ? "true" : "false"));
+    }
+    if ((spec.kind == SG_PARAM_NUMBER || spec.kind == SG_PARAM_INTEGER) && c.has_pair) {
+      fail(c.pos, field + ": a plain " + (spec.kind == SG_PARAM_INTEGER ? "whole number" : "number") +
+                      " is expected" + help + ", not a create/destroy pair");
+    }
+    if (spec.kind == SG_PARAM_INTEGER && std::floor(c.create) != c.create) {
+      fail(c.pos, field + ": a whole number is expected" + help + ", not " + number_text(c.create));
     }
     for (const double v : {c.create, c.destroy}) {
       if (v < spec.min || v > spec.max) {

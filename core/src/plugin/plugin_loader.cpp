@@ -9,10 +9,13 @@
 #include <cstring>
 #include <cstdio>
 #include <iterator>
+#include <optional>
 #include <span>
 #include <filesystem>
 #include <string>
 #include <system_error>
+#include <variant>
+#include <vector>
 
 #include "sg/cell_model.hpp"
 
@@ -100,8 +103,19 @@ std::string descriptor_problem(const sg_plugin& d, std::string_view expected_nam
     const sg_param_spec& p = d.params[i];
     const std::string which = "parameter " + std::to_string(i);
     if (p.name == nullptr || p.name[0] == '\0') return which + " has no name";
-    if (p.kind != SG_PARAM_UPPER && p.kind != SG_PARAM_LOWER && p.kind != SG_PARAM_NUMBER) {
-      return which + " ('" + p.name + "') has an unknown kind";
+    if (p.kind != SG_PARAM_UPPER && p.kind != SG_PARAM_LOWER && p.kind != SG_PARAM_NUMBER &&
+        p.kind != SG_PARAM_INTEGER && p.kind != SG_PARAM_BOOLEAN) {
+      return which + " ('" + p.name + "') has an unknown kind " + std::to_string(static_cast<unsigned>(p.kind));
+    }
+    const bool single = p.kind == SG_PARAM_NUMBER || p.kind == SG_PARAM_INTEGER || p.kind == SG_PARAM_BOOLEAN;
+    if (single && p.default_create != p.default_destroy) {
+      return which + " ('" + p.name + "') is one value but has two defaults";
+    }
+    if (p.kind == SG_PARAM_INTEGER && std::floor(p.default_create) != p.default_create) {
+      return which + " ('" + p.name + "') is a whole number but its default is not";
+    }
+    if (p.kind == SG_PARAM_BOOLEAN && (p.min != 0 || p.max != 1 || (p.default_create != 0 && p.default_create != 1))) {
+      return which + " ('" + p.name + "') is a boolean: min 0, max 1, default 0 or 1";
     }
     const bool finite = std::isfinite(p.min) && std::isfinite(p.max) && std::isfinite(p.default_create) &&
                         std::isfinite(p.default_destroy);
@@ -236,6 +250,85 @@ std::variant<std::filesystem::path, PluginFailure> check_plugin_path(
                            "[plugins] search_path and load the plugin by name"};
 }
 
+namespace {
+
+// One descriptor's ABI: the version first, then the size, nothing else of
+// the struct read before both are known to match. "" when they do.
+std::optional<PluginFailure> abi_problem(const std::filesystem::path& file, const sg_plugin& d) {
+  if (d.abi_version != SG_PLUGIN_ABI_VERSION) {
+    return PluginFailure{PluginLoadError::kAbiMismatch, abi_mismatch_message(file, d.abi_version)};
+  }
+  // At least ABI 2 as first released; the fields appended since are
+  // optional and read only as far as struct_size covers them.
+  if (d.struct_size < SG_PLUGIN_MIN_STRUCT_SIZE) {
+    return PluginFailure{PluginLoadError::kAbiMismatch,
+                         file.string() + ": descriptor of " + std::to_string(d.struct_size) +
+                             " bytes, this sg needs at least " + std::to_string(SG_PLUGIN_MIN_STRUCT_SIZE) +
+                             " (rebuild the plugin against this sg's plugin.h)"};
+  }
+  return std::nullopt;
+}
+
+// sg_plugin_entry's descriptor, checked.
+std::variant<const sg_plugin*, PluginFailure> one_descriptor(const std::filesystem::path& file,
+                                                             sg_plugin_entry_fn entry, std::string_view expected_name) {
+  const sg_plugin* d = entry();
+  if (d == nullptr) {
+    return PluginFailure{PluginLoadError::kBadDescriptor, file.string() + ": " SG_PLUGIN_ENTRY_SYMBOL " returned NULL"};
+  }
+  if (std::optional<PluginFailure> f = abi_problem(file, *d)) return std::move(*f);
+  if (const std::string problem = descriptor_problem(*d, expected_name); !problem.empty()) {
+    return PluginFailure{PluginLoadError::kBadDescriptor, file.string() + ": " + problem};
+  }
+  return d;
+}
+
+// Of sg_plugin_entries' descriptors, the one named `expected_name`; every
+// one is checked for its ABI, and their names must be distinct.
+std::variant<const sg_plugin*, PluginFailure> named_descriptor(const std::filesystem::path& file,
+                                                               sg_plugin_entries_fn entries,
+                                                               std::string_view expected_name) {
+  std::uint32_t count = 0;
+  const sg_plugin* const* list = entries(&count);
+  if (list == nullptr || count == 0 || count > SG_PLUGIN_MAX_ENTRIES) {
+    return PluginFailure{PluginLoadError::kBadDescriptor,
+                         file.string() + ": " SG_PLUGIN_ENTRIES_SYMBOL " gave " +
+                             (list == nullptr ? std::string("NULL") : std::to_string(count) + " descriptors") +
+                             "; 1 to " + std::to_string(SG_PLUGIN_MAX_ENTRIES) + " are expected"};
+  }
+  std::vector<std::string> names;
+  const sg_plugin* found = nullptr;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const sg_plugin* d = list[i];
+    if (d == nullptr) {
+      return PluginFailure{PluginLoadError::kBadDescriptor,
+                           file.string() + ": " SG_PLUGIN_ENTRIES_SYMBOL "'s descriptor " + std::to_string(i) + " is NULL"};
+    }
+    if (std::optional<PluginFailure> f = abi_problem(file, *d)) return std::move(*f);
+    const std::string name = d->name != nullptr ? d->name : "";
+    if (std::find(names.begin(), names.end(), name) != names.end()) {
+      return PluginFailure{PluginLoadError::kBadDescriptor,
+                           file.string() + ": two of its descriptors are named '" + name + "'"};
+    }
+    names.push_back(name);
+    if (name == expected_name) found = d;
+  }
+  if (found == nullptr) {
+    std::string list_text;
+    for (const std::string& n : names) list_text += (list_text.empty() ? "'" : ", '") + n + "'";
+    return PluginFailure{PluginLoadError::kBadDescriptor,
+                         file.string() + ": holds the plugins " + list_text + ", none named '" +
+                             std::string(expected_name) + "' (a [[plugin]] entry names one of them, with library = \"" +
+                             file.stem().string() + "\")"};
+  }
+  if (const std::string problem = descriptor_problem(*found, expected_name); !problem.empty()) {
+    return PluginFailure{PluginLoadError::kBadDescriptor, file.string() + ": " + problem};
+  }
+  return found;
+}
+
+}  // namespace
+
 std::variant<LoadedPlugin, PluginFailure> load_plugin_library(const std::filesystem::path& given,
                                                               std::string_view expected_name) {
   std::error_code ec;
@@ -258,39 +351,27 @@ std::variant<LoadedPlugin, PluginFailure> load_plugin_library(const std::filesys
                          file.string() + ": cannot be loaded as a shared object: " + (why ? why : "?")};
   }
   dlerror();
-  void* symbol = dlsym(library, SG_PLUGIN_ENTRY_SYMBOL);
-  if (symbol == nullptr) {
+  void* single = dlsym(library, SG_PLUGIN_ENTRY_SYMBOL);
+  void* several = dlsym(library, SG_PLUGIN_ENTRIES_SYMBOL);
+  if (single == nullptr && several == nullptr) {
     dlclose(library);
     return PluginFailure{PluginLoadError::kSymbolMissing,
                          file.string() + ": exports no '" SG_PLUGIN_ENTRY_SYMBOL "' symbol (is it an sg plugin?)"};
   }
-  const auto entry = reinterpret_cast<sg_plugin_entry_fn>(symbol);
-  const sg_plugin* descriptor = entry();
-  if (descriptor == nullptr) {
+  if (single != nullptr && several != nullptr) {
     dlclose(library);
-    return PluginFailure{PluginLoadError::kBadDescriptor, file.string() + ": " SG_PLUGIN_ENTRY_SYMBOL " returned NULL"};
+    return PluginFailure{PluginLoadError::kBadDescriptor,
+                         file.string() + ": exports both '" SG_PLUGIN_ENTRY_SYMBOL "' and '" SG_PLUGIN_ENTRIES_SYMBOL
+                                         "'; a plugin file exports one of them"};
   }
-  // The version first, then the size: nothing else of the struct is read
-  // before both are known to match.
-  if (descriptor->abi_version != SG_PLUGIN_ABI_VERSION) {
-    const std::string msg = abi_mismatch_message(file, descriptor->abi_version);
+  std::variant<const sg_plugin*, PluginFailure> chosen =
+      single != nullptr ? one_descriptor(file, reinterpret_cast<sg_plugin_entry_fn>(single), expected_name)
+                        : named_descriptor(file, reinterpret_cast<sg_plugin_entries_fn>(several), expected_name);
+  if (auto* f = std::get_if<PluginFailure>(&chosen)) {
     dlclose(library);
-    return PluginFailure{PluginLoadError::kAbiMismatch, msg};
+    return std::move(*f);
   }
-  // At least ABI 2 as first released; the fields appended since are
-  // optional and read only as far as struct_size covers them.
-  if (descriptor->struct_size < SG_PLUGIN_MIN_STRUCT_SIZE) {
-    const std::string msg = file.string() + ": descriptor of " + std::to_string(descriptor->struct_size) +
-                            " bytes, this sg needs at least " + std::to_string(SG_PLUGIN_MIN_STRUCT_SIZE) +
-                            " (rebuild the plugin against this sg's plugin.h)";
-    dlclose(library);
-    return PluginFailure{PluginLoadError::kAbiMismatch, msg};
-  }
-  const std::string problem = descriptor_problem(*descriptor, expected_name);
-  if (!problem.empty()) {
-    dlclose(library);
-    return PluginFailure{PluginLoadError::kBadDescriptor, file.string() + ": " + problem};
-  }
+  const sg_plugin* descriptor = std::get<const sg_plugin*>(chosen);
   return LoadedPlugin(library, descriptor, file);
 }
 
