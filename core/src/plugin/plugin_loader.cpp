@@ -253,7 +253,7 @@ std::variant<std::filesystem::path, PluginFailure> check_plugin_path(
 namespace {
 
 // One descriptor's ABI: the version first, then the size, nothing else of
-// the struct read before both are known to match. "" when they do.
+// the struct read before both are known to match. nullopt when they do.
 std::optional<PluginFailure> abi_problem(const std::filesystem::path& file, const sg_plugin& d) {
   if (d.abi_version != SG_PLUGIN_ABI_VERSION) {
     return PluginFailure{PluginLoadError::kAbiMismatch, abi_mismatch_message(file, d.abi_version)};
@@ -356,7 +356,8 @@ std::variant<LoadedPlugin, PluginFailure> load_plugin_library(const std::filesys
   if (single == nullptr && several == nullptr) {
     dlclose(library);
     return PluginFailure{PluginLoadError::kSymbolMissing,
-                         file.string() + ": exports no '" SG_PLUGIN_ENTRY_SYMBOL "' symbol (is it an sg plugin?)"};
+                         file.string() + ": exports no '" SG_PLUGIN_ENTRY_SYMBOL "' symbol (nor '" SG_PLUGIN_ENTRIES_SYMBOL
+                                         "'; is it an sg plugin?)"};
   }
   if (single != nullptr && several != nullptr) {
     dlclose(library);
