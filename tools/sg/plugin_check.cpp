@@ -57,11 +57,11 @@ constexpr const char* kDescription = R"(Loads a plugin through sg's loader and c
 (docs/PLUGINS.md "Checking a plugin"): ABI, descriptor, parameters, then, in a
 child process, evaluate over generated objects of every shape and poses
 (scattered, stacked and touching, tilted, on a side, upside down, coincident,
-grazing, far apart, extreme): zero allocations per call, the same answer for
-the same input, no error status, no crash; explain, if the plugin has one,
-answering as evaluate does, well-formed, without allocation; for a predicate,
-every pair it holds for within the reach it declared (the engine pairs no
-objects farther apart); time per call is reported.
+grazing, far apart, extreme, spaced in a row): zero allocations per call, the
+same answer for the same input, no error status, no crash; explain, if the
+plugin has one, answering as evaluate does, well-formed, without allocation;
+for a predicate, every pair it holds for within the reach it declared (the
+engine pairs no objects farther apart); time per call is reported.
 text: the descriptor, then one 'PASS name: detail' or 'FAIL name: detail'
 line per check and 'PASS|FAIL PATH.so'; json: one object (abi_version,
 parameters, checks[] with name, pass, detail and the figures, input for a
