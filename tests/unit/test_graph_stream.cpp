@@ -76,11 +76,6 @@ TEST(GraphStream, ALostEventIsHealedFromTheSnapshot) {
   EXPECT_EQ(later[0].kind, Record::Kind::kGraph);
   EXPECT_EQ(later[0].why, Record::Why::kGap);
   EXPECT_EQ(shown(f), sgd.graph);
-  // The healing graph says what it changed against the graph shown before
-  // it (the empty one): both facts, the lost one's too; the first graph
-  // changes nothing.
-  EXPECT_EQ(Set(later[0].added.begin(), later[0].added.end()), (Set{fact(1, 2), fact(2, 3)}));
-  EXPECT_TRUE(later[0].removed.empty());
 }
 
 TEST(GraphStream, AHealingGraphSaysWhatItAddsAndRemoves) {

@@ -312,9 +312,9 @@ class Driver {
         pairs_(target.kind == SG_KIND_PREDICATE),
         calls_wanted_(calls_wanted),
         r_(r) {
-    const sg_plugin& d = plugin_.descriptor();
-    for (std::uint32_t rel = 0; rel < d.relation_count; ++rel) {
-      reach_.push_back(d.reach != nullptr ? d.reach(plugin_.instance(), rel) : 0.0);  // as the engine reads it
+    reach_.assign(plugin_.descriptor().relation_count, 0.0);
+    for (const sg::Relation& rel : model.relations()) {  // the reach the engine took (CellModel::take_reaches)
+      if (rel.plugin == target.plugin) reach_[rel.plugin_relation] = rel.reach;
     }
     times_us_.reserve(calls_wanted + 4096);
     first_answers_.reserve(std::size_t{4096} * 4);
@@ -1122,11 +1122,8 @@ void check_reach(const Shared& r, const sg_plugin& d, Report& report) {
   if (r.reach_holding_pairs == 0) c.detail = "no pair held in the generated scenes: nothing to compare the reach with";
   if (r.reach_violations > 0) {
     const CallInput& in = r.first_reach_violation;
-    const char* rel = in.relation >= 0 && static_cast<std::uint32_t>(in.relation) < d.relation_count
-                          ? d.relations[in.relation].name
-                          : "?";
     c.detail = std::to_string(r.reach_violations) + " of " + std::to_string(r.reach_holding_pairs) +
-               " holding pairs lie beyond the reach; first: '" + rel + "' holds at a surface distance of " +
+               " holding pairs lie beyond the reach; first: it holds at a surface distance of " +
                number_text(r.reach_first_distance) + " m, but reach() declared " +
                number_text(r.reach_first_declared) + " m, on " + input_text(in, d) +
                ". The engine pairs only objects within the reach: this triplet would appear late and vanish "

@@ -70,9 +70,8 @@ bool CycleLoop::push(ChangeRecord::Kind kind, std::uint64_t cycle, std::int64_t 
     rec.object_appearance = state_.object(t.object).appearance;
     rec.subject_type = state_.object(t.subject).type;
     rec.object_type = state_.object(t.object).type;
-    const std::string_view s = state_.object_id(t.subject), o = state_.object_id(t.object);
-    std::memcpy(rec.subject.data(), s.data(), std::min(s.size(), kMaxIdLength));
-    std::memcpy(rec.object.data(), o.data(), std::min(o.size(), kMaxIdLength));
+    copy_id(t.subject, rec.subject);
+    copy_id(t.object, rec.object);
   }
   return changes_.push(rec);
 }
@@ -117,18 +116,18 @@ void CycleLoop::measure(std::uint64_t cycle) noexcept {
   }
 }
 
+void CycleLoop::copy_id(ObjectIndex i, std::array<char, kMaxIdLength + 1>& out) const noexcept {
+  const std::string_view id = state_.object_id(i);
+  std::memcpy(out.data(), id.data(), std::min(id.size(), kMaxIdLength));
+}
+
 void CycleLoop::note_plugin_errors(const StepStats& stats) noexcept {
   counters_.plugin_errors.fetch_add(stats.plugin_errors, std::memory_order_relaxed);
   if (counters_.first_plugin_error_set.load(std::memory_order_relaxed)) return;
   CycleCounters::FirstPluginError& f = counters_.first_plugin_error;
   f.at = stats.first_plugin_error;
-  auto copy = [](const char* id, std::array<char, 64>& out) noexcept {
-    std::size_t n = 0;
-    for (; id != nullptr && id[n] != '\0' && n + 1 < out.size(); ++n) out[n] = id[n];
-    out[n] = '\0';
-  };
-  copy(state_.object(f.at.subject).view.id, f.subject);
-  copy(state_.object(f.at.object).view.id, f.object);
+  copy_id(f.at.subject, f.subject);  // zeroed until now: written once
+  copy_id(f.at.object, f.object);
   counters_.first_plugin_error_set.store(true, std::memory_order_release);
 }
 

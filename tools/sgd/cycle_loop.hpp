@@ -70,12 +70,12 @@ struct CycleCounters {
   std::atomic<std::uint32_t> pool_used{0};
   std::atomic<std::uint64_t> plugin_errors{0};  // evaluate calls that returned a negative status
   // The run's first plugin error: written once by the cycle thread (ids
-  // copied, cut at 63 bytes), then first_plugin_error_set is released; the
+  // copied as the change records copy them), then first_plugin_error_set is released; the
   // I/O thread reads it after an acquire that sees true.
   struct FirstPluginError {
     PluginErrorAt at;
-    std::array<char, 64> subject{};
-    std::array<char, 64> object{};
+    std::array<char, kMaxIdLength + 1> subject{};  // NUL-terminated
+    std::array<char, kMaxIdLength + 1> object{};
   } first_plugin_error;
   std::atomic<bool> first_plugin_error_set{false};
 };
@@ -107,6 +107,8 @@ class CycleLoop {
   bool push(ChangeRecord::Kind kind, std::uint64_t cycle, std::int64_t stamp_ns, const Triplet& t) noexcept;
   void measure(std::uint64_t cycle) noexcept;
   void note_plugin_errors(const StepStats& stats) noexcept;
+  // Object i's id into a record's fixed, zeroed array (REAL-TIME: a copy).
+  void copy_id(ObjectIndex i, std::array<char, kMaxIdLength + 1>& out) const noexcept;
 
   SceneState& state_;
   long period_ns_;

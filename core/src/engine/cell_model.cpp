@@ -385,13 +385,10 @@ void CellModel::warn_of_unadmitted_relations() {
     }
   }
   // A type to write the example row with: the first that is not a gripper.
-  std::string example = types_.empty() ? std::string("TYPE") : types_.front().name;
-  for (const ObjectType& t : types_) {
-    if (!t.is_gripper) {
-      example = t.name;
-      break;
-    }
-  }
+  const auto object_type = std::find_if(types_.begin(), types_.end(), [](const ObjectType& t) { return !t.is_gripper; });
+  const std::string example = object_type != types_.end() ? object_type->name
+                              : types_.empty()            ? std::string("TYPE")
+                                                          : types_.front().name;
   for (std::size_t i = 0; i < relations_.size(); ++i) {
     if (admitted[i]) continue;
     const Relation& r = relations_[i];

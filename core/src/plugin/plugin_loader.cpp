@@ -269,6 +269,14 @@ std::optional<PluginFailure> abi_problem(const std::filesystem::path& file, cons
   return std::nullopt;
 }
 
+// descriptor_problem as a failure of `file`.
+std::optional<PluginFailure> descriptor_failure(const std::filesystem::path& file, const sg_plugin& d,
+                                                std::string_view expected_name) {
+  std::string problem = descriptor_problem(d, expected_name);
+  if (problem.empty()) return std::nullopt;
+  return PluginFailure{PluginLoadError::kBadDescriptor, file.string() + ": " + problem};
+}
+
 // sg_plugin_entry's descriptor, checked.
 std::variant<const sg_plugin*, PluginFailure> one_descriptor(const std::filesystem::path& file,
                                                              sg_plugin_entry_fn entry, std::string_view expected_name) {
@@ -277,9 +285,7 @@ std::variant<const sg_plugin*, PluginFailure> one_descriptor(const std::filesyst
     return PluginFailure{PluginLoadError::kBadDescriptor, file.string() + ": " SG_PLUGIN_ENTRY_SYMBOL " returned NULL"};
   }
   if (std::optional<PluginFailure> f = abi_problem(file, *d)) return std::move(*f);
-  if (const std::string problem = descriptor_problem(*d, expected_name); !problem.empty()) {
-    return PluginFailure{PluginLoadError::kBadDescriptor, file.string() + ": " + problem};
-  }
+  if (std::optional<PluginFailure> f = descriptor_failure(file, *d, expected_name)) return std::move(*f);
   return d;
 }
 
@@ -321,9 +327,7 @@ std::variant<const sg_plugin*, PluginFailure> named_descriptor(const std::filesy
                              std::string(expected_name) + "' (a [[plugin]] entry names one of them, with library = \"" +
                              file.stem().string() + "\")"};
   }
-  if (const std::string problem = descriptor_problem(*found, expected_name); !problem.empty()) {
-    return PluginFailure{PluginLoadError::kBadDescriptor, file.string() + ": " + problem};
-  }
+  if (std::optional<PluginFailure> f = descriptor_failure(file, *found, expected_name)) return std::move(*f);
   return found;
 }
 

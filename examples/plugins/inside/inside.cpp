@@ -82,8 +82,7 @@ class Inside {
     if (!sg::sdk::all_finite(part.position, 3) || !sg::sdk::all_finite(box.position, 3)) return SG_ERR_STATE;
     const Vec ez = axis(box, 2);
     if (ez.z < cos_tilt_[call.mode]) return SG_DOES_NOT_HOLD;  // tipped over: holds nothing
-    const Vec offset{part.position[0] - box.position[0], part.position[1] - box.position[1],
-                     part.position[2] - box.position[2]};
+    const Vec offset = sg::sdk::centre(part) - sg::sdk::centre(box);
     const double margin = margin_m_[call.mode];
     if (!within_footprint(part, box, offset, margin)) return SG_DOES_NOT_HOLD;
 
